@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.25)
+project(suspension_ftc VERSION 0.1.0 LANGUAGES CXX)
+
+# Layout = architecture: plant -> sensors -> (CAN) -> hal -> firmware -> hal -> (CAN) -> plant.
+#   firmware/  portable control core (Eigen + hal interfaces only; runs on a Cortex-M4F)
+#   hal/       the interfaces the firmware app sees, one folder per platform
+#   plant/     host-only physics (double precision), knows nothing of CAN
+#   sil/       the only place that knows about processes and files
+option(SFTC_BUILD_HOST "Build the host plant, SIL runner and tests" ON)
+option(SFTC_FIRMWARE_DOUBLE "Build the firmware core in double instead of float" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+add_library(sftc_warnings INTERFACE)
+target_compile_options(sftc_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wdouble-promotion
+  -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Wnull-dereference -Werror)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+add_subdirectory(hal)
+add_subdirectory(firmware)
+
+if(SFTC_BUILD_HOST)
+  find_package(CLI11 REQUIRED)
+  find_package(nlohmann_json 3.11 REQUIRED)
+  find_package(tomlplusplus REQUIRED)
+  find_package(Catch2 2.13 REQUIRED)
+  add_subdirectory(plant)
+  add_subdirectory(sil)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

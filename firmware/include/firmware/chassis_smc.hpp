@@ -1,0 +1,50 @@
+#pragma once
+// Chassis sliding-mode controller (paper Section III-A, eq. (21) with boundary layer) on heave z,
+// pitch θ and roll φ. The passive body terms f_f18, f_f20, f_f22 need unmeasured wheel states
+// (model.md §5 item 9); they are estimated from y alone by time-delay estimation: the body
+// acceleration seen over the last period minus what the measured actuator pressures explain.
+#include "firmware/controller_params.hpp"
+#include "firmware/real.hpp"
+
+namespace sftc::fw {
+
+/// Body pose and rates as measured: (z [m], θ [rad], φ [rad]) and their rates.
+struct BodyMeasurement {
+  Vec3 pose = Vec3::Zero();
+  Vec3 rate = Vec3::Zero();
+};
+
+/// Desired body trajectory x_d with ẋ_d and ẍ_d (zero when keeping the body level).
+struct BodyReference {
+  Vec3 pose = Vec3::Zero();
+  Vec3 rate = Vec3::Zero();
+  Vec3 accel = Vec3::Zero();
+};
+
+class ChassisSmc {
+ public:
+  ChassisSmc() = default;
+  ChassisSmc(const ChassisSmcGains& gains, const VehicleParams& vehicle);
+
+  void reset();
+  /// Desired generalized actuator forces [u_z N, u_θ N·m, u_φ N·m] for this period.
+  Vec3 step(const BodyMeasurement& body, const Vec4& pressure_pa, const BodyReference& ref,
+            Real dt_s);
+  /// Latest estimate of the passive body accelerations [f18 m/s², f20, f22 rad/s²].
+  const Vec3& passive_estimate() const { return passive_; }
+
+ private:
+  /// Body accelerations that the four actuator forces A_p·P produce, before the cos factors.
+  Vec3 actuator_accel(const Vec4& pressure_pa) const;
+
+  ChassisSmcGains gains_{};
+  Mat34 w_ = Mat34::Zero();
+  Vec3 inertia_ = Vec3::Ones();  // (M, I_yy, I_xx)
+  Real piston_area_m2_ = 0;
+  Vec3 prev_rate_ = Vec3::Zero();
+  Vec4 prev_pressure_pa_ = Vec4::Zero();
+  Vec3 passive_ = Vec3::Zero();
+  bool have_previous_ = false;
+};
+
+}  // namespace sftc::fw

@@ -1,0 +1,25 @@
+#pragma once
+// Estimate ρ̂ ∈ [0, 1] of each actuator's effectiveness from its tracking residual (model.md §9b):
+// ē = |P_d − P| low-passed [MPa]; ρ̂ = 1 below `healthy`, 0 above `dead`, linear between.
+// The adapted APID gains cannot serve: at τ = 1/30 s they barely move under faults.
+#include "firmware/controller_params.hpp"
+#include "firmware/real.hpp"
+
+namespace sftc::fw {
+
+class EffectivenessEstimator {
+ public:
+  EffectivenessEstimator() = default;
+  explicit EffectivenessEstimator(const FaultHandling& cfg) : cfg_(cfg) {}
+
+  void reset() { residual_mpa_.setZero(); }
+  /// One period with the residuals P_d − P [MPa]; returns ρ̂ per corner.
+  Vec4 update(const Vec4& residual_mpa, Real dt_s);
+  const Vec4& filtered_residual_mpa() const { return residual_mpa_; }
+
+ private:
+  FaultHandling cfg_{};
+  Vec4 residual_mpa_ = Vec4::Zero();
+};
+
+}  // namespace sftc::fw

@@ -1,0 +1,102 @@
+#include "firmware/controller.hpp"
+
+#include <algorithm>
+
+#include "firmware/allocation.hpp"
+
+namespace sftc::fw {
+namespace {
+
+bool all_finite(const SensorSample& y) {
+  return y.pressure_pa.allFinite() && y.pose.allFinite() && y.rate.allFinite();
+}
+
+}  // namespace
+
+Controller::Controller(const ControllerParams& params)
+    : params_(params),
+      w_(allocation_matrix(params.vehicle)),
+      smc_(params.smc, params.vehicle),
+      effectiveness_(params.faults) {
+  const ValveModel valve{to_real(params.vehicle.supply_pressure_pa) / kPaPerMPa,
+                         to_real(params.vehicle.gamma_flow),
+                         params.guards.saturate_spool ? params.guards.spool_limit_m : Real(0)};
+  for (std::size_t i = 0; i < kCorners; ++i) {
+    apid_[i] = AdaptivePid(params.apid, params.guards, valve);
+    pressure_smc_[i] = PressureSmc(params.pressure_smc, valve);
+    ref_rate_[i] = RateEstimator(params.derivative_source, params.differentiator);
+    meas_rate_[i] = RateEstimator(params.derivative_source, params.differentiator);
+  }
+}
+
+void Controller::reset() {
+  smc_.reset();
+  effectiveness_.reset();
+  for (std::size_t i = 0; i < kCorners; ++i) {
+    apid_[i].reset();
+    ref_rate_[i].reset();
+    meas_rate_[i].reset();
+  }
+  out_ = ControlOutput{};
+}
+
+BodyReference Controller::body_reference(const SensorSample& /*y*/) {
+  return BodyReference{};  // keep the body level (model.md §4.1)
+}
+
+Vec4 Controller::pressure_reference_pa(const Vec3& forces) {
+  const Vec4 q = params_.faults.reallocate
+                     ? Vec4(out_.effectiveness.cwiseMax(params_.faults.q_min))
+                     : Vec4(Vec4::Ones());
+  const Real area = to_real(params_.vehicle.piston_area_m2);
+  Vec4 p_ref = weighted_right_inverse(w_, q) * forces / area;
+  if (params_.guards.clamp_pressure_ref) {
+    const Real limit = params_.guards.pressure_ref_fraction * to_real(params_.vehicle.supply_pressure_pa);
+    p_ref = p_ref.cwiseMax(-limit).cwiseMin(limit);
+  }
+  return p_ref;
+}
+
+const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_us, bool adapt) {
+  out_.time_us = now_us;
+  out_.flags = 0;
+  if (params_.kind == ControllerKind::kPassive) {
+    out_.spool_cmd_m.setZero();
+    return out_;
+  }
+  if (params_.guards.reject_non_finite && !all_finite(y)) {
+    // A corrupt sample cannot be trusted for one period or for the loop memories built from it.
+    reset();
+    out_.time_us = now_us;
+    out_.flags = kInputRejected;
+    return out_;
+  }
+  const Real dt = params_.period_s;
+  const BodyReference ref = body_reference(y);
+  const Vec3 forces = smc_.step(BodyMeasurement{y.pose, y.rate}, y.pressure_pa, ref, dt);
+  out_.body_ref = ref.pose;
+  out_.pressure_ref_pa = pressure_reference_pa(forces);
+
+  const Vec4 ref_mpa = out_.pressure_ref_pa / kPaPerMPa;
+  const Vec4 meas_mpa = y.pressure_pa / kPaPerMPa;
+  for (std::size_t i = 0; i < kCorners; ++i) {
+    const auto c = static_cast<Eigen::Index>(i);
+    CornerSignals s;
+    s.ref_mpa = ref_mpa[c];
+    s.meas_mpa = meas_mpa[c];
+    s.ref_rate_mpas = ref_rate_[i].update(s.ref_mpa, dt);
+    s.meas_rate_mpas = meas_rate_[i].update(s.meas_mpa, dt);
+    const SpoolCommand cmd = params_.kind == ControllerKind::kApidSmc
+                                 ? apid_[i].step(s, dt, adapt)
+                                 : pressure_smc_[i].step(s);
+    out_.spool_cmd_m[c] = cmd.spool_m;
+    if (cmd.saturated) out_.flags |= kSpoolSaturated;
+  }
+  if (params_.faults.estimate_effectiveness) {
+    out_.effectiveness = effectiveness_.update(ref_mpa - meas_mpa, dt);
+  }
+  if (out_.effectiveness.minCoeff() < Real(0.5)) out_.flags |= kCornerWeak;
+  return out_;
+}
+
+}  // namespace sftc::fw

@@ -1,0 +1,85 @@
+#include "plant/plant.hpp"
+
+#include <cmath>
+
+namespace sftc::plant {
+namespace {
+double sgn(double v) { return static_cast<double>((v > 0.0) - (v < 0.0)); }
+}  // namespace
+
+Plant::Plant(const VehicleParams& vehicle, const RoadOptions& road, const PlantOptions& options)
+    : vehicle_(vehicle), road_(road), options_(options) {}
+
+State Plant::derivative(const State& x, const Eigen::Vector4d& u, const Eigen::Vector4d& zr) const {
+  const VehicleParams& p = vehicle_;
+  const double sin_pitch = std::sin(x[ix::kPitch]);
+  const double cos_pitch = std::cos(x[ix::kPitch]);
+  const double sin_roll = std::sin(x[ix::kRoll]);
+  const double cos_roll = std::cos(x[ix::kRoll]);
+  State dx;
+  double force_sum = 0.0, pitch_moment = 0.0, roll_moment = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    const auto c = static_cast<std::size_t>(i);
+    const double lx = p.lever_x_m(c);
+    const double ly = p.lever_y_m(c);
+    const double zu = x[ix::wheel_height(i)];
+    const double vu = x[ix::wheel_velocity(i)];
+    const double pressure = x[ix::pressure(i)];
+    const double xv = x[ix::spool(i)];
+    const double zs = x[ix::kHeave] + lx * sin_pitch + ly * sin_roll;
+    const double vs = x[ix::kHeaveRate] + lx * cos_pitch * x[ix::kPitchRate] +
+                      ly * cos_roll * x[ix::kRollRate];
+    const double suspension = p.spring_n_per_m[c] * (zs - zu) + p.damper_ns_per_m[c] * (vs - vu);
+    const double actuator = p.piston_area_m2 * pressure;
+    dx[ix::wheel_height(i)] = vu;
+    dx[ix::wheel_velocity(i)] =
+        (suspension - actuator - p.tyre_n_per_m[c] * (zu - zr[i])) / p.unsprung_mass_kg[c];
+    const double drop = p.supply_pressure_pa - sgn(xv) * pressure;
+    const double flow = options_.reverse_flow ? sgn(drop) * std::sqrt(std::abs(drop))
+                                              : std::sqrt(std::max(drop, 0.0));
+    dx[ix::pressure(i)] = -p.beta_per_s * pressure -
+                          p.alpha_n_per_m5 * p.piston_area_m2 * (vs - vu) + p.gamma_flow * flow * xv;
+    dx[ix::spool(i)] = (u[i] - xv) / p.spool_tau_s;
+    const double body_force = actuator - suspension;
+    force_sum += body_force;
+    pitch_moment += lx * body_force;
+    roll_moment += ly * body_force;
+  }
+  dx[ix::kHeave] = x[ix::kHeaveRate];
+  dx[ix::kHeaveRate] = force_sum / p.body_mass_kg;
+  dx[ix::kPitch] = x[ix::kPitchRate];
+  dx[ix::kPitchRate] = cos_pitch * pitch_moment / p.pitch_inertia_kgm2;
+  dx[ix::kRoll] = x[ix::kRollRate];
+  dx[ix::kRollRate] = cos_roll * roll_moment / p.roll_inertia_kgm2;
+  return dx;
+}
+
+void Plant::step(const Eigen::Vector4d& u) {
+  const double h = options_.step_s;
+  const double t = time_s();
+  const Eigen::Vector4d r0 = road_.heights(t);
+  const Eigen::Vector4d r_half = road_.heights(t + 0.5 * h);
+  const Eigen::Vector4d r1 = road_.heights(t + h);
+  const State k1 = derivative(x_, u, r0);
+  const State k2 = derivative(x_ + 0.5 * h * k1, u, r_half);
+  const State k3 = derivative(x_ + 0.5 * h * k2, u, r_half);
+  const State k4 = derivative(x_ + h * k3, u, r1);
+  x_ += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  last_u_ = u;
+  ++steps_;
+}
+
+Outputs Plant::outputs() const {
+  Outputs y;
+  y << x_[ix::pressure(0)], x_[ix::pressure(1)], x_[ix::pressure(2)], x_[ix::pressure(3)],
+      x_[ix::kHeave], x_[ix::kHeaveRate], x_[ix::kPitch], x_[ix::kPitchRate], x_[ix::kRoll],
+      x_[ix::kRollRate];
+  return y;
+}
+
+Eigen::Vector3d Plant::body_acceleration() const {
+  const State dx = derivative(x_, last_u_, road_.heights(time_s()));
+  return {dx[ix::kHeaveRate], dx[ix::kPitchRate], dx[ix::kRollRate]};
+}
+
+}  // namespace sftc::plant

@@ -1,0 +1,27 @@
+#pragma once
+// One row per record period: the plant state and what the firmware did (README "trace.csv").
+#include <array>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace sftc::sil {
+
+struct TraceRow {
+  double t_s = 0;
+  std::array<double, 22> x{};
+  std::array<double, 4> spool_cmd_m{};
+  std::array<double, 4> rho{};
+  std::array<double, 4> pressure_ref_pa{};
+  std::array<double, 4> rho_hat{};
+  std::array<double, 4> road_m{};
+  std::array<double, 3> body_accel{};  ///< z̈ [m/s²], θ̈, φ̈ [rad/s²]
+};
+
+using Trace = std::vector<TraceRow>;
+
+/// Column names in file order.
+std::vector<std::string> trace_columns();
+void write_trace_csv(std::ostream& out, const Trace& trace);
+
+}  // namespace sftc::sil

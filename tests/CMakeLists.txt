@@ -1,0 +1,1 @@
+# Catch2 unit and closed-loop tests (added per block).
