@@ -10,6 +10,7 @@ add_library(sftc_firmware
   src/adaptive_pid.cpp
   src/pressure_smc.cpp
   src/effectiveness_estimator.cpp
+  src/dead_corner_reference.cpp
   src/controller.cpp)
 target_include_directories(sftc_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sftc_firmware PUBLIC Eigen3::Eigen sftc_hal PRIVATE sftc_warnings)

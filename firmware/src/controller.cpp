@@ -7,6 +7,28 @@
 namespace sftc::fw {
 namespace {
 
+/// Largest s ∈ [0, 1] with |base + s·extra| ≤ limit on every corner (base already within it).
+Real feasible_fraction(const Vec4& base, const Vec4& extra, Real limit) {
+  Real s = Real(1);
+  for (Eigen::Index i = 0; i < 4; ++i) {
+    if (extra[i] > Real(0)) s = std::min(s, (limit - base[i]) / extra[i]);
+    if (extra[i] < Real(0)) s = std::min(s, (-limit - base[i]) / extra[i]);
+  }
+  return std::max(s, Real(0));
+}
+
+/// Pressure references within ±limit, filled in stages so that saturation costs heave first:
+/// pitch and roll (in their demanded direction) up to `tilt_share`·limit, then heave, then the rest
+/// of pitch and roll. tilt_share = 1 puts heave last; 0 puts it first.
+Vec4 prioritized_allocation(const Mat43& w_plus, const Vec3& demand, Real limit, Real tilt_share) {
+  const Vec4 tilt = w_plus * Vec3(Real(0), demand[1], demand[2]);
+  const Vec4 heave = w_plus * Vec3(demand[0], Real(0), Real(0));
+  const Real first = feasible_fraction(Vec4::Zero(), tilt, tilt_share * limit);
+  Vec4 p = first * tilt;
+  p += feasible_fraction(p, heave, limit) * heave;
+  return p + feasible_fraction(p, (Real(1) - first) * tilt, limit) * (Real(1) - first) * tilt;
+}
+
 bool all_finite(const SensorSample& y) {
   return y.pressure_pa.allFinite() && y.pose.allFinite() && y.rate.allFinite();
 }
@@ -17,7 +39,8 @@ Controller::Controller(const ControllerParams& params)
     : params_(params),
       w_(allocation_matrix(params.vehicle)),
       smc_(params.smc, params.vehicle),
-      effectiveness_(params.faults) {
+      effectiveness_(params.faults),
+      dead_corner_ref_(params.faults, params.vehicle) {
   const ValveModel valve{to_real(params.vehicle.supply_pressure_pa) / kPaPerMPa,
                          to_real(params.vehicle.gamma_flow),
                          params.guards.saturate_spool ? params.guards.spool_limit_m : Real(0)};
@@ -32,6 +55,7 @@ Controller::Controller(const ControllerParams& params)
 void Controller::reset() {
   smc_.reset();
   effectiveness_.reset();
+  dead_corner_ref_.reset();
   for (std::size_t i = 0; i < kCorners; ++i) {
     apid_[i].reset();
     ref_rate_[i].reset();
@@ -40,21 +64,27 @@ void Controller::reset() {
   out_ = ControlOutput{};
 }
 
-BodyReference Controller::body_reference(const SensorSample& /*y*/) {
-  return BodyReference{};  // keep the body level (model.md §4.1)
+BodyReference Controller::body_reference(const SensorSample& y) {
+  if (!params_.faults.follow_dead_corner) return BodyReference{};  // level body (model.md §4.1)
+  return dead_corner_ref_.update(y.pose, y.pressure_pa, out_.effectiveness, params_.period_s);
 }
 
-Vec4 Controller::pressure_reference_pa(const Vec3& forces) {
-  const Vec4 q = params_.faults.reallocate
-                     ? Vec4(out_.effectiveness.cwiseMax(params_.faults.q_min))
-                     : Vec4(Vec4::Ones());
+Vec4 Controller::pressure_reference_pa(const Vec3& forces, const Vec4& pressure_pa) {
   const Real area = to_real(params_.vehicle.piston_area_m2);
-  Vec4 p_ref = weighted_right_inverse(w_, q) * forces / area;
-  if (params_.guards.clamp_pressure_ref) {
-    const Real limit = params_.guards.pressure_ref_fraction * to_real(params_.vehicle.supply_pressure_pa);
-    p_ref = p_ref.cwiseMax(-limit).cwiseMin(limit);
+  Vec4 q = Vec4::Ones();
+  Vec3 demand = forces;
+  if (params_.faults.reallocate) {
+    // A weak corner's force is whatever its locked strut transmits: count it as given and share the
+    // rest among the corners in proportion to their effectiveness.
+    const Vec4 weakness = Vec4::Ones() - out_.effectiveness;
+    demand -= w_ * (area * weakness.cwiseProduct(pressure_pa));
+    q = out_.effectiveness.cwiseMax(params_.faults.q_min);
   }
-  return p_ref;
+  const Mat43 w_plus = weighted_right_inverse(w_, q) / area;
+  if (!params_.guards.clamp_pressure_ref) return w_plus * demand;
+  const Real limit = params_.guards.pressure_ref_fraction * to_real(params_.vehicle.supply_pressure_pa);
+  if (!params_.guards.prioritize_tilt) return (w_plus * demand).cwiseMax(-limit).cwiseMin(limit);
+  return prioritized_allocation(w_plus, demand, limit, params_.guards.tilt_share);
 }
 
 const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_us, bool adapt) {
@@ -75,7 +105,7 @@ const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_u
   const BodyReference ref = body_reference(y);
   const Vec3 forces = smc_.step(BodyMeasurement{y.pose, y.rate}, y.pressure_pa, ref, dt);
   out_.body_ref = ref.pose;
-  out_.pressure_ref_pa = pressure_reference_pa(forces);
+  out_.pressure_ref_pa = pressure_reference_pa(forces, y.pressure_pa);
 
   const Vec4 ref_mpa = out_.pressure_ref_pa / kPaPerMPa;
   const Vec4 meas_mpa = y.pressure_pa / kPaPerMPa;

@@ -49,6 +49,8 @@ std::map<std::string, Entry> registry() {
   real("period", "s", [](auto& p) { return &p.period_s; });
   flag("guards.clamp_pressure_ref", [](auto& p) { return &p.guards.clamp_pressure_ref; });
   real("guards.pressure_ref_fraction", "x P_s", [](auto& p) { return &p.guards.pressure_ref_fraction; });
+  flag("guards.prioritize_tilt", [](auto& p) { return &p.guards.prioritize_tilt; });
+  real("guards.tilt_share", "x limit", [](auto& p) { return &p.guards.tilt_share; });
   flag("guards.saturate_spool", [](auto& p) { return &p.guards.saturate_spool; });
   real("guards.spool_limit", "m", [](auto& p) { return &p.guards.spool_limit_m; });
   flag("guards.anti_windup", [](auto& p) { return &p.guards.anti_windup; });
@@ -61,6 +63,13 @@ std::map<std::string, Entry> registry() {
   flag("faults.reallocate", [](auto& p) { return &p.faults.reallocate; });
   real("faults.q_min", "-", [](auto& p) { return &p.faults.q_min; });
   flag("faults.follow_dead_corner", [](auto& p) { return &p.faults.follow_dead_corner; });
+  real("faults.follow_stiffness", "-", [](auto& p) { return &p.faults.follow_stiffness; });
+  real("faults.follow_filter", "s", [](auto& p) { return &p.faults.follow_filter_s; });
+  real("faults.recovery_rate", "1/s", [](auto& p) { return &p.faults.recovery_rate_per_s; });
+  for (int a = 0; a < 3; ++a) {
+    r[std::string("faults.follow_scale.") + axes[a]] =
+        Entry{"m | rad", [a](auto& p) { return &p.faults.follow_scale[a]; }, nullptr};
+  }
   return r;
 }
 
@@ -99,6 +108,17 @@ std::vector<std::string> controller_param_keys() {
   std::vector<std::string> keys;
   for (const auto& [k, e] : entries()) keys.push_back(k + " [" + e.unit + "]");
   return keys;
+}
+
+std::vector<ControllerParamValue> controller_param_values(const fw::ControllerParams& params) {
+  fw::ControllerParams copy = params;  // the registry hands out mutable pointers
+  std::vector<ControllerParamValue> values;
+  for (const auto& [k, e] : entries()) {
+    ControllerParamValue v{k, e.unit, static_cast<bool>(e.flag), 0.0};
+    v.value = v.is_flag ? (*e.flag(copy) ? 1.0 : 0.0) : static_cast<double>(*e.real(copy));
+    values.push_back(v);
+  }
+  return values;
 }
 
 bool parse_controller_kind(const std::string& name, fw::ControllerKind& kind) {

@@ -7,6 +7,7 @@
 #include "firmware/adaptive_pid.hpp"
 #include "firmware/chassis_smc.hpp"
 #include "firmware/controller_params.hpp"
+#include "firmware/dead_corner_reference.hpp"
 #include "firmware/effectiveness_estimator.hpp"
 #include "firmware/pressure_smc.hpp"
 #include "firmware/rate_estimator.hpp"
@@ -50,7 +51,7 @@ class Controller {
 
  private:
   BodyReference body_reference(const SensorSample& y);
-  Vec4 pressure_reference_pa(const Vec3& forces);
+  Vec4 pressure_reference_pa(const Vec3& forces, const Vec4& pressure_pa);
 
   ControllerParams params_;
   Mat34 w_;
@@ -60,6 +61,7 @@ class Controller {
   PerCorner<RateEstimator> ref_rate_{};
   PerCorner<RateEstimator> meas_rate_{};
   EffectivenessEstimator effectiveness_;
+  DeadCornerReference dead_corner_ref_;
   ControlOutput out_{};
 };
 

@@ -54,6 +54,10 @@ struct DifferentiatorGains {
 struct Guards {
   bool clamp_pressure_ref = true;  ///< |P_d| ≤ pressure_ref_fraction·P_s
   Real pressure_ref_fraction = to_real(0.8);
+  /// Within the clamp, fill pitch and roll first (up to tilt_share of the limit), then heave, then
+  /// the rest, instead of clipping each corner (which turns a heave demand into tilt).
+  bool prioritize_tilt = false;
+  Real tilt_share = to_real(0.7);
   bool saturate_spool = true;  ///< |u| ≤ spool_limit_m
   Real spool_limit_m = to_real(0.010);
   bool anti_windup = true;        ///< conditional integration + |∫e| bound
@@ -70,6 +74,12 @@ struct FaultHandling {
   bool reallocate = false;  ///< W⁺_Q = Q Wᵀ(W Q Wᵀ)⁻¹, Q = diag(max(ρ̂, q_min))
   Real q_min = to_real(0.05);
   bool follow_dead_corner = false;  ///< body reference that lets the body follow a dead corner
+  /// Unit of body motion per axis (z m, θ rad, φ rad) in the follow reference: the passive RMS.
+  Vec3 follow_scale{to_real(0.0168), to_real(0.00542), to_real(0.00688)};
+  Real follow_stiffness = to_real(100.0);  ///< κ, weight of "weak corner on the road" vs level body
+  Real follow_filter_s = to_real(0.02);  ///< first-order low-pass on the follow reference
+  /// ρ̂ falls with the residual filter but recovers at most this fast [1/s] (no mode chatter).
+  Real recovery_rate_per_s = to_real(2.0);
 };
 
 struct ControllerParams {

@@ -14,6 +14,16 @@ std::string set_controller_param(fw::ControllerParams& params, const std::string
 /// Every key set_controller_param accepts, with its unit, for --help and error messages.
 std::vector<std::string> controller_param_keys();
 
+/// One controller parameter's current value, for metrics.json and scenario-file checks.
+struct ControllerParamValue {
+  std::string key;   ///< as set_controller_param takes it, e.g. "apid.kp0"
+  std::string unit;  ///< "bool" for switches
+  bool is_flag = false;
+  double value = 0;  ///< 0/1 for switches
+};
+/// Every key of controller_param_keys() (same order) with its value in `params`.
+std::vector<ControllerParamValue> controller_param_values(const fw::ControllerParams& params);
+
 /// passive | smc | apid-smc
 bool parse_controller_kind(const std::string& name, fw::ControllerKind& kind);
 const char* controller_kind_name(fw::ControllerKind kind);
