@@ -41,8 +41,7 @@ Vec3 ChassisSmc::step(const BodyMeasurement& body, const Vec4& pressure_pa,
   const Vec3 e_dot = ref.rate - body.rate;
   const Vec3 s = e_dot + gains_.lambda_per_s.cwiseProduct(e);
   const Vec3 psi = ref.accel - passive_ + gains_.lambda_per_s.cwiseProduct(e_dot);
-  const Vec3 switching =
-      gains_.eta.cwiseProduct(s.cwiseQuotient(s.cwiseAbs() + gains_.epsilon));
+  const Vec3 switching = gains_.eta.cwiseProduct(s.cwiseQuotient(s.cwiseAbs() + gains_.epsilon));
   // u_j = (ψ_j + u_s,j)/G_j with G = (1/M, cos θ/I_yy, cos φ/I_xx).
   return (psi + switching).cwiseProduct(inertia_).cwiseQuotient(gain_scale);
 }

@@ -82,7 +82,8 @@ Vec4 Controller::pressure_reference_pa(const Vec3& forces, const Vec4& pressure_
   }
   const Mat43 w_plus = weighted_right_inverse(w_, q) / area;
   if (!params_.guards.clamp_pressure_ref) return w_plus * demand;
-  const Real limit = params_.guards.pressure_ref_fraction * to_real(params_.vehicle.supply_pressure_pa);
+  const Real limit =
+      params_.guards.pressure_ref_fraction * to_real(params_.vehicle.supply_pressure_pa);
   if (!params_.guards.prioritize_tilt) return (w_plus * demand).cwiseMax(-limit).cwiseMin(limit);
   return prioritized_allocation(w_plus, demand, limit, params_.guards.tilt_share);
 }
@@ -116,9 +117,8 @@ const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_u
     s.meas_mpa = meas_mpa[c];
     s.ref_rate_mpas = ref_rate_[i].update(s.ref_mpa, dt);
     s.meas_rate_mpas = meas_rate_[i].update(s.meas_mpa, dt);
-    const SpoolCommand cmd = params_.kind == ControllerKind::kApidSmc
-                                 ? apid_[i].step(s, dt, adapt)
-                                 : pressure_smc_[i].step(s);
+    const SpoolCommand cmd = params_.kind == ControllerKind::kApidSmc ? apid_[i].step(s, dt, adapt)
+                                                                      : pressure_smc_[i].step(s);
     out_.spool_cmd_m[c] = cmd.spool_m;
     if (cmd.saturated) out_.flags |= kSpoolSaturated;
   }

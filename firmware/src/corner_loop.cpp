@@ -5,7 +5,8 @@
 
 namespace sftc::fw {
 
-SpoolCommand invert_valve(Real rate_mpas, Real pressure_mpa, Real flow_floor, const ValveModel& valve) {
+SpoolCommand invert_valve(Real rate_mpas, Real pressure_mpa, Real flow_floor,
+                          const ValveModel& valve) {
   const Real direction = rate_mpas >= Real(0) ? Real(1) : Real(-1);
   const Real drop_mpa =
       std::max(valve.supply_mpa - direction * pressure_mpa, flow_floor * valve.supply_mpa);

@@ -4,9 +4,14 @@
 
 namespace sftc::fw {
 namespace {
-Real sgn(Real v) { return static_cast<Real>((v > Real(0)) - (v < Real(0))); }
+Real sgn(Real v) {
+  if (v > Real(0)) return Real(1);
+  return v < Real(0) ? Real(-1) : Real(0);
+}
 /// |v|^p·sgn(v), the homogeneous power of sliding-mode differentiators.
-Real signed_power(Real v, Real p) { return std::pow(std::abs(v), p) * sgn(v); }
+Real signed_power(Real v, Real p) {
+  return std::pow(std::abs(v), p) * sgn(v);
+}
 }  // namespace
 
 LevantDifferentiator::LevantDifferentiator(const DifferentiatorGains& gains)

@@ -82,6 +82,16 @@ const std::map<std::string, Entry>& entries() {
 
 std::string set_controller_param(fw::ControllerParams& params, const std::string& key,
                                  const std::string& value) {
+  if (key == "derivative_source") {
+    if (value == "levant") {
+      params.derivative_source = fw::DerivativeSource::kLevant;
+    } else if (value == "backward-difference") {
+      params.derivative_source = fw::DerivativeSource::kBackwardDifference;
+    } else {
+      return "'derivative_source' expects levant or backward-difference, got '" + value + "'";
+    }
+    return {};
+  }
   const auto it = entries().find(key);
   if (it == entries().end()) return "unknown controller parameter '" + key + "'";
   if (it->second.flag) {
@@ -99,13 +109,13 @@ std::string set_controller_param(fw::ControllerParams& params, const std::string
   if (value.empty() || *end != '\0' || !std::isfinite(v)) {
     return "'" + key + "' expects a finite number [" + it->second.unit + "], got '" + value + "'";
   }
-  if (key == "derivative_source") return {};
   *it->second.real(params) = static_cast<Real>(v);
   return {};
 }
 
 std::vector<std::string> controller_param_keys() {
   std::vector<std::string> keys;
+  keys.emplace_back("derivative_source [levant|backward-difference]");
   for (const auto& [k, e] : entries()) keys.push_back(k + " [" + e.unit + "]");
   return keys;
 }

@@ -1,7 +1,7 @@
 #pragma once
-// Adaptive PID per electrohydraulic actuator (paper Section III-B, eqs. (26)-(43), adaptation (40)),
-// in the positive-gain form of model.md §4.2: e = P_d − P, ū = θᵀφ with φ = [e, ∫e, ė],
-// S = ė + λe, θ̇ = +Γ S φ; spool command from ū by eq. (42) (see invert_valve).
+// Adaptive PID per electrohydraulic actuator (paper Section III-B, eqs. (26)-(43), adaptation
+// (40)), in the positive-gain form of model.md §4.2: e = P_d − P, ū = θᵀφ with φ = [e, ∫e, ė], S =
+// ė + λe, θ̇ = +Γ S φ; spool command from ū by eq. (42) (see invert_valve).
 #include "firmware/controller_params.hpp"
 #include "firmware/corner_loop.hpp"
 #include "firmware/real.hpp"

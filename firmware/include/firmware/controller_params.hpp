@@ -23,13 +23,13 @@ struct ChassisSmcGains {
 };
 
 struct ApidGains {
-  Real kp0_per_s = to_real(13210.0);     ///< initial proportional gain, e in MPa, ū in MPa/s
-  Real ki0_per_s2 = to_real(3.466e4);    ///< initial integral gain
-  Real kd0 = to_real(13.78);             ///< initial derivative gain (dimensionless)
-  Real lambda_per_s = to_real(11.42);    ///< APID sliding surface S = ė + λ e
+  Real kp0_per_s = to_real(13210.0);   ///< initial proportional gain, e in MPa, ū in MPa/s
+  Real ki0_per_s2 = to_real(3.466e4);  ///< initial integral gain
+  Real kd0 = to_real(13.78);           ///< initial derivative gain (dimensionless)
+  Real lambda_per_s = to_real(11.42);  ///< APID sliding surface S = ė + λ e
   Vec3 adapt_rate{to_real(0.945), to_real(6.64e4), to_real(1.9e-4)};  ///< Γ = diag(γp, γI, γd)
-  Real gain_floor = to_real(0.5);   ///< projection box lower bound, × initial gain
-  Real gain_ceiling = to_real(2.08);  ///< projection box upper bound, × initial gain
+  Real gain_floor = to_real(0.5);            ///< projection box lower bound, × initial gain
+  Real gain_ceiling = to_real(2.08);         ///< projection box upper bound, × initial gain
   Real integral_limit_mpas = to_real(0.05);  ///< |∫e| bound [MPa·s]
   /// Flow-function floor: f_f = √max(P_s − sgn(ū)P, floor·P_s) (eq. 42 with a floor).
   Real flow_floor = to_real(0.04);
@@ -38,8 +38,8 @@ struct ApidGains {
 /// Baseline pressure loop of the "SMC of [18]" comparison: first-order sliding mode on the
 /// pressure error with Ṗ_d feed-forward, spool lag not modelled (README "Baseline").
 struct PressureSmcGains {
-  Real switching_mpa_per_s = to_real(400.0);  ///< K of ū = Ṗ_d + K·sat(e/Φ)
-  Real boundary_mpa = to_real(0.05);          ///< Φ
+  Real switching_mpa_per_s = to_real(30000.0);  ///< K of ū = Ṗ_d + K·sat(e/Φ)
+  Real boundary_mpa = to_real(3.0);             ///< Φ (linear gain K/Φ = 1e4 1/s inside)
   Real flow_floor = to_real(0.04);
 };
 
@@ -77,14 +77,15 @@ struct FaultHandling {
   /// Unit of body motion per axis (z m, θ rad, φ rad) in the follow reference: the passive RMS.
   Vec3 follow_scale{to_real(0.0168), to_real(0.00542), to_real(0.00688)};
   Real follow_stiffness = to_real(100.0);  ///< κ, weight of "weak corner on the road" vs level body
-  Real follow_filter_s = to_real(0.02);  ///< first-order low-pass on the follow reference
+  Real follow_filter_s = to_real(0.02);    ///< first-order low-pass on the follow reference
   /// ρ̂ falls with the residual filter but recovers at most this fast [1/s] (no mode chatter).
   Real recovery_rate_per_s = to_real(2.0);
 };
 
 struct ControllerParams {
   ControllerKind kind = ControllerKind::kApidSmc;
-  Real period_s = to_real(1e-3);  ///< control period T (1 kHz default; 1e-4 for the paper's setting)
+  Real period_s =
+      to_real(1e-3);  ///< control period T (1 kHz default; 1e-4 for the paper's setting)
   VehicleParams vehicle = kNominalVehicle;  ///< the controller's (nominal) model
   ChassisSmcGains smc{};
   ApidGains apid{};

@@ -1,8 +1,8 @@
 #pragma once
 // Fault mode body reference: let the body follow a dead corner instead of fighting it.
-// A dead actuator is a locked strut (stiffness αA_p² ≫ k_u), so its corner rides on the tyre and the
-// tyre force k_u(z_r − z_u) ≈ A_p·P reaches the body whatever the healthy corners do. Holding the
-// body level against it needs more force than three actuators have (model.md §9b). Instead the
+// A dead actuator is a locked strut (stiffness αA_p² ≫ k_u), so its corner rides on the tyre and
+// the tyre force k_u(z_r − z_u) ≈ A_p·P reaches the body whatever the healthy corners do. Holding
+// the body level against it needs more force than three actuators have (model.md §9b). Instead the
 // reference is the smallest body motion (in units of the passive RMS per axis) that puts each weak
 // corner at the road height under it, estimated from y alone:
 //   ẑ_r,i = z_s,i + P_i·(1/(αA_p) + A_p/k_u)     (strut deflection + tyre deflection)
@@ -24,8 +24,8 @@ class DeadCornerReference {
 
  private:
   FaultHandling cfg_{};
-  Mat34 w_ = Mat34::Zero();         ///< rows: 1, lever x, lever y (small-angle corner heights)
-  Real road_per_pa_ = 0;            ///< 1/(αA_p) + A_p/k_u [m/Pa]
+  Mat34 w_ = Mat34::Zero();  ///< rows: 1, lever x, lever y (small-angle corner heights)
+  Real road_per_pa_ = 0;     ///< 1/(αA_p) + A_p/k_u [m/Pa]
   Vec3 filtered_ = Vec3::Zero();
   bool started_ = false;
 };

@@ -10,7 +10,8 @@ namespace sftc::fw {
 class PressureSmc {
  public:
   PressureSmc() = default;
-  PressureSmc(const PressureSmcGains& gains, const ValveModel& valve) : gains_(gains), valve_(valve) {}
+  PressureSmc(const PressureSmcGains& gains, const ValveModel& valve)
+      : gains_(gains), valve_(valve) {}
   SpoolCommand step(const CornerSignals& in) const;
 
  private:

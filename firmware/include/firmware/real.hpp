@@ -16,7 +16,9 @@ using Mat3 = Eigen::Matrix<Real, 3, 3>;
 using Mat34 = Eigen::Matrix<Real, 3, 4>;
 using Mat43 = Eigen::Matrix<Real, 4, 3>;
 
-constexpr Real to_real(double v) { return static_cast<Real>(v); }
+constexpr Real to_real(double v) {
+  return static_cast<Real>(v);
+}
 /// Pressures are handled in MPa inside the controller for numerical hygiene (model.md §9.4).
 inline constexpr Real kPaPerMPa = to_real(1e6);
 
