@@ -5,10 +5,22 @@ add_library(sftc_sil_core
   src/simulation.cpp
   src/trace.cpp
   src/metrics.cpp
-  src/controller_config.cpp)
+  src/controller_config.cpp
+  src/controller_variant.cpp
+  src/scenario_file.cpp
+  src/experiment.cpp
+  src/run_output.cpp)
 target_include_directories(sftc_sil_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sftc_sil_core PUBLIC sftc_plant sftc_firmware nlohmann_json::nlohmann_json
   tomlplusplus::tomlplusplus PRIVATE sftc_warnings)
 
-add_executable(sftc-sil src/main.cpp)
-target_link_libraries(sftc-sil PRIVATE sftc_sil_core CLI11::CLI11 sftc_warnings)
+find_package(Threads REQUIRED)
+add_executable(sftc-sil
+  src/main.cpp
+  src/run_command.cpp
+  src/plant_cli.cpp
+  src/campaign.cpp
+  src/campaign_report.cpp)
+target_link_libraries(sftc-sil PRIVATE sftc_sil_core CLI11::CLI11 Threads::Threads sftc_warnings)
+# campaign locates tools/plots/plot_figures.py in the source tree.
+target_compile_definitions(sftc-sil PRIVATE SFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

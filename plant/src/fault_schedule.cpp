@@ -44,9 +44,10 @@ FaultSchedule FaultSchedule::dead_corner(std::size_t corner) {
 
 FaultSchedule FaultSchedule::synchronous() {
   return FaultSchedule({
-      PiecewiseLinear({{1.0, 1.0}, {2.0, 0.1}, {3.0, 1.0}}),              // fr: 1 → 0.1 → 1
-      PiecewiseLinear({{1.0, 1.0}, {2.0, 0.0}, {3.0, 0.0}, {3.0, 1.0}}),  // fl: ramp to 0, jump back at 3
-      PiecewiseLinear({{2.0, 1.0}, {3.0, 0.5}, {4.0, 1.0}}),              // rr: 1 → 0.5 → 1
+      PiecewiseLinear({{1.0, 1.0}, {2.0, 0.1}, {3.0, 1.0}}),  // fr: 1 → 0.1 → 1
+      PiecewiseLinear(
+          {{1.0, 1.0}, {2.0, 0.0}, {3.0, 0.0}, {3.0, 1.0}}),  // fl: ramp to 0, jump back at 3
+      PiecewiseLinear({{2.0, 1.0}, {3.0, 0.5}, {4.0, 1.0}}),  // rr: 1 → 0.5 → 1
       PiecewiseLinear({{2.0, 1.0}, {2.0, 0.0}, {4.0, 0.0}, {4.0, 1.0}}),  // rl: dead on [2, 4)
   });
 }

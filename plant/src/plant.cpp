@@ -4,7 +4,9 @@
 
 namespace sftc::plant {
 namespace {
-double sgn(double v) { return static_cast<double>((v > 0.0) - (v < 0.0)); }
+double sgn(double v) {
+  return static_cast<double>((v > 0.0) - (v < 0.0));
+}
 }  // namespace
 
 Plant::Plant(const VehicleParams& vehicle, const RoadOptions& road, const PlantOptions& options)
@@ -27,8 +29,8 @@ State Plant::derivative(const State& x, const Eigen::Vector4d& u, const Eigen::V
     const double pressure = x[ix::pressure(i)];
     const double xv = x[ix::spool(i)];
     const double zs = x[ix::kHeave] + lx * sin_pitch + ly * sin_roll;
-    const double vs = x[ix::kHeaveRate] + lx * cos_pitch * x[ix::kPitchRate] +
-                      ly * cos_roll * x[ix::kRollRate];
+    const double vs =
+        x[ix::kHeaveRate] + lx * cos_pitch * x[ix::kPitchRate] + ly * cos_roll * x[ix::kRollRate];
     const double suspension = p.spring_n_per_m[c] * (zs - zu) + p.damper_ns_per_m[c] * (vs - vu);
     const double actuator = p.piston_area_m2 * pressure;
     dx[ix::wheel_height(i)] = vu;
@@ -38,7 +40,8 @@ State Plant::derivative(const State& x, const Eigen::Vector4d& u, const Eigen::V
     const double flow = options_.reverse_flow ? sgn(drop) * std::sqrt(std::abs(drop))
                                               : std::sqrt(std::max(drop, 0.0));
     dx[ix::pressure(i)] = -p.beta_per_s * pressure -
-                          p.alpha_n_per_m5 * p.piston_area_m2 * (vs - vu) + p.gamma_flow * flow * xv;
+                          p.alpha_n_per_m5 * p.piston_area_m2 * (vs - vu) +
+                          p.gamma_flow * flow * xv;
     dx[ix::spool(i)] = (u[i] - xv) / p.spool_tau_s;
     const double body_force = actuator - suspension;
     force_sum += body_force;
@@ -57,7 +60,8 @@ State Plant::derivative(const State& x, const Eigen::Vector4d& u, const Eigen::V
 void Plant::step(const Eigen::Vector4d& u) {
   const double h = options_.step_s;
   const double t = time_s();
-  const Eigen::Vector4d r0 = road_.heights(t);
+  // The road at this step's start is the last step's end (saves a third of the road sines).
+  const Eigen::Vector4d r0 = cached_road_step_ == steps_ ? cached_road_ : road_.heights(t);
   const Eigen::Vector4d r_half = road_.heights(t + 0.5 * h);
   const Eigen::Vector4d r1 = road_.heights(t + h);
   const State k1 = derivative(x_, u, r0);
@@ -65,6 +69,8 @@ void Plant::step(const Eigen::Vector4d& u) {
   const State k3 = derivative(x_ + 0.5 * h * k2, u, r_half);
   const State k4 = derivative(x_ + h * k3, u, r1);
   x_ += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  cached_road_ = r1;
+  cached_road_step_ = steps_ + 1;
   last_u_ = u;
   ++steps_;
 }

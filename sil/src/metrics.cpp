@@ -36,6 +36,16 @@ std::optional<double> recovery(const Trace& run, const Trace& nominal, double ba
 
 }  // namespace
 
+const std::array<MetricAxis, 6>& metric_axes() {
+  static const std::array<MetricAxis, 6> axes{{{"heave", "m", &Metrics::heave},
+                                               {"pitch", "rad", &Metrics::pitch},
+                                               {"roll", "rad", &Metrics::roll},
+                                               {"acc_heave", "m/s^2", &Metrics::acc_heave},
+                                               {"acc_pitch", "rad/s^2", &Metrics::acc_pitch},
+                                               {"acc_roll", "rad/s^2", &Metrics::acc_roll}}};
+  return axes;
+}
+
 Metrics compute_metrics(const Trace& trace) {
   Metrics m;
   m.heave = axis(trace, [](const TraceRow& r) { return r.x[16]; });

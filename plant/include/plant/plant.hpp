@@ -17,11 +17,20 @@ using Outputs = Eigen::Matrix<double, kOutputs, 1>;
 
 /// State indices, 0-based (x1 is index 0).
 namespace ix {
-constexpr int wheel_height(int corner) { return 4 * corner; }
-constexpr int wheel_velocity(int corner) { return 4 * corner + 1; }
-constexpr int pressure(int corner) { return 4 * corner + 2; }
-constexpr int spool(int corner) { return 4 * corner + 3; }
-constexpr int kHeave = 16, kHeaveRate = 17, kPitch = 18, kPitchRate = 19, kRoll = 20, kRollRate = 21;
+constexpr int wheel_height(int corner) {
+  return 4 * corner;
+}
+constexpr int wheel_velocity(int corner) {
+  return 4 * corner + 1;
+}
+constexpr int pressure(int corner) {
+  return 4 * corner + 2;
+}
+constexpr int spool(int corner) {
+  return 4 * corner + 3;
+}
+constexpr int kHeave = 16, kHeaveRate = 17, kPitch = 18, kPitchRate = 19, kRoll = 20,
+              kRollRate = 21;
 }  // namespace ix
 
 struct PlantOptions {
@@ -58,6 +67,8 @@ class Plant {
   State x_ = State::Zero();
   Eigen::Vector4d last_u_ = Eigen::Vector4d::Zero();
   std::int64_t steps_ = 0;
+  Eigen::Vector4d cached_road_ = Eigen::Vector4d::Zero();
+  std::int64_t cached_road_step_ = -1;  ///< step index whose start time cached_road_ belongs to
 };
 
 }  // namespace sftc::plant

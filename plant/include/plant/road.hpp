@@ -6,7 +6,8 @@ namespace sftc::plant {
 
 struct RoadOptions {
   bool enabled = true;
-  /// Angular-frequency scale of the paper's sines: π (default; the PDF lost it) or 1 (literal text).
+  /// Angular-frequency scale of the paper's sines: π (default; the PDF lost it) or 1 (literal
+  /// text).
   double omega_scale = 3.14159265358979323846;
   double rear_delay_s = 0.0;  ///< τ_c = (a+b)/v_c; set from the vehicle
 };

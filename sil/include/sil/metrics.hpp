@@ -1,5 +1,6 @@
 #pragma once
 // The one definition of the scenario metrics (README "Metrics").
+#include <array>
 #include <optional>
 
 #include "sil/trace.hpp"
@@ -21,6 +22,14 @@ struct Metrics {
 struct Recovery {
   std::optional<double> heave, pitch, roll;
 };
+
+/// The six axes in metrics.json order, with their JSON names and units.
+struct MetricAxis {
+  const char* name;  ///< "heave", "pitch", "roll", "acc_heave", "acc_pitch", "acc_roll"
+  const char* unit;
+  AxisMetric Metrics::*member;
+};
+const std::array<MetricAxis, 6>& metric_axes();
 
 Metrics compute_metrics(const Trace& trace);
 Recovery recovery_times(const Trace& run, const Trace& nominal, const Metrics& passive,
