@@ -1,1 +1,79 @@
-# Catch2 unit and closed-loop tests (added per block).
+# Unit and property tests (Catch2 v2) and the plant cross-check against the independent Python
+# reference. One executable per area; catch_discover_tests registers every TEST_CASE with ctest.
+# The closed-loop goal tests are added separately.
+include(Catch)
+
+add_library(sftc_catch_main STATIC main.cpp)
+target_link_libraries(sftc_catch_main PUBLIC Catch2::Catch2)
+
+add_executable(sftc_firmware_tests
+  firmware/test_levant_differentiator.cpp
+  firmware/test_rate_estimator.cpp
+  firmware/test_allocation.cpp
+  firmware/test_adaptive_pid.cpp
+  firmware/test_invert_valve.cpp
+  firmware/test_pressure_smc.cpp
+  firmware/test_chassis_smc.cpp
+  firmware/test_effectiveness_estimator.cpp
+  firmware/test_controller_guards.cpp)
+target_link_libraries(sftc_firmware_tests PRIVATE sftc_firmware sftc_catch_main sftc_warnings)
+catch_discover_tests(sftc_firmware_tests)
+
+# Zero-allocation proof: its own executable, because it replaces the global operator new/delete
+# and wraps the C allocator at link time (global state no other test should share).
+add_executable(sftc_zero_allocation_test firmware/test_zero_allocation.cpp)
+target_link_libraries(sftc_zero_allocation_test PRIVATE sftc_firmware sftc_catch_main sftc_warnings)
+target_link_options(sftc_zero_allocation_test PRIVATE
+  "LINKER:--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free"
+  "LINKER:--wrap=aligned_alloc,--wrap=posix_memalign,--wrap=memalign")
+catch_discover_tests(sftc_zero_allocation_test)
+
+add_executable(sftc_plant_tests
+  plant/test_plant_physics.cpp
+  plant/test_road.cpp
+  plant/test_fault_schedule.cpp
+  plant/test_uncertainty.cpp)
+target_link_libraries(sftc_plant_tests PRIVATE sftc_plant sftc_catch_main sftc_warnings)
+catch_discover_tests(sftc_plant_tests)
+
+add_executable(sftc_sil_tests sil/test_metrics.cpp)
+target_link_libraries(sftc_sil_tests PRIVATE sftc_sil_core sftc_catch_main sftc_warnings)
+catch_discover_tests(sftc_sil_tests)
+
+# The C++ plant (sftc-sil plant) against tests/reference/plant_reference.py, written independently
+# from model.md: same valve commands, RK4 at 1e-4 s, traces equal to 1e-9 of each column's range.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+foreach(road_case IN ITEMS road no-road)
+  set(extra_args "")
+  if(road_case STREQUAL "no-road")
+    set(extra_args "--no-road")
+  endif()
+  add_test(NAME plant_matches_python_reference_${road_case}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reference/crosscheck.sh ${Python3_EXECUTABLE}
+            $<TARGET_FILE:sftc-sil> ${CMAKE_CURRENT_BINARY_DIR}/crosscheck/${road_case} ${extra_args})
+  set_tests_properties(plant_matches_python_reference_${road_case} PROPERTIES
+    LABELS crosscheck TIMEOUT 300)
+endforeach()
+
+# Closed-loop goals of the core issue (in-process runs of the built-in scenarios). Label
+# closed-loop: tools/run-tests runs them in Release only.
+add_executable(sftc_closed_loop_tests
+  closed_loop/test_nominal_goals.cpp
+  closed_loop/test_fault_goals.cpp)
+target_link_libraries(sftc_closed_loop_tests PRIVATE sftc_sil_core sftc_catch_main sftc_warnings)
+catch_discover_tests(sftc_closed_loop_tests PROPERTIES LABELS closed-loop)
+
+# Benchmark, reported not asserted (README "Measured"): build only.
+add_executable(sftc_bench_in_process bench/bench_in_process.cpp)
+target_link_libraries(sftc_bench_in_process PRIVATE sftc_sil_core sftc_warnings)
+
+# The firmware follows the top-level .clang-format and .clang-tidy.
+find_program(CLANG_FORMAT clang-format)
+find_program(CLANG_TIDY clang-tidy)
+if(CLANG_FORMAT AND CLANG_TIDY)
+  add_test(NAME firmware_passes_clang_format_and_clang_tidy
+    COMMAND ${PROJECT_SOURCE_DIR}/tools/lint ${PROJECT_BINARY_DIR})
+  set_tests_properties(firmware_passes_clang_format_and_clang_tidy PROPERTIES LABELS lint)
+else()
+  message(STATUS "clang-format/clang-tidy not found: the lint test is not registered")
+endif()

@@ -38,7 +38,7 @@ bool all_finite(const SensorSample& y) {
 Controller::Controller(const ControllerParams& params)
     : params_(params),
       w_(allocation_matrix(params.vehicle)),
-      smc_(params.smc, params.vehicle),
+      smc_(params.smc, params.smc_fault, params.vehicle),
       effectiveness_(params.faults),
       dead_corner_ref_(params.faults, params.vehicle) {
   const ValveModel valve{to_real(params.vehicle.supply_pressure_pa) / kPaPerMPa,
@@ -85,7 +85,10 @@ Vec4 Controller::pressure_reference_pa(const Vec3& forces, const Vec4& pressure_
   const Real limit =
       params_.guards.pressure_ref_fraction * to_real(params_.vehicle.supply_pressure_pa);
   if (!params_.guards.prioritize_tilt) return (w_plus * demand).cwiseMax(-limit).cwiseMin(limit);
-  return prioritized_allocation(w_plus, demand, limit, params_.guards.tilt_share);
+  // The staged fill can overshoot the limit by an ulp of rounding; the clamp is a promise.
+  return prioritized_allocation(w_plus, demand, limit, params_.guards.tilt_share)
+      .cwiseMax(-limit)
+      .cwiseMin(limit);
 }
 
 const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_us, bool adapt) {
@@ -104,7 +107,10 @@ const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_u
   }
   const Real dt = params_.period_s;
   const BodyReference ref = body_reference(y);
-  const Vec3 forces = smc_.step(BodyMeasurement{y.pose, y.rate}, y.pressure_pa, ref, dt);
+  const Real fault_blend =
+      params_.faults.schedule_smc_gains ? Real(1) - out_.effectiveness.minCoeff() : Real(0);
+  const Vec3 forces =
+      smc_.step(BodyMeasurement{y.pose, y.rate}, y.pressure_pa, ref, dt, fault_blend);
   out_.body_ref = ref.pose;
   out_.pressure_ref_pa = pressure_reference_pa(forces, y.pressure_pa);
 
@@ -124,6 +130,15 @@ const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_u
   }
   if (params_.faults.estimate_effectiveness) {
     out_.effectiveness = effectiveness_.update(ref_mpa - meas_mpa, dt);
+  }
+  if (params_.guards.reject_non_finite &&
+      !(out_.spool_cmd_m.allFinite() && out_.pressure_ref_pa.allFinite())) {
+    // A finite but extreme sample (e.g. ±FLT_MAX from a corrupt frame) can still overflow inside
+    // the laws; never command from it, and drop the memories it reached.
+    reset();
+    out_.time_us = now_us;
+    out_.flags = kInputRejected;
+    return out_;
   }
   if (out_.effectiveness.minCoeff() < Real(0.5)) out_.flags |= kCornerWeak;
   return out_;

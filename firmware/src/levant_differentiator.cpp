@@ -23,6 +23,8 @@ void LevantDifferentiator::reset(Real f) {
   z0_ = f;
   z1_ = 0;
   z2_ = 0;
+  value_ = f;
+  rate_ = 0;
   started_ = true;
 }
 
@@ -35,7 +37,10 @@ Real LevantDifferentiator::update(Real f, Real dt_s) {
   z0_ += dt_s * nu0 + Real(0.5) * dt_s * dt_s * z2_;
   z1_ += dt_s * nu1;
   z2_ += dt_s * nu2;
-  return z1_;
+  // The update moved the state to t_k + T; step back with its own Taylor terms to report at t_k.
+  rate_ = z1_ - dt_s * z2_;
+  value_ = z0_ - dt_s * z1_ + Real(0.5) * dt_s * dt_s * z2_;
+  return rate_;
 }
 
 }  // namespace sftc::fw

@@ -196,7 +196,7 @@ class Report {
                   " vs " + num(rms_ratio(b, 1)));
       }
     }
-    for (const char* c : {"apid-smc", "apid-smc-fa"}) {
+    for (const char* c : {"apid-smc", "apid-smc-realloc", "apid-smc-nofa"}) {
       const Group* g = group("synchronous-faults", c);
       if (g == nullptr) continue;
       const std::size_t nf = g->finite().size();
@@ -209,7 +209,7 @@ class Report {
                 ", median recovery " + num(rec[0].median, "%.2f") + " / " + num(rec[1].median, "%.2f") + " / " +
                 num(rec[2].median, "%.2f") + " s");
     }
-    for (const char* c : {"apid-smc", "apid-smc-fa"}) {
+    for (const char* c : {"apid-smc", "apid-smc-realloc", "apid-smc-nofa"}) {
       bool ok = true, seen = false;
       std::string d;
       for (const char* s : {"fault-fr", "fault-fl", "fault-rr", "fault-rl"}) {

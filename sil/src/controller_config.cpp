@@ -28,6 +28,12 @@ std::map<std::string, Entry> registry() {
     r["smc.lambda." + ax] = Entry{"1/s", [a](auto& p) { return &p.smc.lambda_per_s[a]; }, nullptr};
     r["smc.eta." + ax] = Entry{"m/s^2 | rad/s^2", [a](auto& p) { return &p.smc.eta[a]; }, nullptr};
     r["smc.epsilon." + ax] = Entry{"m/s | rad/s", [a](auto& p) { return &p.smc.epsilon[a]; }, nullptr};
+    r["smc_fault.lambda." + ax] =
+        Entry{"1/s", [a](auto& p) { return &p.smc_fault.lambda_per_s[a]; }, nullptr};
+    r["smc_fault.eta." + ax] =
+        Entry{"m/s^2 | rad/s^2", [a](auto& p) { return &p.smc_fault.eta[a]; }, nullptr};
+    r["smc_fault.epsilon." + ax] =
+        Entry{"m/s | rad/s", [a](auto& p) { return &p.smc_fault.epsilon[a]; }, nullptr};
   }
   real("apid.kp0", "1/s", [](auto& p) { return &p.apid.kp0_per_s; });
   real("apid.ki0", "1/s^2", [](auto& p) { return &p.apid.ki0_per_s2; });
@@ -63,6 +69,7 @@ std::map<std::string, Entry> registry() {
   flag("faults.reallocate", [](auto& p) { return &p.faults.reallocate; });
   real("faults.q_min", "-", [](auto& p) { return &p.faults.q_min; });
   flag("faults.follow_dead_corner", [](auto& p) { return &p.faults.follow_dead_corner; });
+  flag("faults.schedule_smc_gains", [](auto& p) { return &p.faults.schedule_smc_gains; });
   real("faults.follow_stiffness", "-", [](auto& p) { return &p.faults.follow_stiffness; });
   real("faults.follow_filter", "s", [](auto& p) { return &p.faults.follow_filter_s; });
   real("faults.recovery_rate", "1/s", [](auto& p) { return &p.faults.recovery_rate_per_s; });

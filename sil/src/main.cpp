@@ -40,7 +40,8 @@ std::string run_footer() {
   return "Built-in scenarios: " + scenario_names() +
          ".\nScenario file (TOML) keys:\n" + wrapped(scenario_file_keys(), "  ") +
          "\n\nControllers: " + controller_variant_list() +
-         " (apid-smc-fa = apid-smc with faults.reallocate and faults.follow_dead_corner on).\n"
+         " (apid-smc = the product law with fault handling; apid-smc-realloc = rho-hat re-allocation only;"
+         " apid-smc-nofa = the paper's law with the ECU guards, no fault handling).\n"
          "Controller parameter keys (--set key=value, [gains] in a scenario file):\n" +
          wrapped(controller_param_keys(), "  ") +
          "\n\nOutputs: DIR/trace.csv (every 1 ms), DIR/metrics.json; summary table on stdout.\n" + kExitCodes;

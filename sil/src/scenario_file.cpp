@@ -187,7 +187,7 @@ class Reader {
       if (!controller_variant(c, 1.0)) fail(n->source(), "'controller' must be one of " + controller_variant_list() + ", got '" + c + "'");
       sf.controller = c;
       fw::ControllerKind kind{};
-      if (parse_controller_kind(c == "apid-smc-fa" ? "apid-smc" : c, kind)) sc.controller = kind;
+      if (parse_controller_kind(c.rfind("apid-smc", 0) == 0 ? "apid-smc" : c, kind)) sc.controller = kind;
     }
     if (const auto* road = section(root, "road")) {
       if (const auto* n = road->get("enabled")) sc.road.enabled = boolean("road.enabled", *n);

@@ -24,12 +24,17 @@ struct BodyReference {
 class ChassisSmc {
  public:
   ChassisSmc() = default;
-  ChassisSmc(const ChassisSmcGains& gains, const VehicleParams& vehicle);
+  ChassisSmc(const ChassisSmcGains& gains, const VehicleParams& vehicle)
+      : ChassisSmc(gains, gains, vehicle) {}
+  /// `fault_gains` are blended in by step()'s fault_blend (gain scheduling on ρ̂).
+  ChassisSmc(const ChassisSmcGains& gains, const ChassisSmcGains& fault_gains,
+             const VehicleParams& vehicle);
 
   void reset();
-  /// Desired generalized actuator forces [u_z N, u_θ N·m, u_φ N·m] for this period.
+  /// Desired generalized actuator forces [u_z N, u_θ N·m, u_φ N·m] for this period;
+  /// fault_blend ∈ [0, 1] moves the gains from nominal (0) to the fault set (1).
   Vec3 step(const BodyMeasurement& body, const Vec4& pressure_pa, const BodyReference& ref,
-            Real dt_s);
+            Real dt_s, Real fault_blend = Real(0));
   /// Latest estimate of the passive body accelerations [f18 m/s², f20, f22 rad/s²].
   const Vec3& passive_estimate() const { return passive_; }
 
@@ -38,6 +43,7 @@ class ChassisSmc {
   Vec3 actuator_accel(const Vec4& pressure_pa) const;
 
   ChassisSmcGains gains_{};
+  ChassisSmcGains fault_gains_{};
   Mat34 w_ = Mat34::Zero();
   Vec3 inertia_ = Vec3::Ones();  // (M, I_yy, I_xx)
   Real piston_area_m2_ = 0;

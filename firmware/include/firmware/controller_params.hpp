@@ -56,8 +56,8 @@ struct Guards {
   Real pressure_ref_fraction = to_real(0.8);
   /// Within the clamp, fill pitch and roll first (up to tilt_share of the limit), then heave, then
   /// the rest, instead of clipping each corner (which turns a heave demand into tilt).
-  bool prioritize_tilt = false;
-  Real tilt_share = to_real(0.7);
+  bool prioritize_tilt = true;
+  Real tilt_share = to_real(1.0);
   bool saturate_spool = true;  ///< |u| ≤ spool_limit_m
   Real spool_limit_m = to_real(0.010);
   bool anti_windup = true;        ///< conditional integration + |∫e| bound
@@ -65,21 +65,26 @@ struct Guards {
   bool reject_non_finite = true;  ///< NaN/Inf input → hold spools closed, reset loop states
 };
 
-/// Beyond the paper (README "Fault handling").
+/// Beyond the paper (README "Fault handling"). Tuned on the dead-corner and synchronous-fault
+/// scenarios (README "Controller tuning").
 struct FaultHandling {
   bool estimate_effectiveness = true;  ///< ρ̂ from the low-passed tracking residual
-  Real residual_filter_s = to_real(0.05);
-  Real residual_healthy_mpa = to_real(1.0);  ///< ē at or below this → ρ̂ = 1
-  Real residual_dead_mpa = to_real(4.0);     ///< ē at or above this → ρ̂ = 0
-  bool reallocate = false;  ///< W⁺_Q = Q Wᵀ(W Q Wᵀ)⁻¹, Q = diag(max(ρ̂, q_min))
-  Real q_min = to_real(0.05);
-  bool follow_dead_corner = false;  ///< body reference that lets the body follow a dead corner
-  /// Unit of body motion per axis (z m, θ rad, φ rad) in the follow reference: the passive RMS.
-  Vec3 follow_scale{to_real(0.0168), to_real(0.00542), to_real(0.00688)};
-  Real follow_stiffness = to_real(100.0);  ///< κ, weight of "weak corner on the road" vs level body
-  Real follow_filter_s = to_real(0.02);    ///< first-order low-pass on the follow reference
+  Real residual_filter_s = to_real(0.3);
+  Real residual_healthy_mpa = to_real(2.0);  ///< ē at or below this → ρ̂ = 1
+  Real residual_dead_mpa = to_real(2.5);     ///< ē at or above this → ρ̂ = 0
   /// ρ̂ falls with the residual filter but recovers at most this fast [1/s] (no mode chatter).
-  Real recovery_rate_per_s = to_real(2.0);
+  Real recovery_rate_per_s = to_real(8.0);
+  bool reallocate = true;  ///< W⁺_Q = Q Wᵀ(W Q Wᵀ)⁻¹, Q = diag(max(ρ̂, q_min))
+  Real q_min = to_real(0.05);
+  bool follow_dead_corner = true;  ///< body reference that lets the body follow a dead corner
+  /// Unit of body motion per axis (z m, θ rad, φ rad) in the follow reference: a small unit makes
+  /// that axis expensive, so heave is kept nearly level and pitch and roll follow the corner.
+  Vec3 follow_scale{to_real(0.004812), to_real(0.005881), to_real(0.00533)};
+  Real follow_stiffness = to_real(0.956);  ///< κ, weight of "weak corner on the road" vs level body
+  Real follow_filter_s = to_real(0.1);     ///< first-order low-pass on the follow reference
+  /// Blend the chassis SMC from its nominal gains to `smc_fault` by 1 − min ρ̂: a stiffer body loop
+  /// against a locked corner, the smooth one (no 1 kHz roll limit cycle) when healthy.
+  bool schedule_smc_gains = true;
 };
 
 struct ControllerParams {
@@ -88,6 +93,10 @@ struct ControllerParams {
       to_real(1e-3);  ///< control period T (1 kHz default; 1e-4 for the paper's setting)
   VehicleParams vehicle = kNominalVehicle;  ///< the controller's (nominal) model
   ChassisSmcGains smc{};
+  /// The chassis SMC gains with a weak corner (blended in by faults.schedule_smc_gains).
+  ChassisSmcGains smc_fault{{to_real(8.215), to_real(3.01), to_real(16.9)},
+                            {to_real(3.6), to_real(5.114), to_real(4.408)},
+                            {to_real(0.245), to_real(0.237), to_real(0.237)}};
   ApidGains apid{};
   PressureSmcGains pressure_smc{};
   DifferentiatorGains differentiator{};

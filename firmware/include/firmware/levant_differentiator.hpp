@@ -23,8 +23,9 @@ class LevantDifferentiator {
   /// Advance one sample of period dt_s [s]; returns the derivative estimate ḟ.
   Real update(Real f, Real dt_s);
 
-  Real value() const { return z0_; }
-  Real derivative() const { return z1_; }
+  /// Estimates at the time of the last sample (the internal state runs one step ahead).
+  Real value() const { return value_; }
+  Real derivative() const { return rate_; }
   Real second_derivative() const { return z2_; }
 
  private:
@@ -34,6 +35,8 @@ class LevantDifferentiator {
   Real z0_ = 0;
   Real z1_ = 0;
   Real z2_ = 0;
+  Real value_ = 0;
+  Real rate_ = 0;
   bool started_ = false;
 };
 

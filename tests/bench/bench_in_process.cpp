@@ -1,0 +1,39 @@
+// Benchmark (reported, not asserted): wall time of a 10 s in-process run, plant + firmware core on
+// one core, median of repeated runs, and the real-time factor. Usage: sftc_bench_in_process [REPS]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "sil/controller_variant.hpp"
+#include "sil/simulation.hpp"
+
+using namespace sftc;
+
+int main(int argc, char** argv) {
+  const int reps = argc > 1 ? std::max(1, std::atoi(argv[1])) : 9;
+  std::printf("%-20s %-12s %10s %10s %12s\n", "scenario", "controller", "median_s", "min_s",
+              "x_real_time");
+  for (const std::string controller : {"passive", "smc", "apid-smc"}) {
+    for (const std::string scenario : {"nominal", "synchronous-faults"}) {
+      sil::RunConfig cfg;
+      cfg.scenario = *sil::builtin_scenario(scenario);
+      cfg.controller = *sil::controller_variant(controller, 1.0 / 30.0);
+      std::vector<double> wall;
+      for (int i = 0; i < reps; ++i) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const auto result = sil::run_in_process(cfg);
+        const auto t1 = std::chrono::steady_clock::now();
+        if (!result.finite) std::printf("warning: %s/%s diverged\n", scenario.c_str(), controller.c_str());
+        wall.push_back(std::chrono::duration<double>(t1 - t0).count());
+      }
+      std::sort(wall.begin(), wall.end());
+      const double median = wall[wall.size() / 2];
+      std::printf("%-20s %-12s %10.4f %10.4f %12.1f\n", scenario.c_str(), controller.c_str(), median,
+                  wall.front(), cfg.scenario.duration_s / median);
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,45 @@
+// Closed-loop goals of the core issue on the fault-free nominal road (1 kHz, float firmware).
+#include <catch2/catch.hpp>
+
+#include "goal_runs.hpp"
+
+using namespace sftc;
+
+namespace {
+constexpr double kDisplacementRatioMax = 0.20;  // ≥ 80 % lower RMS heave, pitch, roll
+constexpr double kAccelerationRatioMax = 0.50;  // ≥ 50 % lower RMS accelerations
+constexpr std::uint64_t kSeed = 1;              // nominal is deterministic; the seed is unused
+
+void require_nominal_goals(double tau_s) {
+  const auto controlled = test::run("nominal", "apid-smc", kSeed, tau_s);
+  const auto passive = test::run("nominal", "passive", kSeed, tau_s);
+  REQUIRE(controlled.finite);
+  const auto r = test::ratios(sil::compute_metrics(controlled.trace), sil::compute_metrics(passive.trace));
+  CHECK(r.heave <= kDisplacementRatioMax);
+  CHECK(r.pitch <= kDisplacementRatioMax);
+  CHECK(r.roll <= kDisplacementRatioMax);
+  CHECK(r.acc_heave <= kAccelerationRatioMax);
+  CHECK(r.acc_pitch <= kAccelerationRatioMax);
+  CHECK(r.acc_roll <= kAccelerationRatioMax);
+}
+}  // namespace
+
+TEST_CASE("APID-SMC at tau = 1/30 s cuts nominal displacement by 80 % and acceleration by 50 %",
+          "[closed-loop]") {
+  // Property: against passive on the nominal road, RMS ratios ≤ 0.2 (z, θ, φ) and ≤ 0.5 (z̈, θ̈, φ̈).
+  require_nominal_goals(test::kDefaultTau);
+}
+
+TEST_CASE("APID-SMC at tau = 3 ms cuts nominal displacement by 80 % and acceleration by 50 %",
+          "[closed-loop]") {
+  // Property: the same goal with the fast spool and its own gain set (README "Controller tuning").
+  require_nominal_goals(0.003);
+}
+
+TEST_CASE("APID-SMC beats the SMC baseline on heave and pitch", "[closed-loop]") {
+  // Property: on the nominal road, RMS heave and pitch of APID-SMC are below those of the baseline.
+  const auto apid = sil::compute_metrics(test::run("nominal", "apid-smc", kSeed).trace);
+  const auto smc = sil::compute_metrics(test::run("nominal", "smc", kSeed).trace);
+  CHECK(apid.heave.rms < smc.heave.rms);
+  CHECK(apid.pitch.rms < smc.pitch.rms);
+}
