@@ -1,5 +1,7 @@
 #include "sil/controller_config.hpp"
 
+#include "firmware/gain_sets.hpp"
+
 #include <cmath>
 #include <cstdlib>
 #include <functional>
@@ -156,10 +158,7 @@ const char* controller_kind_name(fw::ControllerKind kind) {
 }
 
 fw::ControllerParams default_controller_params(fw::ControllerKind kind, double spool_tau_s) {
-  fw::ControllerParams p;
-  p.kind = kind;
-  p.vehicle.spool_tau_s = spool_tau_s;
-  return p;
+  return fw::default_params_for_spool(kind, spool_tau_s);
 }
 
 }  // namespace sftc::sil

@@ -1,6 +1,6 @@
 #pragma once
-// Shared set-up of the closed-loop goal tests: one in-process run of a built-in scenario, its passive
-// twin (same scenario and seed) and the metric ratios between them.
+// Shared set-up of the closed-loop goal tests: one in-process run of a built-in scenario, its
+// passive twin (same scenario and seed) and the metric ratios between them.
 #include <string>
 
 #include "sil/controller_variant.hpp"

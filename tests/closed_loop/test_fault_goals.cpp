@@ -24,8 +24,9 @@ double median(std::vector<double> v) {
 }
 }  // namespace
 
-TEST_CASE("synchronous faults: every seed finite, heave peak within passive, median recovery in time",
-          "[closed-loop]") {
+TEST_CASE(
+    "synchronous faults: every seed finite, heave peak within passive, median recovery in time",
+    "[closed-loop]") {
   // Property: over 50 uncertain draws of the §8.4 schedule the runs stay finite, never heave more
   // than passive, and recover (heave ≤ 4.5 s, pitch ≤ 5 s, roll ≤ 5 s median, counted from t = 0).
   const auto nominal = test::run("nominal", "apid-smc", 1);
@@ -59,8 +60,8 @@ TEST_CASE("one dead actuator: heave halved, pitch, roll and accelerations within
       const auto passive = test::run(scenario, "passive", s);
       INFO(scenario << " seed " << seed);
       REQUIRE(controlled.finite);
-      const auto r = test::ratios(sil::compute_metrics(controlled.trace),
-                                  sil::compute_metrics(passive.trace));
+      const auto r =
+          test::ratios(sil::compute_metrics(controlled.trace), sil::compute_metrics(passive.trace));
       CHECK(r.heave <= kDeadCornerHeaveRatioMax);
       CHECK(r.pitch <= 1.0);
       CHECK(r.roll <= 1.0);

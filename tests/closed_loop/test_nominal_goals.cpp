@@ -14,7 +14,8 @@ void require_nominal_goals(double tau_s) {
   const auto controlled = test::run("nominal", "apid-smc", kSeed, tau_s);
   const auto passive = test::run("nominal", "passive", kSeed, tau_s);
   REQUIRE(controlled.finite);
-  const auto r = test::ratios(sil::compute_metrics(controlled.trace), sil::compute_metrics(passive.trace));
+  const auto r =
+      test::ratios(sil::compute_metrics(controlled.trace), sil::compute_metrics(passive.trace));
   CHECK(r.heave <= kDisplacementRatioMax);
   CHECK(r.pitch <= kDisplacementRatioMax);
   CHECK(r.roll <= kDisplacementRatioMax);
@@ -32,14 +33,18 @@ TEST_CASE("APID-SMC at tau = 1/30 s cuts nominal displacement by 80 % and accele
 
 TEST_CASE("APID-SMC at tau = 3 ms cuts nominal displacement by 80 % and acceleration by 50 %",
           "[closed-loop]") {
-  // Property: the same goal with the fast spool and its own gain set (README "Controller tuning").
+  // Property: the same goal with the fast spool and its gain set (firmware/gain_sets.hpp).
   require_nominal_goals(0.003);
 }
 
 TEST_CASE("APID-SMC beats the SMC baseline on heave and pitch", "[closed-loop]") {
-  // Property: on the nominal road, RMS heave and pitch of APID-SMC are below those of the baseline.
-  const auto apid = sil::compute_metrics(test::run("nominal", "apid-smc", kSeed).trace);
-  const auto smc = sil::compute_metrics(test::run("nominal", "smc", kSeed).trace);
-  CHECK(apid.heave.rms < smc.heave.rms);
-  CHECK(apid.pitch.rms < smc.pitch.rms);
+  // Property: on the nominal road, RMS heave and pitch of APID-SMC are below those of the baseline,
+  // for the slow (1/30 s) and the fast (3 ms) spool, each with its gain set.
+  for (const double tau_s : {test::kDefaultTau, 0.003}) {
+    INFO("tau " << tau_s << " s");
+    const auto apid = sil::compute_metrics(test::run("nominal", "apid-smc", kSeed, tau_s).trace);
+    const auto smc = sil::compute_metrics(test::run("nominal", "smc", kSeed, tau_s).trace);
+    CHECK(apid.heave.rms < smc.heave.rms);
+    CHECK(apid.pitch.rms < smc.pitch.rms);
+  }
 }
