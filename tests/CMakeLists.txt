@@ -77,3 +77,6 @@ if(CLANG_FORMAT AND CLANG_TIDY)
 else()
   message(STATUS "clang-format/clang-tidy not found: the lint test is not registered")
 endif()
+
+add_subdirectory(hal)
+add_subdirectory(protocol)

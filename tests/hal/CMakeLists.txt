@@ -1,0 +1,1 @@
+# HAL tests (in-memory bus, loopback transport, SocketCAN where AF_CAN exists).

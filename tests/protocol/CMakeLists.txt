@@ -1,0 +1,1 @@
+# Protocol tests (DBC vs codec, E2E CRC/alive counter, bus load).
