@@ -15,7 +15,8 @@ add_executable(sftc_firmware_tests
   firmware/test_pressure_smc.cpp
   firmware/test_chassis_smc.cpp
   firmware/test_effectiveness_estimator.cpp
-  firmware/test_controller_guards.cpp)
+  firmware/test_controller_guards.cpp
+  firmware/test_link_supervisor.cpp)
 target_link_libraries(sftc_firmware_tests PRIVATE sftc_firmware sftc_catch_main sftc_warnings)
 catch_discover_tests(sftc_firmware_tests)
 
