@@ -9,7 +9,8 @@ add_library(sftc_sil_core
   src/controller_variant.cpp
   src/scenario_file.cpp
   src/experiment.cpp
-  src/run_output.cpp)
+  src/run_output.cpp
+  src/candump_log.cpp)
 target_include_directories(sftc_sil_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sftc_sil_core PUBLIC sftc_plant sftc_firmware nlohmann_json::nlohmann_json
   tomlplusplus::tomlplusplus PRIVATE sftc_warnings)

@@ -1,0 +1,38 @@
+#pragma once
+// The one bus argument every process takes, and the port it opens:
+//   --bus vcan0       any SocketCAN interface name (also can0, vcan1, ...)
+//   --bus udp:PORT    the CAN-over-loopback transport on ports [PORT, PORT + 8) of 127.0.0.1
+//   --bus inproc      the in-memory bus (plant and firmware in one process)
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "hal/can_port.hpp"
+
+namespace sftc::hal {
+
+class InMemoryBus;
+
+enum class BusKind : std::uint8_t { kSocketCan, kUdpLoopback, kInProcess };
+
+struct BusArgument {
+  BusKind kind = BusKind::kInProcess;
+  std::string interface_name;       ///< kSocketCan only
+  std::uint16_t udp_base_port = 0;  ///< kUdpLoopback only
+};
+
+/// nullopt and a message naming the accepted forms when text is none of them.
+std::optional<BusArgument> parse_bus_argument(std::string_view text, std::string& error);
+
+struct BusPortOptions {
+  bool receive_own_messages = false;
+  InMemoryBus* in_process_bus = nullptr;  ///< required for kInProcess; the bus outlives the port
+};
+
+/// Opens a port on the bus; nullptr and the reason in error on failure.
+std::unique_ptr<CanPort> open_bus_port(const BusArgument& bus, const BusPortOptions& options,
+                                       std::string& error);
+
+}  // namespace sftc::hal

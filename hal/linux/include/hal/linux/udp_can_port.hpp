@@ -1,0 +1,65 @@
+#pragma once
+// CAN over UDP on the loopback interface, for hosts whose kernel has no AF_CAN.
+//
+// Fan-out with SocketCAN semantics and no broker: a bus is the port range
+// [base_port, base_port + endpoint_count). Each endpoint binds the first free port of the range
+// and sends every frame as one datagram to each other port of the range (unbound ports simply
+// discard it), and to its own port only when receive_own_messages is set. So every other endpoint
+// sees each frame and the sender does not, as on a vcan with CAN_RAW_RECV_OWN_MSGS off.
+// `--bus udp:PORT` gives the base port. Only 127.0.0.0/8 addresses are accepted: this transport
+// must never put frames on a real network.
+#include <cstdint>
+#include <string>
+
+#include "hal/can_port.hpp"
+
+namespace sftc::hal {
+
+class UdpCanPort final : public CanPort {
+ public:
+  static constexpr std::uint16_t kDefaultEndpointCount = 8;
+
+  struct Config {
+    std::string address = "127.0.0.1";  ///< must be in 127.0.0.0/8
+    std::uint16_t base_port = 0;
+    std::uint16_t endpoint_count = kDefaultEndpointCount;  ///< processes the bus can hold (>= 2)
+    bool receive_own_messages = false;
+  };
+
+  /// Datagrams dropped by receive(), each also counted in counters().errors.
+  struct RejectCounters {
+    std::uint64_t bad_magic = 0;
+    std::uint64_t bad_crc = 0;
+    std::uint64_t bad_length = 0;
+    std::uint64_t invalid_frame = 0;
+  };
+
+  UdpCanPort() = default;
+  ~UdpCanPort() override;
+  UdpCanPort(const UdpCanPort&) = delete;
+  UdpCanPort& operator=(const UdpCanPort&) = delete;
+
+  /// Binds the first free port of the range; on failure returns the reason in error.
+  ErrorCode open(const Config& config, std::string& error);
+  std::uint16_t bound_port() const { return bound_port_; }
+  const RejectCounters& rejects() const { return rejects_; }
+
+  ErrorCode send(const CanFrame& frame) override;
+  ErrorCode receive(CanFrame& frame) override;
+  BusState state() const override { return BusState::kErrorActive; }  // no bus errors on UDP
+  const CanCounters& counters() const override { return counters_; }
+  int read_fd() const override { return fd_; }
+
+ private:
+  int fd_ = -1;
+  std::uint32_t address_ = 0;  ///< network byte order
+  std::uint16_t base_port_ = 0;
+  std::uint16_t endpoint_count_ = 0;
+  std::uint16_t bound_port_ = 0;
+  bool receive_own_ = false;
+  std::uint32_t kernel_drops_seen_ = 0;
+  CanCounters counters_;
+  RejectCounters rejects_;
+};
+
+}  // namespace sftc::hal

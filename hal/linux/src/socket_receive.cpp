@@ -1,0 +1,68 @@
+#include "socket_receive.hpp"
+
+#include <sys/socket.h>
+#include <sys/time.h>
+
+#include <cstring>
+
+#include "monotonic_ns.hpp"
+
+namespace sftc::hal::detail {
+
+bool enable_receive_metadata(int fd) {
+  const int on = 1;
+  return setsockopt(fd, SOL_SOCKET, SO_TIMESTAMP, &on, sizeof(on)) == 0 &&
+         setsockopt(fd, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof(on)) == 0;
+}
+
+namespace {
+
+// SO_TIMESTAMP is wall-clock time; the HAL's time base is CLOCK_MONOTONIC. Shift by the current
+// offset between the two (the age of the frame is what matters, and that survives the shift).
+std::uint64_t realtime_to_monotonic_us(const timeval& stamp) {
+  const std::uint64_t stamp_ns = static_cast<std::uint64_t>(stamp.tv_sec) * 1000000000ULL +
+                                 static_cast<std::uint64_t>(stamp.tv_usec) * 1000ULL;
+  const std::uint64_t real_now = clock_ns(CLOCK_REALTIME);
+  const std::uint64_t mono_now = clock_ns(CLOCK_MONOTONIC);
+  const std::uint64_t age_ns = real_now > stamp_ns ? real_now - stamp_ns : 0;
+  return (mono_now > age_ns ? mono_now - age_ns : 0) / 1000ULL;
+}
+
+}  // namespace
+
+ssize_t receive_with_metadata(int fd, void* buffer, std::size_t capacity, ReceiveMetadata& meta) {
+  iovec iov{buffer, capacity};
+  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timeval)) + CMSG_SPACE(sizeof(std::uint32_t))];
+  msghdr msg{};
+  msg.msg_iov = &iov;
+  msg.msg_iovlen = 1;
+  msg.msg_control = control;
+  msg.msg_controllen = sizeof(control);
+  const ssize_t size = recvmsg(fd, &msg, MSG_DONTWAIT);
+  if (size < 0) return size;
+  meta = ReceiveMetadata{};
+  meta.truncated = (msg.msg_flags & MSG_TRUNC) != 0;
+  bool stamped = false;
+  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+    if (c->cmsg_level != SOL_SOCKET) continue;
+    if (c->cmsg_type == SO_TIMESTAMP) {
+      timeval stamp{};
+      std::memcpy(&stamp, CMSG_DATA(c), sizeof(stamp));
+      meta.timestamp_us = realtime_to_monotonic_us(stamp);
+      stamped = true;
+    } else if (c->cmsg_type == SO_RXQ_OVFL) {
+      std::memcpy(&meta.drop_count, CMSG_DATA(c), sizeof(meta.drop_count));
+      meta.has_drop_count = true;
+    }
+  }
+  if (!stamped) meta.timestamp_us = clock_ns(CLOCK_MONOTONIC) / 1000ULL;
+  return size;
+}
+
+void accumulate_drops(const ReceiveMetadata& meta, std::uint32_t& last_seen, std::uint64_t& total) {
+  if (!meta.has_drop_count) return;
+  total += static_cast<std::uint32_t>(meta.drop_count - last_seen);
+  last_seen = meta.drop_count;
+}
+
+}  // namespace sftc::hal::detail

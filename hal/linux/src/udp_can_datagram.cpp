@@ -1,0 +1,84 @@
+#include "hal/linux/udp_can_datagram.hpp"
+
+#include <algorithm>
+
+namespace sftc::hal {
+namespace {
+
+constexpr std::uint16_t kFlagFd = 1U << 0;
+constexpr std::uint16_t kFlagBrs = 1U << 1;
+constexpr std::uint16_t kFlagExtended = 1U << 2;
+constexpr std::size_t kCrcOffset = 2;
+constexpr std::size_t kFlagsOffset = 4;
+
+void put_u16(std::uint8_t* out, std::uint16_t value) {
+  out[0] = static_cast<std::uint8_t>(value & 0xFFU);
+  out[1] = static_cast<std::uint8_t>(value >> 8);
+}
+void put_u32(std::uint8_t* out, std::uint32_t value) {
+  for (std::size_t i = 0; i < 4; ++i) out[i] = static_cast<std::uint8_t>(value >> (8 * i));
+}
+std::uint16_t get_u16(const std::uint8_t* in) {
+  return static_cast<std::uint16_t>(in[0] | (in[1] << 8));
+}
+std::uint32_t get_u32(const std::uint8_t* in) {
+  std::uint32_t value = 0;
+  for (std::size_t i = 0; i < 4; ++i) value |= static_cast<std::uint32_t>(in[i]) << (8 * i);
+  return value;
+}
+
+}  // namespace
+
+std::uint16_t crc16_ccitt(const std::uint8_t* bytes, std::size_t count) {
+  std::uint16_t crc = 0xFFFFU;
+  for (std::size_t i = 0; i < count; ++i) {
+    crc = static_cast<std::uint16_t>(crc ^ (bytes[i] << 8));
+    for (int bit = 0; bit < 8; ++bit) {
+      crc = (crc & 0x8000U) != 0 ? static_cast<std::uint16_t>((crc << 1) ^ 0x1021U)
+                                 : static_cast<std::uint16_t>(crc << 1);
+    }
+  }
+  return crc;
+}
+
+std::size_t encode_udp_can_datagram(const CanFrame& frame,
+                                    std::array<std::uint8_t, kUdpCanMaxDatagramBytes>& out) {
+  std::uint16_t flags = 0;
+  if (frame.fd) flags |= kFlagFd;
+  if (frame.brs) flags |= kFlagBrs;
+  if (frame.extended) flags |= kFlagExtended;
+  put_u16(&out[0], kUdpCanMagic);
+  put_u16(&out[kFlagsOffset], flags);
+  put_u32(&out[6], frame.id);
+  out[10] = frame.len;
+  std::copy_n(frame.data.begin(), frame.len, out.begin() + kUdpCanHeaderBytes);
+  const std::size_t size = kUdpCanHeaderBytes + frame.len;
+  put_u16(&out[kCrcOffset], crc16_ccitt(&out[kFlagsOffset], size - kFlagsOffset));
+  return size;
+}
+
+DatagramVerdict decode_udp_can_datagram(const std::uint8_t* bytes, std::size_t size,
+                                        CanFrame& frame) {
+  if (size < kUdpCanHeaderBytes) return DatagramVerdict::kBadLength;
+  if (get_u16(bytes) != kUdpCanMagic) return DatagramVerdict::kBadMagic;
+  const std::uint8_t len = bytes[10];
+  if (size != kUdpCanHeaderBytes + len) return DatagramVerdict::kBadLength;
+  if (get_u16(bytes + kCrcOffset) != crc16_ccitt(bytes + kFlagsOffset, size - kFlagsOffset)) {
+    return DatagramVerdict::kBadCrc;
+  }
+  CanFrame decoded;
+  const std::uint16_t flags = get_u16(bytes + kFlagsOffset);
+  decoded.fd = (flags & kFlagFd) != 0;
+  decoded.brs = (flags & kFlagBrs) != 0;
+  decoded.extended = (flags & kFlagExtended) != 0;
+  decoded.id = get_u32(bytes + 6);
+  decoded.len = len;
+  std::copy_n(bytes + kUdpCanHeaderBytes, len, decoded.data.begin());
+  // A CRC-correct datagram can still carry an impossible frame (a buggy or hostile sender).
+  if (!frame_is_valid(decoded)) return DatagramVerdict::kInvalidFrame;
+  decoded.timestamp_us = frame.timestamp_us;
+  frame = decoded;
+  return DatagramVerdict::kValid;
+}
+
+}  // namespace sftc::hal

@@ -1,0 +1,167 @@
+#include "hal/linux/udp_can_port.hpp"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <array>
+#include <cerrno>
+#include <cstring>
+
+#include "hal/linux/udp_can_datagram.hpp"
+#include "socket_receive.hpp"
+
+namespace sftc::hal {
+namespace {
+
+sockaddr_in loopback_endpoint(std::uint32_t address, std::uint16_t port) {
+  sockaddr_in endpoint{};
+  endpoint.sin_family = AF_INET;
+  endpoint.sin_addr.s_addr = address;
+  endpoint.sin_port = htons(port);
+  return endpoint;
+}
+
+bool is_loopback(std::uint32_t address_network_order) {
+  return (ntohl(address_network_order) >> 24) == 127U;
+}
+
+}  // namespace
+
+UdpCanPort::~UdpCanPort() {
+  if (fd_ >= 0) close(fd_);
+}
+
+ErrorCode UdpCanPort::open(const Config& config, std::string& error) {
+  if (fd_ >= 0) {
+    error = "udp: port already open";
+    return ErrorCode::kInvalidArgument;
+  }
+  in_addr parsed{};
+  if (inet_pton(AF_INET, config.address.c_str(), &parsed) != 1) {
+    error = "udp: '" + config.address + "' is not an IPv4 address";
+    return ErrorCode::kInvalidArgument;
+  }
+  if (!is_loopback(parsed.s_addr)) {
+    error = "udp: refusing non-loopback address " + config.address +
+            " (the CAN-over-loopback transport only uses 127.0.0.0/8)";
+    return ErrorCode::kInvalidArgument;
+  }
+  const std::uint32_t last_port =
+      static_cast<std::uint32_t>(config.base_port) + config.endpoint_count - 1U;
+  if (config.base_port == 0 || config.endpoint_count < 2 || last_port > 65535U) {
+    error = "udp: port range [" + std::to_string(config.base_port) + ", " +
+            std::to_string(last_port + 1U) + ") must lie within 1..65535 and hold >= 2 ports";
+    return ErrorCode::kInvalidArgument;
+  }
+  const int fd = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  if (fd < 0) {
+    error = std::string("udp: socket: ") + std::strerror(errno);
+    return ErrorCode::kIoError;
+  }
+  if (!detail::enable_receive_metadata(fd)) {
+    error = std::string("udp: SO_TIMESTAMP/SO_RXQ_OVFL: ") + std::strerror(errno);
+    close(fd);
+    return ErrorCode::kIoError;
+  }
+  for (std::uint32_t port = config.base_port; port <= last_port; ++port) {
+    const sockaddr_in local = loopback_endpoint(parsed.s_addr, static_cast<std::uint16_t>(port));
+    if (bind(fd, reinterpret_cast<const sockaddr*>(&local), sizeof(local)) == 0) {
+      fd_ = fd;
+      address_ = parsed.s_addr;
+      base_port_ = config.base_port;
+      endpoint_count_ = config.endpoint_count;
+      bound_port_ = static_cast<std::uint16_t>(port);
+      receive_own_ = config.receive_own_messages;
+      return ErrorCode::kOk;
+    }
+    if (errno != EADDRINUSE) {
+      error =
+          "udp: bind " + config.address + ":" + std::to_string(port) + ": " + std::strerror(errno);
+      close(fd);
+      return ErrorCode::kIoError;
+    }
+  }
+  close(fd);
+  error = "udp: all " + std::to_string(config.endpoint_count) + " ports from " +
+          std::to_string(config.base_port) + " are taken (bus full)";
+  return ErrorCode::kInvalidArgument;
+}
+
+ErrorCode UdpCanPort::send(const CanFrame& frame) {
+  if (fd_ < 0) return ErrorCode::kNotOpen;
+  if (!frame_is_valid(frame)) return ErrorCode::kInvalidFrame;
+  std::array<std::uint8_t, kUdpCanMaxDatagramBytes> datagram{};
+  const std::size_t size = encode_udp_can_datagram(frame, datagram);
+  bool would_block = false;
+  bool failed = false;
+  for (std::uint32_t i = 0; i < endpoint_count_; ++i) {
+    const auto port = static_cast<std::uint16_t>(base_port_ + i);
+    if (port == bound_port_ && !receive_own_) continue;
+    const sockaddr_in peer = loopback_endpoint(address_, port);
+    if (sendto(fd_, datagram.data(), size, 0, reinterpret_cast<const sockaddr*>(&peer),
+               sizeof(peer)) >= 0) {
+      continue;
+    }
+    if (errno == EAGAIN || errno == EWOULDBLOCK || errno == ENOBUFS) {
+      would_block = true;
+    } else if (errno != ECONNREFUSED) {  // a stale ICMP "port unreachable" from an empty slot
+      failed = true;
+    }
+  }
+  // A full socket buffer may have cost only some peers the frame; it is reported (and counted)
+  // as a dropped send all the same, so a sender that retries never goes unnoticed.
+  if (would_block) {
+    ++counters_.tx_dropped;
+    return ErrorCode::kWouldBlock;
+  }
+  if (failed) {
+    ++counters_.errors;
+    return ErrorCode::kIoError;
+  }
+  ++counters_.tx;
+  return ErrorCode::kOk;
+}
+
+ErrorCode UdpCanPort::receive(CanFrame& frame) {
+  if (fd_ < 0) return ErrorCode::kNotOpen;
+  // One byte more than the largest valid datagram, so an oversized one shows as a bad length.
+  std::array<std::uint8_t, kUdpCanMaxDatagramBytes + 1> buffer{};
+  for (;;) {
+    detail::ReceiveMetadata meta;
+    const ssize_t size = detail::receive_with_metadata(fd_, buffer.data(), buffer.size(), meta);
+    if (size < 0) {
+      if (errno == EAGAIN || errno == EWOULDBLOCK) return ErrorCode::kEmpty;
+      if (errno == EINTR || errno == ECONNREFUSED) continue;
+      ++counters_.errors;
+      return ErrorCode::kIoError;
+    }
+    detail::accumulate_drops(meta, kernel_drops_seen_, counters_.rx_dropped);
+    const DatagramVerdict verdict =
+        meta.truncated
+            ? DatagramVerdict::kBadLength
+            : decode_udp_can_datagram(buffer.data(), static_cast<std::size_t>(size), frame);
+    switch (verdict) {
+      case DatagramVerdict::kValid:
+        frame.timestamp_us = meta.timestamp_us;
+        ++counters_.rx;
+        return ErrorCode::kOk;
+      case DatagramVerdict::kBadMagic:
+        ++rejects_.bad_magic;
+        break;
+      case DatagramVerdict::kBadCrc:
+        ++rejects_.bad_crc;
+        break;
+      case DatagramVerdict::kBadLength:
+        ++rejects_.bad_length;
+        break;
+      case DatagramVerdict::kInvalidFrame:
+        ++rejects_.invalid_frame;
+        break;
+    }
+    ++counters_.errors;
+  }
+}
+
+}  // namespace sftc::hal

@@ -1,0 +1,171 @@
+#include <catch2/catch.hpp>
+
+#include <array>
+
+#include "frame_fixtures.hpp"
+#include "hal/linux/udp_can_datagram.hpp"
+#include "hal/linux/udp_can_port.hpp"
+#include "udp_test_ports.hpp"
+
+using namespace sftc::hal;
+using sftc::hal::test::classic_frame;
+using sftc::hal::test::fd64_frame;
+using sftc::hal::test::free_udp_base_port;
+using sftc::hal::test::receive_within;
+using sftc::hal::test::same_frame;
+
+namespace {
+
+// Long enough for a loaded CI machine; loopback delivery is normally immediate.
+constexpr int kDeliveryTimeoutMs = 1000;
+// When a frame must NOT arrive: the positive deliveries were already awaited, so a short wait.
+constexpr int kAbsenceTimeoutMs = 20;
+
+UdpCanPort::Config bus_config(std::uint16_t base_port, bool receive_own = false) {
+  UdpCanPort::Config config;
+  config.base_port = base_port;
+  config.receive_own_messages = receive_own;
+  return config;
+}
+
+void open_or_fail(UdpCanPort& port, const UdpCanPort::Config& config) {
+  std::string error;
+  REQUIRE(port.open(config, error) == ErrorCode::kOk);
+}
+
+}  // namespace
+
+TEST_CASE("udp CAN bus endpoints bind consecutive ports of the range") {
+  // Property: each endpoint takes the first free port of [base, base + N).
+  const std::uint16_t base = free_udp_base_port();
+  REQUIRE(base != 0);
+  UdpCanPort first;
+  UdpCanPort second;
+  open_or_fail(first, bus_config(base));
+  open_or_fail(second, bus_config(base));
+  CHECK(first.bound_port() == base);
+  CHECK(second.bound_port() == base + 1);
+}
+
+TEST_CASE("udp CAN bus with two endpoints delivers to the other, not the sender") {
+  // Property: SocketCAN semantics across the loopback transport, FD 64 bytes intact.
+  const std::uint16_t base = free_udp_base_port();
+  REQUIRE(base != 0);
+  UdpCanPort sender;
+  UdpCanPort receiver;
+  open_or_fail(sender, bus_config(base));
+  open_or_fail(receiver, bus_config(base));
+  const CanFrame sent = fd64_frame(0x18FF0001);
+  REQUIRE(sender.send(sent) == ErrorCode::kOk);
+  CanFrame received;
+  REQUIRE(receive_within(receiver, received, kDeliveryTimeoutMs) == ErrorCode::kOk);
+  CHECK(same_frame(received, sent));
+  CHECK(received.timestamp_us > 0);
+  CHECK(receive_within(sender, received, kAbsenceTimeoutMs) == ErrorCode::kEmpty);
+  CHECK(sender.counters().tx == 1);
+  CHECK(receiver.counters().rx == 1);
+}
+
+TEST_CASE("udp CAN bus with three endpoints delivers each frame to both others") {
+  // Property: fan-out reaches every other endpoint of the range exactly once.
+  const std::uint16_t base = free_udp_base_port();
+  REQUIRE(base != 0);
+  std::array<UdpCanPort, 3> ports;
+  for (UdpCanPort& port : ports) open_or_fail(port, bus_config(base));
+  for (std::size_t from = 0; from < ports.size(); ++from) {
+    REQUIRE(ports[from].send(classic_frame(0x200 + static_cast<std::uint32_t>(from))) ==
+            ErrorCode::kOk);
+  }
+  for (std::size_t to = 0; to < ports.size(); ++to) {
+    std::uint32_t ids_seen = 0;  // bit per sender
+    CanFrame received;
+    for (int k = 0; k < 2; ++k) {
+      REQUIRE(receive_within(ports[to], received, kDeliveryTimeoutMs) == ErrorCode::kOk);
+      ids_seen |= 1U << (received.id - 0x200);
+    }
+    CHECK(ids_seen == (0x7U & ~(1U << to)));
+    CHECK(receive_within(ports[to], received, kAbsenceTimeoutMs) == ErrorCode::kEmpty);
+  }
+}
+
+TEST_CASE("udp CAN bus echoes own frames when receive-own-messages is set") {
+  // Property: CAN_RAW_RECV_OWN_MSGS semantics on the loopback transport.
+  const std::uint16_t base = free_udp_base_port();
+  REQUIRE(base != 0);
+  UdpCanPort echoing;
+  open_or_fail(echoing, bus_config(base, true));
+  REQUIRE(echoing.send(classic_frame(0x42)) == ErrorCode::kOk);
+  CanFrame received;
+  REQUIRE(receive_within(echoing, received, kDeliveryTimeoutMs) == ErrorCode::kOk);
+  CHECK(received.id == 0x42);
+}
+
+TEST_CASE("udp CAN bus rejects and counts a corrupted datagram") {
+  // Property: a datagram with a bad CRC never reaches the app; errors and bad_crc count it, and
+  // a good frame behind it is still delivered.
+  const std::uint16_t base = free_udp_base_port();
+  REQUIRE(base != 0);
+  UdpCanPort sender;
+  UdpCanPort receiver;
+  open_or_fail(sender, bus_config(base));
+  open_or_fail(receiver, bus_config(base));
+
+  std::array<std::uint8_t, kUdpCanMaxDatagramBytes> corrupted{};
+  const std::size_t size = encode_udp_can_datagram(classic_frame(0x300), corrupted);
+  corrupted[kUdpCanHeaderBytes] ^= 0x80U;
+  const int raw = socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in target{};
+  target.sin_family = AF_INET;
+  target.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  target.sin_port = htons(receiver.bound_port());
+  REQUIRE(sendto(raw, corrupted.data(), size, 0, reinterpret_cast<const sockaddr*>(&target),
+                 sizeof(target)) == static_cast<ssize_t>(size));
+  close(raw);
+  REQUIRE(sender.send(classic_frame(0x301)) == ErrorCode::kOk);
+
+  CanFrame received;
+  REQUIRE(receive_within(receiver, received, kDeliveryTimeoutMs) == ErrorCode::kOk);
+  CHECK(received.id == 0x301);
+  CHECK(receiver.rejects().bad_crc == 1);
+  CHECK(receiver.counters().errors == 1);
+  CHECK(receiver.counters().rx == 1);
+}
+
+TEST_CASE("udp CAN bus refuses a non-loopback address with a clear error") {
+  // Property: open() never binds or sends outside 127.0.0.0/8.
+  UdpCanPort port;
+  UdpCanPort::Config config = bus_config(40000);
+  config.address = "192.168.1.10";
+  std::string error;
+  CHECK(port.open(config, error) == ErrorCode::kInvalidArgument);
+  CHECK_THAT(error, Catch::Contains("non-loopback"));
+  CHECK(port.read_fd() == -1);
+  CHECK(port.send(classic_frame(0x1)) == ErrorCode::kNotOpen);
+}
+
+TEST_CASE("udp CAN bus accepts any 127.0.0.0/8 address and rejects garbage") {
+  // Property: the loopback check is on the /8, and an unparsable address is an error.
+  const std::uint16_t base = free_udp_base_port();
+  REQUIRE(base != 0);
+  UdpCanPort other_loopback;
+  UdpCanPort::Config config = bus_config(base);
+  config.address = "127.0.0.2";
+  std::string error;
+  CHECK(other_loopback.open(config, error) == ErrorCode::kOk);
+  UdpCanPort hostname;
+  config.address = "localhost";
+  CHECK(hostname.open(config, error) == ErrorCode::kInvalidArgument);
+  CHECK_THAT(error, Catch::Contains("not an IPv4 address"));
+}
+
+TEST_CASE("udp CAN bus reports a full range instead of sharing a port") {
+  // Property: with all N ports taken, open() fails and says the bus is full.
+  const std::uint16_t base = free_udp_base_port();
+  REQUIRE(base != 0);
+  std::array<UdpCanPort, UdpCanPort::kDefaultEndpointCount> ports;
+  for (UdpCanPort& port : ports) open_or_fail(port, bus_config(base));
+  UdpCanPort one_too_many;
+  std::string error;
+  CHECK(one_too_many.open(bus_config(base), error) == ErrorCode::kInvalidArgument);
+  CHECK_THAT(error, Catch::Contains("bus full"));
+}
