@@ -10,9 +10,10 @@ add_library(sftc_sil_core
   src/scenario_file.cpp
   src/experiment.cpp
   src/run_output.cpp
-  src/candump_log.cpp)
+  src/candump_log.cpp
+  src/plant_link.cpp)
 target_include_directories(sftc_sil_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sftc_sil_core PUBLIC sftc_plant sftc_firmware nlohmann_json::nlohmann_json
+target_link_libraries(sftc_sil_core PUBLIC sftc_plant sftc_firmware sftc_ecu_app sftc_hal_inmemory nlohmann_json::nlohmann_json
   tomlplusplus::tomlplusplus PRIVATE sftc_warnings)
 
 find_package(Threads REQUIRED)

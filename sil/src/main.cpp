@@ -68,6 +68,9 @@ int main(int argc, char** argv) {
   r->add_option("--period", run.period_s, "control period [s] (default 1e-3; 1e-4 = the paper's)");
   auto* o_out = r->add_option("--out", out_dir, "output folder (default out/run/<scenario>-<controller>)");
   r->add_option("--set", run.sets, "controller parameter override key=value (repeatable)");
+  r->add_option("--bus", run.bus,
+                "run over CAN in lockstep: 'inproc' (in-memory bus, every signal through the DBC "
+                "codec; frames logged to DIR/bus.log as candump -L); without it the direct run");
   r->footer(run_footer());
 
   PlantCliOptions plant;

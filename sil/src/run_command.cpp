@@ -1,11 +1,13 @@
 // sftc-sil run: one scenario with one controller, plus the passive (and, with faults, the nominal)
 // reference runs its metrics need.
 #include <filesystem>
+#include <fstream>
 #include <future>
 #include <iostream>
 #include <stdexcept>
 
 #include "sil/commands.hpp"
+#include "sil/plant_link.hpp"
 #include "sil/controller_config.hpp"
 #include "sil/controller_variant.hpp"
 #include "sil/experiment.hpp"
@@ -94,13 +96,26 @@ int run_command(const RunOptions& o) {
     return 2;
   }
 
+  if (o.bus && *o.bus != "inproc") {
+    std::cerr << "error: --bus " << *o.bus
+              << ": only 'inproc' (lockstep over the in-memory CAN bus) is implemented so far; "
+                 "udp:PORT and SocketCAN interfaces need the sftc-plant/sftc-ecu processes\n";
+    return 2;
+  }
+  const std::string out_dir = o.out_dir ? *o.out_dir : "out/run/" + e.scenario.name + "-" + e.controller;
   RunResult run, passive, nominal;
   const bool faults = e.scenario.faults.any_fault();
   try {
     auto passive_f = std::async(std::launch::async, [&] { return run_in_process(passive_config(e)); });
     auto nominal_f = std::async(faults ? std::launch::async : std::launch::deferred,
                                 [&] { return faults ? run_in_process(nominal_config(e)) : RunResult{}; });
-    run = run_in_process(run_config(e));
+    if (o.bus) {
+      std::filesystem::create_directories(out_dir);
+      std::ofstream log(out_dir + "/bus.log");
+      run = run_lockstep_in_process(run_config(e), &log);
+    } else {
+      run = run_in_process(run_config(e));
+    }
     passive = passive_f.get();
     nominal = nominal_f.get();
   } catch (const std::invalid_argument& err) {  // e.g. a period that is no multiple of the plant step
@@ -109,7 +124,7 @@ int run_command(const RunOptions& o) {
   }
 
   const RunRecord record = make_record(e, run, compute_metrics(passive.trace), faults ? &nominal : nullptr);
-  const std::string dir = o.out_dir ? *o.out_dir : "out/run/" + e.scenario.name + "-" + e.controller;
+  const std::string& dir = out_dir;
   try {
     write_run_files(dir, record, &run.trace);
   } catch (const std::exception& err) {

@@ -33,6 +33,16 @@ VehicleParams true_vehicle(const Scenario& scenario, std::uint64_t seed, double 
 }
 
 RunResult run_in_process(const RunConfig& config) {
+  fw::Controller controller(config.controller);
+  return run_loop(config, [&controller](const plant::Outputs& y, std::uint64_t t_us, ControlSample& out) {
+    const fw::ControlOutput& o = controller.step(to_sensor_sample(y), t_us);
+    out.spool_cmd_m = o.spool_cmd_m.cast<double>();
+    out.pressure_ref_pa = o.pressure_ref_pa.cast<double>();
+    out.rho_hat = o.effectiveness.cast<double>();
+  });
+}
+
+RunResult run_loop(const RunConfig& config, const ControlFn& control) {
   const Scenario& sc = config.scenario;
   RunResult result;
   result.true_vehicle =
@@ -40,7 +50,6 @@ RunResult run_in_process(const RunConfig& config) {
   plant::RoadOptions road = sc.road;
   road.rear_delay_s = result.true_vehicle.rear_road_delay_s();
   plant::Plant plant(result.true_vehicle, road, sc.plant);
-  fw::Controller controller(config.controller);
 
   const double h = sc.plant.step_s;
   // The firmware period is a float; the plant counts whole RK4 steps per period.
@@ -49,24 +58,22 @@ RunResult run_in_process(const RunConfig& config) {
   const auto total = static_cast<std::int64_t>(std::llround(sc.duration_s / h));
   result.trace.reserve(static_cast<std::size_t>(total / per_record + 1));
 
-  Eigen::Vector4d spool_cmd = Eigen::Vector4d::Zero();
+  ControlSample out;
   for (std::int64_t n = 0; n <= total; ++n) {
     const double t = static_cast<double>(n) * h;
     if (n % per_control == 0) {
-      const fw::ControlOutput& out =
-          controller.step(to_sensor_sample(plant.outputs()), static_cast<std::uint64_t>(std::llround(t * 1e6)));
-      spool_cmd = out.spool_cmd_m.cast<double>();
+      control(plant.outputs(), static_cast<std::uint64_t>(std::llround(t * 1e6)), out);
     }
+    const Eigen::Vector4d& spool_cmd = out.spool_cmd_m;
     const Eigen::Vector4d rho = sc.faults.rho(t);
     if (n % per_record == 0) {
-      const fw::ControlOutput& out = controller.output();
       TraceRow row;
       row.t_s = t;
       copy_to(row.x, plant.state());
       copy_to(row.spool_cmd_m, spool_cmd);
       copy_to(row.rho, rho);
       copy_to(row.pressure_ref_pa, out.pressure_ref_pa);
-      copy_to(row.rho_hat, out.effectiveness);
+      copy_to(row.rho_hat, out.rho_hat);
       copy_to(row.road_m, plant.road().heights(t));
       copy_to(row.body_accel, plant.body_acceleration());
       result.trace.push_back(row);

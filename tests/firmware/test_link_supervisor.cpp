@@ -12,20 +12,20 @@ using Supervisor = sftc::fw::LinkSupervisor<3>;
 
 constexpr std::array<bool, 3> kAllGood{true, true, true};
 constexpr std::array<bool, 3> kSecondMissing{true, false, true};
-constexpr SupervisorConfig kCfg{3, 5, 4};  // N = 3 held, 5 degraded, M = 4 to recover
+constexpr SupervisorConfig kCfg{3, 5, 4, 2};  // N = 3 held, 5 degraded, M = 4, INIT 2
 
 Supervisor active_supervisor() {
   Supervisor s(kCfg);
-  for (int k = 0; k < kCfg.recover_cycles; ++k) s.update(kAllGood);
+  for (int k = 0; k < kCfg.init_cycles; ++k) s.update(kAllGood);
   return s;
 }
 
 }  // namespace
 
-// Property: the ECU stays in INIT until M consecutive cycles had every frame good.
-TEST_CASE("Supervisor leaves INIT only after M all-good cycles", "[supervisor]") {
+// Property: the ECU stays in INIT until init_cycles consecutive cycles had every frame good.
+TEST_CASE("Supervisor leaves INIT only after its start-up good cycles", "[supervisor]") {
   Supervisor s(kCfg);
-  for (int k = 0; k + 1 < kCfg.recover_cycles; ++k) CHECK(s.update(kAllGood) == EcuMode::kInit);
+  for (int k = 0; k + 1 < kCfg.init_cycles; ++k) CHECK(s.update(kAllGood) == EcuMode::kInit);
   CHECK(s.update(kAllGood) == EcuMode::kActive);
 }
 

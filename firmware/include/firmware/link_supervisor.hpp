@@ -23,7 +23,8 @@ enum class Freshness : std::uint8_t {
 struct SupervisorConfig {
   std::uint16_t hold_cycles = 3;       ///< N: cycles a missing frame's last value may stand in
   std::uint16_t degraded_cycles = 50;  ///< cycles in DEGRADED before SAFE
-  std::uint16_t recover_cycles = 10;   ///< M: consecutive all-good cycles to become ACTIVE
+  std::uint16_t recover_cycles = 10;   ///< M: consecutive all-good cycles back to ACTIVE
+  std::uint16_t init_cycles = 1;       ///< all-good cycles that end INIT at start-up
 };
 
 template <std::size_t kFrames>
@@ -52,7 +53,8 @@ class LinkSupervisor {
     }
     good_streak_ = all_good ? good_streak_ + 1U : 0U;
 
-    if (good_streak_ >= cfg_.recover_cycles) {
+    const std::uint32_t needed = mode_ == EcuMode::kInit ? cfg_.init_cycles : cfg_.recover_cycles;
+    if (good_streak_ >= needed) {
       mode_ = EcuMode::kActive;
     } else if (mode_ != EcuMode::kInit) {
       const std::uint32_t safe_after = std::uint32_t{cfg_.hold_cycles} + cfg_.degraded_cycles;

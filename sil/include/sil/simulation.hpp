@@ -2,6 +2,7 @@
 // The in-process run: plant and firmware core in one loop, no bus. The plant integrates at its
 // RK4 step; the controller runs once per control period on y, its command held in between.
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "firmware/controller_params.hpp"
@@ -27,5 +28,17 @@ struct RunResult {
 VehicleParams true_vehicle(const Scenario& scenario, std::uint64_t seed, double nominal_tau_s);
 
 RunResult run_in_process(const RunConfig& config);
+
+/// What the controller side returns each control period (the trace records it).
+struct ControlSample {
+  Eigen::Vector4d spool_cmd_m = Eigen::Vector4d::Zero();
+  Eigen::Vector4d pressure_ref_pa = Eigen::Vector4d::Zero();  ///< NaN where not observable
+  Eigen::Vector4d rho_hat = Eigen::Vector4d::Ones();
+};
+/// y(t_k) and t_k [us] in, this period's command out; called once per control period.
+using ControlFn = std::function<void(const plant::Outputs& y, std::uint64_t t_us, ControlSample& out)>;
+
+/// The plant loop with any controller side: in process (run_in_process), or over a bus.
+RunResult run_loop(const RunConfig& config, const ControlFn& control);
 
 }  // namespace sftc::sil

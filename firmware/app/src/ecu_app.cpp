@@ -1,0 +1,128 @@
+#include "app/ecu_app.hpp"
+
+namespace sftc::app {
+namespace {
+
+using protocol::CodecStatus;
+using protocol::E2eStatus;
+
+protocol::E2eConfig e2e_config(const protocol::FrameDescriptor& d) {
+  // One lost frame is tolerated by the counter check; the supervisor handles longer gaps.
+  return {d.data_id, d.length_bytes, 2};
+}
+
+hal::CanFrame make_frame(const protocol::FrameDescriptor& d) {
+  hal::CanFrame f;
+  f.id = d.can_id;
+  f.fd = d.is_fd;
+  f.brs = d.is_fd;
+  f.len = d.length_bytes;
+  return f;
+}
+
+fw::SensorSample to_sample(const protocol::SensorFrame& s) {
+  fw::SensorSample y;
+  for (std::size_t i = 0; i < protocol::kCorners; ++i) {
+    y.pressure_pa[static_cast<Eigen::Index>(i)] = s.pressure_pa[i];
+  }
+  y.pose = fw::Vec3(s.heave_m, s.pitch_rad, s.roll_rad);
+  y.rate = fw::Vec3(s.heave_rate_mps, s.pitch_rate_radps, s.roll_rate_radps);
+  return y;
+}
+
+}  // namespace
+
+EcuApp::EcuApp(const fw::ControllerParams& controller, const fw::SupervisorConfig& supervisor)
+    : controller_(controller),
+      supervisor_(supervisor),
+      sensor_check_(e2e_config(protocol::dbc::kSensors)),
+      sync_check_(e2e_config(protocol::dbc::kSync)) {}
+
+void EcuApp::on_sensors(const hal::CanFrame& frame) {
+  const E2eStatus e2e = sensor_check_.check(frame.data.data(), frame.len);
+  if (e2e == E2eStatus::kBadCrc || e2e == E2eStatus::kBadLength) {
+    ++counters_.bad_crc;
+    fault_bits_ |= protocol::kFaultSensorBadCrc;
+    return;
+  }
+  if (!protocol::e2e_accepted(e2e)) {
+    ++counters_.bad_counter;
+    fault_bits_ |= protocol::kFaultSensorCounter;
+    return;
+  }
+  protocol::SensorFrame decoded;
+  std::uint8_t alive = 0;
+  if (protocol::decode(frame.data.data(), frame.len, decoded, alive) != CodecStatus::kOk) {
+    ++counters_.out_of_range;
+    fault_bits_ |= protocol::kFaultSensorOutOfRange;
+    return;
+  }
+  sample_ = to_sample(decoded);
+  sensor_fresh_ = true;
+  ++counters_.sensor_frames;
+}
+
+bool EcuApp::on_frame(const hal::CanFrame& frame, std::uint32_t& step) {
+  if (frame.id == protocol::dbc::kSensors.can_id) {
+    on_sensors(frame);
+    return false;
+  }
+  if (frame.id != protocol::dbc::kSync.can_id) return false;
+  if (!protocol::e2e_accepted(sync_check_.check(frame.data.data(), frame.len))) {
+    fault_bits_ |= protocol::kFaultSyncLost;
+    return false;
+  }
+  protocol::SyncFrame sync;
+  std::uint8_t alive = 0;
+  if (protocol::decode(frame.data.data(), frame.len, sync, alive) != CodecStatus::kOk) return false;
+  step = sync.step;
+  return true;
+}
+
+void EcuApp::run_cycle(std::uint32_t step, std::uint64_t now_us, hal::CanPort& port) {
+  if (!sensor_fresh_) {
+    ++counters_.missed_cycles;
+    fault_bits_ |= protocol::kFaultSensorTimeout;
+  }
+  supervisor_.update({sensor_fresh_});
+  sensor_fresh_ = false;
+
+  protocol::ValveCommandFrame command;
+  if (supervisor_.control_allowed()) {
+    const fw::ControlOutput& out =
+        controller_.step(sample_, now_us, supervisor_.adaptation_allowed());
+    for (std::size_t i = 0; i < protocol::kCorners; ++i) {
+      command.spool_cmd_m[i] = out.spool_cmd_m[static_cast<Eigen::Index>(i)];
+    }
+  } else {
+    controller_.reset();  // INIT or SAFE: spools closed, loops restart clean on recovery
+  }
+  hal::CanFrame frame = make_frame(protocol::dbc::kValveCommand);
+  protocol::encode(command, static_cast<std::uint8_t>(step & 0x0FU), frame.data.data(),
+                   frame.data.size());
+  if (port.send(frame) == hal::ErrorCode::kOk) {
+    ++counters_.commands_sent;
+  } else {
+    ++counters_.send_failures;
+  }
+  ++cycles_;
+  if (cycles_ % protocol::dbc::kEcuStatus.cycle_time_ms == 0U) send_status(port);
+}
+
+void EcuApp::send_status(hal::CanPort& port) {
+  const fw::ControlOutput& out = controller_.output();
+  protocol::EcuStatusFrame status;
+  status.mode = supervisor_.mode();
+  status.fault_flags = static_cast<std::uint16_t>(fault_bits_ | out.flags);
+  for (std::size_t i = 0; i < protocol::kCorners; ++i) {
+    status.effectiveness[i] = out.effectiveness[static_cast<Eigen::Index>(i)];
+  }
+  const std::uint32_t rejected = counters_.bad_crc + counters_.bad_counter + counters_.out_of_range;
+  status.rejected_frames = static_cast<std::uint16_t>(rejected > 0xFFFFU ? 0xFFFFU : rejected);
+  hal::CanFrame frame = make_frame(protocol::dbc::kEcuStatus);
+  protocol::encode(status, status_alive_++, frame.data.data(), frame.data.size());
+  if (port.send(frame) != hal::ErrorCode::kOk) ++counters_.send_failures;
+  fault_bits_ = 0;
+}
+
+}  // namespace sftc::app
