@@ -17,12 +17,22 @@ target_link_libraries(sftc_sil_core PUBLIC sftc_plant sftc_firmware sftc_ecu_app
   tomlplusplus::tomlplusplus PRIVATE sftc_warnings)
 
 find_package(Threads REQUIRED)
+# `sftc-sil run` and the experiment resolution the bus processes share with it.
+add_library(sftc_sil_run STATIC src/run_command.cpp src/bus_harness.cpp)
+target_link_libraries(sftc_sil_run PUBLIC sftc_sil_core CLI11::CLI11 Threads::Threads sftc_hal_linux
+  PRIVATE sftc_warnings)
+
 add_executable(sftc-sil
   src/main.cpp
-  src/run_command.cpp
   src/plant_cli.cpp
   src/campaign.cpp
   src/campaign_report.cpp)
-target_link_libraries(sftc-sil PRIVATE sftc_sil_core CLI11::CLI11 Threads::Threads sftc_warnings)
+target_link_libraries(sftc-sil PRIVATE sftc_sil_core sftc_sil_run CLI11::CLI11 Threads::Threads sftc_warnings)
 # campaign locates tools/plots/plot_figures.py in the source tree.
 target_compile_definitions(sftc-sil PRIVATE SFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The two processes of a SIL run over a CAN bus.
+add_executable(sftc-ecu src/ecu_main.cpp)
+target_link_libraries(sftc-ecu PRIVATE sftc_sil_core sftc_sil_run sftc_hal_linux CLI11::CLI11 sftc_warnings)
+add_executable(sftc-plant src/plant_main.cpp)
+target_link_libraries(sftc-plant PRIVATE sftc_sil_core sftc_sil_run sftc_hal_linux CLI11::CLI11 sftc_warnings)

@@ -20,6 +20,12 @@ add_executable(sftc_firmware_tests
 target_link_libraries(sftc_firmware_tests PRIVATE sftc_firmware sftc_catch_main sftc_warnings)
 catch_discover_tests(sftc_firmware_tests)
 
+# The ECU application over the in-memory bus (E2E, range checks, link supervisor, frames out).
+add_executable(sftc_ecu_app_tests firmware/test_ecu_app.cpp)
+target_link_libraries(sftc_ecu_app_tests PRIVATE
+  sftc_ecu_app sftc_hal_inmemory sftc_catch_main sftc_warnings)
+catch_discover_tests(sftc_ecu_app_tests)
+
 # Zero-allocation proof: its own executable, because it replaces the global operator new/delete
 # and wraps the C allocator at link time (global state no other test should share).
 add_executable(sftc_zero_allocation_test firmware/test_zero_allocation.cpp)
@@ -37,12 +43,18 @@ add_executable(sftc_plant_tests
 target_link_libraries(sftc_plant_tests PRIVATE sftc_plant sftc_catch_main sftc_warnings)
 catch_discover_tests(sftc_plant_tests)
 
-add_executable(sftc_sil_tests sil/test_metrics.cpp sil/test_candump_log.cpp sil/test_lockstep_bus.cpp)
+add_executable(sftc_sil_tests sil/test_metrics.cpp sil/test_candump_log.cpp sil/test_lockstep_bus.cpp
+  sil/test_plant_link_degradation.cpp)
 target_link_libraries(sftc_sil_tests PRIVATE sftc_sil_core sftc_catch_main sftc_warnings)
 catch_discover_tests(sftc_sil_tests)
 
 # The C++ plant (sftc-sil plant) against tests/reference/plant_reference.py, written independently
 # from model.md: same valve commands, RK4 at 1e-4 s, traces equal to 1e-9 of each column's range.
+# Debian's interpreter: the python3-* packages (numpy, can) are installed for it, not for a
+# python3 that may come first on PATH (pyenv and the like).
+if(EXISTS /usr/bin/python3 AND NOT DEFINED Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 foreach(road_case IN ITEMS road no-road)
   set(extra_args "")
@@ -81,3 +93,9 @@ endif()
 
 add_subdirectory(hal)
 add_subdirectory(protocol)
+
+# SIL over a bus: udp (two processes) bit-identical to inproc; python-can reads the log.
+add_test(NAME sil_bus_udp_trace_is_bit_identical_to_inproc
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sil/bus_determinism.sh $<TARGET_FILE:sftc-sil>
+          ${Python3_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/bus_determinism)
+set_tests_properties(sil_bus_udp_trace_is_bit_identical_to_inproc PROPERTIES LABELS bus)

@@ -1,5 +1,6 @@
 // sftc-sil run: one scenario with one controller, plus the passive (and, with faults, the nominal)
 // reference runs its metrics need.
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <future>
@@ -7,6 +8,7 @@
 #include <stdexcept>
 
 #include "sil/commands.hpp"
+#include "sil/bus_harness.hpp"
 #include "sil/plant_link.hpp"
 #include "sil/controller_config.hpp"
 #include "sil/controller_variant.hpp"
@@ -60,10 +62,22 @@ std::string key_hint() {
   return "; expected one of: " + s + " (units: sftc-sil run --help)";
 }
 
+/// The experiment options both bus processes get, so they build the same experiment.
+std::vector<std::string> child_args(const RunOptions& o, const Experiment& e) {
+  std::vector<std::string> a{"--scenario", o.scenario, "--controller", e.controller, "--seed",
+                             std::to_string(e.seed), "--duration", std::to_string(e.scenario.duration_s)};
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", o.tau_s);
+  a.insert(a.end(), {"--tau", buf});
+  std::snprintf(buf, sizeof buf, "%.17g", o.period_s);
+  a.insert(a.end(), {"--period", buf});
+  for (const auto& s : o.sets) a.insert(a.end(), {"--set", s});
+  return a;
+}
+
 }  // namespace
 
-int run_command(const RunOptions& o) {
-  Experiment e;
+int resolve_experiment(const RunOptions& o, Experiment& e) {
   try {
     const ScenarioFile sf = resolve_scenario(o.scenario);
     std::string controller;
@@ -95,13 +109,13 @@ int run_command(const RunOptions& o) {
     std::cerr << "error: " << err.what() << "\n";
     return 2;
   }
+  return 0;
+}
 
-  if (o.bus && *o.bus != "inproc") {
-    std::cerr << "error: --bus " << *o.bus
-              << ": only 'inproc' (lockstep over the in-memory CAN bus) is implemented so far; "
-                 "udp:PORT and SocketCAN interfaces need the sftc-plant/sftc-ecu processes\n";
-    return 2;
-  }
+int run_command(const RunOptions& o) {
+  Experiment e;
+  if (const int rc = resolve_experiment(o, e); rc != 0) return rc;
+
   const std::string out_dir = o.out_dir ? *o.out_dir : "out/run/" + e.scenario.name + "-" + e.controller;
   RunResult run, passive, nominal;
   const bool faults = e.scenario.faults.any_fault();
@@ -109,10 +123,13 @@ int run_command(const RunOptions& o) {
     auto passive_f = std::async(std::launch::async, [&] { return run_in_process(passive_config(e)); });
     auto nominal_f = std::async(faults ? std::launch::async : std::launch::deferred,
                                 [&] { return faults ? run_in_process(nominal_config(e)) : RunResult{}; });
-    if (o.bus) {
+    if (o.bus && *o.bus == "inproc") {
       std::filesystem::create_directories(out_dir);
       std::ofstream log(out_dir + "/bus.log");
       run = run_lockstep_in_process(run_config(e), &log);
+    } else if (o.bus) {
+      BusRunRequest request{*o.bus, child_args(o, e), out_dir};
+      if (const int rc = run_over_bus(request, run); rc != 0) return rc;
     } else {
       run = run_in_process(run_config(e));
     }

@@ -97,6 +97,10 @@ void EcuApp::run_cycle(std::uint32_t step, std::uint64_t now_us, hal::CanPort& p
   } else {
     controller_.reset();  // INIT or SAFE: spools closed, loops restart clean on recovery
   }
+  // Status before the command: the plant stops waiting at the command, so it then has both on
+  // every transport (lockstep determinism).
+  ++cycles_;
+  if (cycles_ % protocol::dbc::kEcuStatus.cycle_time_ms == 0U) send_status(port);
   hal::CanFrame frame = make_frame(protocol::dbc::kValveCommand);
   protocol::encode(command, static_cast<std::uint8_t>(step & 0x0FU), frame.data.data(),
                    frame.data.size());
@@ -105,8 +109,6 @@ void EcuApp::run_cycle(std::uint32_t step, std::uint64_t now_us, hal::CanPort& p
   } else {
     ++counters_.send_failures;
   }
-  ++cycles_;
-  if (cycles_ % protocol::dbc::kEcuStatus.cycle_time_ms == 0U) send_status(port);
 }
 
 void EcuApp::send_status(hal::CanPort& port) {

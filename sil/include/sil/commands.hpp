@@ -25,6 +25,10 @@ struct RunOptions {
                                        ///< the in-memory CAN bus through the codec
 };
 int run_command(const RunOptions& options);
+struct Experiment;
+/// The experiment a run's options describe (scenario, controller, seed, overrides); prints the
+/// error and returns 2 on bad input, else 0. Shared by sftc-sil run, sftc-plant and sftc-ecu.
+int resolve_experiment(const RunOptions& options, Experiment& experiment);
 
 struct PlantCliOptions {
   std::optional<std::string> valves;  ///< none: u = 0

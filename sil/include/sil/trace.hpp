@@ -23,5 +23,7 @@ using Trace = std::vector<TraceRow>;
 /// Column names in file order.
 std::vector<std::string> trace_columns();
 void write_trace_csv(std::ostream& out, const Trace& trace);
+/// Read what write_trace_csv wrote (exactly: %.17g round-trips); "FILE:LINE: what" on error.
+std::string read_trace_csv(std::istream& in, const std::string& file_name, Trace& trace);
 
 }  // namespace sftc::sil

@@ -1,0 +1,21 @@
+#pragma once
+// `sftc-sil run --bus udp:PORT|IFACE`: spawns sftc-ecu and sftc-plant on the bus, records every
+// frame as a candump log, stops the children on failure or SIGINT, and returns the plant's trace.
+#include <string>
+#include <vector>
+
+#include "sil/simulation.hpp"
+
+namespace sftc::sil {
+
+struct BusRunRequest {
+  std::string bus;                      ///< as given: udp:PORT or a SocketCAN interface
+  std::vector<std::string> child_args;  ///< experiment options both children get
+  std::string out_dir;
+};
+
+/// 0 and `result` filled on success; otherwise prints why and returns the exit code (1 a child
+/// failed or the run was interrupted, 2 bus or usage error).
+int run_over_bus(const BusRunRequest& request, RunResult& result);
+
+}  // namespace sftc::sil

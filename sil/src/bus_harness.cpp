@@ -1,0 +1,122 @@
+#include "sil/bus_harness.hpp"
+
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "hal/linux/bus_factory.hpp"
+#include "sil/candump_log.hpp"
+
+namespace sftc::sil {
+namespace {
+
+volatile std::sig_atomic_t g_interrupted = 0;
+void on_interrupt(int /*signal*/) { g_interrupted = 1; }
+
+constexpr std::uint16_t kFallbackUdpPort = 47000;
+
+std::string sibling(const std::string& name) {
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return (ec ? std::filesystem::path(".") : self.parent_path()) / name;
+}
+
+pid_t spawn(const std::string& exe, const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid != 0) return pid;
+  std::vector<char*> argv;
+  argv.push_back(const_cast<char*>(exe.c_str()));
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  execv(exe.c_str(), argv.data());
+  std::perror(("exec " + exe).c_str());
+  _exit(127);
+}
+
+/// SocketCAN when the kernel has it (creating a vcan interface as root if missing), else the
+/// loopback transport; says which in one line.
+std::unique_ptr<hal::CanPort> open_recorder(std::string& bus_text, std::string& error) {
+  auto bus = hal::parse_bus_argument(bus_text, error);
+  if (!bus) return nullptr;
+  auto port = hal::open_bus_port(*bus, {}, error);
+  if (port || bus->kind != hal::BusKind::kSocketCan) return port;
+  if (geteuid() == 0 && bus->interface_name.rfind("vcan", 0) == 0) {
+    const std::string& n = bus->interface_name;
+    const std::string cmd = "ip link add dev " + n + " type vcan 2>/dev/null; ip link set up " + n + " 2>/dev/null";
+    if (std::system(cmd.c_str()) == 0) port = hal::open_bus_port(*bus, {}, error);
+    if (port) return port;
+  }
+  std::cerr << "sftc-sil: " << bus_text << " unavailable (" << error << "); using the loopback transport udp:"
+            << kFallbackUdpPort << "\n";
+  bus_text = "udp:" + std::to_string(kFallbackUdpPort);
+  bus = hal::parse_bus_argument(bus_text, error);
+  return bus ? hal::open_bus_port(*bus, {}, error) : nullptr;
+}
+
+}  // namespace
+
+int run_over_bus(const BusRunRequest& request, RunResult& result) {
+  std::string bus = request.bus, error;
+  auto recorder = open_recorder(bus, error);
+  if (!recorder) {
+    std::cerr << "error: --bus " << request.bus << ": " << error << "\n";
+    return 2;
+  }
+  std::filesystem::create_directories(request.out_dir);
+  std::ofstream log(request.out_dir + "/bus.log");
+  const std::string iface = bus.rfind("udp:", 0) == 0 ? "udp" + bus.substr(4) : bus;
+
+  std::vector<std::string> common{"--bus", bus};
+  common.insert(common.end(), request.child_args.begin(), request.child_args.end());
+  auto plant_args = common;
+  plant_args.insert(plant_args.end(), {"--out", request.out_dir});
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
+  const pid_t ecu = spawn(sibling("sftc-ecu"), common);
+  usleep(200000);  // let the ECU bind its endpoint before the plant's first SYNC
+  const pid_t plant = spawn(sibling("sftc-plant"), plant_args);
+
+  int plant_status = 0;
+  bool plant_done = false, ecu_failed = false;
+  pollfd pfd{recorder->read_fd(), POLLIN, 0};
+  const auto drain = [&] {
+    hal::CanFrame f;
+    while (recorder->receive(f) == hal::ErrorCode::kOk) log << format_candump_line(f.timestamp_us, iface, f) << '\n';
+  };
+  while (!plant_done && g_interrupted == 0) {
+    poll(&pfd, 1, 50);
+    drain();
+    int status = 0;
+    if (waitpid(plant, &plant_status, WNOHANG) == plant) plant_done = true;
+    if (waitpid(ecu, &status, WNOHANG) == ecu) {
+      ecu_failed = true;
+      break;
+    }
+  }
+  drain();
+  if (!plant_done) kill(plant, SIGTERM), waitpid(plant, &plant_status, 0);
+  if (!ecu_failed) kill(ecu, SIGTERM), waitpid(ecu, nullptr, 0);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (g_interrupted != 0 || ecu_failed || !WIFEXITED(plant_status) || WEXITSTATUS(plant_status) > 1) {
+    std::cerr << "error: " << (g_interrupted ? "interrupted" : ecu_failed ? "sftc-ecu stopped early" : "sftc-plant failed")
+              << "; children stopped\n";
+    return 1;
+  }
+  std::ifstream trace(request.out_dir + "/trace.csv");
+  const std::string what = read_trace_csv(trace, request.out_dir + "/trace.csv", result.trace);
+  if (!what.empty()) {
+    std::cerr << "error: " << what << "\n";
+    return 1;
+  }
+  result.finite = WEXITSTATUS(plant_status) == 0;
+  return 0;
+}
+
+}  // namespace sftc::sil

@@ -1,0 +1,54 @@
+// sftc-plant: the plant on a CAN bus. Lockstep: it owns simulated time; each period it publishes
+// the sensor frames and SYNC, waits for that cycle's valve command (with a timeout), applies it with
+// zero-order hold, and writes DIR/trace.csv at the end.
+#include <poll.h>
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "hal/linux/bus_factory.hpp"
+#include "sil/experiment.hpp"
+#include "sil/node_options.hpp"
+#include "sil/plant_link.hpp"
+#include "sil/trace.hpp"
+
+using namespace sftc;
+
+int main(int argc, char** argv) {
+  CLI::App app{"sftc-plant: the 22-state plant on a CAN bus (lockstep: owns simulated time)"};
+  sil::NodeOptions opt;
+  opt.add_to(app);
+  int timeout_ms = 1000;
+  app.add_option("--command-timeout", timeout_ms, "wait per cycle for the valve command [ms]");
+  app.footer("Writes DIR/trace.csv. Exit status: 0 ok, 1 non-finite, 2 usage or bus error.");
+  CLI11_PARSE(app, argc, argv);
+  opt.finish();
+  if (!opt.run.controller) opt.run.controller = "apid-smc";  // the plant ignores it
+  sil::Experiment e;
+  if (const int rc = sil::resolve_experiment(opt.run, e); rc != 0) return rc;
+
+  std::string error;
+  const auto bus = hal::parse_bus_argument(opt.bus, error);
+  if (!bus || bus->kind == hal::BusKind::kInProcess) {
+    std::cerr << "sftc-plant: --bus " << opt.bus << ": " << (bus ? "inproc needs one process" : error) << "\n";
+    return 2;
+  }
+  auto port = hal::open_bus_port(*bus, {}, error);
+  if (!port) {
+    std::cerr << "sftc-plant: " << error << "\n";
+    return 2;
+  }
+  pollfd pfd{port->read_fd(), POLLIN, 0};
+  sil::PlantLink link(*port, [&] { return poll(&pfd, 1, timeout_ms) > 0; });
+  const sil::RunResult result = sil::run_loop(sil::run_config(e), std::ref(link));
+  const std::string dir = opt.run.out_dir ? *opt.run.out_dir : "out/plant-node";
+  std::filesystem::create_directories(dir);
+  std::ofstream out(dir + "/trace.csv");
+  sil::write_trace_csv(out, result.trace);
+  const auto& c = link.counters();
+  std::cerr << "sftc-plant: " << c.commands << " commands applied, " << c.missing_commands << " missing, "
+            << c.rejected << " rejected; wrote " << dir << "/trace.csv\n";
+  return result.finite ? 0 : 1;
+}
