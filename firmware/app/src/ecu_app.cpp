@@ -36,7 +36,12 @@ EcuApp::EcuApp(const fw::ControllerParams& controller, const fw::SupervisorConfi
     : controller_(controller),
       supervisor_(supervisor),
       sensor_check_(e2e_config(protocol::dbc::kSensors)),
-      sync_check_(e2e_config(protocol::dbc::kSync)) {}
+      sync_check_(e2e_config(protocol::dbc::kSync)),
+      // The status cycle time is in ms; the control period may be 1 ms or 0.1 ms.
+      status_every_(
+          static_cast<std::uint32_t>(static_cast<float>(protocol::dbc::kEcuStatus.cycle_time_ms) *
+                                         1e-3F / controller.period_s +
+                                     0.5F)) {}
 
 void EcuApp::on_sensors(const hal::CanFrame& frame) {
   const E2eStatus e2e = sensor_check_.check(frame.data.data(), frame.len);
@@ -100,7 +105,7 @@ void EcuApp::run_cycle(std::uint32_t step, std::uint64_t now_us, hal::CanPort& p
   // Status before the command: the plant stops waiting at the command, so it then has both on
   // every transport (lockstep determinism).
   ++cycles_;
-  if (cycles_ % protocol::dbc::kEcuStatus.cycle_time_ms == 0U) send_status(port);
+  if (status_every_ != 0U && cycles_ % status_every_ == 0U) send_status(port);
   hal::CanFrame frame = make_frame(protocol::dbc::kValveCommand);
   protocol::encode(command, static_cast<std::uint8_t>(step & 0x0FU), frame.data.data(),
                    frame.data.size());

@@ -50,6 +50,7 @@ class EcuApp {
   bool sensor_fresh_ = false;
   std::uint16_t fault_bits_ = 0;  ///< kFault* seen since the last status frame
   std::uint8_t status_alive_ = 0;
+  std::uint32_t status_every_ = 10;  ///< control cycles per ECU_STATUS frame
   std::uint32_t cycles_ = 0;
   EcuCounters counters_{};
 };
