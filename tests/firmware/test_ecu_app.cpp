@@ -232,23 +232,20 @@ TEST_CASE("ECU degrades on corrupted sensor frames, goes SAFE with closed spools
   CHECK(r.got_command);
 }
 
-// Property: after an outage whose length is not ≡ 0..2 mod 16, the first intact SENSORS frame
-// is a counter jump for the E2E checker: it is rejected (bad_counter) and re-synchronises, so
-// recovery to ACTIVE takes 1 + 10 cycles.
-TEST_CASE("ECU rejects the first sensor frame after an outage as a counter jump", "[ecu_app]") {
+// Property: after an outage of any length the first intact SENSORS frame is accepted (the E2E
+// counter history restarts once the frame has expired), so recovery to ACTIVE takes M cycles.
+TEST_CASE("ECU accepts the first sensor frame after an outage and recovers in M cycles",
+          "[ecu_app]") {
   constexpr std::uint32_t kOutage = 60;  // 61 counter steps ≡ 13 mod 16: beyond max delta 2
   Rig rig;
   std::uint32_t step = run_good(rig, 0, 1);
   for (std::uint32_t k = 0; k < kOutage; ++k) rig.cycle(step++, Sensors::kCorrupt);
   REQUIRE(rig.ecu().mode() == EcuMode::kSafe);
-  rig.cycle(step++);
-  CHECK(rig.ecu().counters().bad_counter == 1);
-  CHECK(rig.ecu().mode() == EcuMode::kSafe);
   for (std::uint32_t good = 1; good <= kRecoverCycles; ++good) {
     rig.cycle(step++);
     CHECK(rig.ecu().mode() == (good < kRecoverCycles ? EcuMode::kSafe : EcuMode::kActive));
   }
-  CHECK(rig.ecu().counters().bad_counter == 1);
+  CHECK(rig.ecu().counters().bad_counter == 0);
 }
 
 // Property: a repeated alive counter (a stale duplicate) is rejected as bad counter and the cycle

@@ -91,6 +91,8 @@ void EcuApp::run_cycle(std::uint32_t step, std::uint64_t now_us, hal::CanPort& p
   }
   supervisor_.update({sensor_fresh_});
   sensor_fresh_ = false;
+  // After an outage the counter history is stale: the first intact frame starts it afresh.
+  if (supervisor_.freshness(0) == fw::Freshness::kExpired) sensor_check_.reset();
 
   protocol::ValveCommandFrame command;
   if (supervisor_.control_allowed()) {
