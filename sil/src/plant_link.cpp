@@ -4,6 +4,7 @@
 #include <ostream>
 
 #include "app/ecu_app.hpp"
+#include "app/frame_builder.hpp"
 #include "hal/inmemory/in_memory_bus.hpp"
 #include "protocol/messages.hpp"
 #include "sil/candump_log.hpp"
@@ -11,14 +12,7 @@
 namespace sftc::sil {
 namespace {
 
-hal::CanFrame frame_for(const protocol::FrameDescriptor& d) {
-  hal::CanFrame f;
-  f.id = d.can_id;
-  f.fd = d.is_fd;
-  f.brs = d.is_fd;
-  f.len = d.length_bytes;
-  return f;
-}
+using app::frame_for;
 
 protocol::SensorFrame sensor_frame(const plant::Outputs& y) {
   protocol::SensorFrame s;

@@ -31,9 +31,5 @@ add_test(NAME busload_fails_when_the_bus_is_too_slow
           --bitrate 250000 --max-load 50)
 set_tests_properties(busload_fails_when_the_bus_is_too_slow PROPERTIES WILL_FAIL TRUE)
 
-# The quantization bound of issue 3 item 2, measured in-process (closed-loop label: Release only
-# in tools/run-tests, like the other closed-loop goals).
-add_executable(sftc_protocol_quantization_tests test_quantization_effect.cpp)
-target_link_libraries(sftc_protocol_quantization_tests PRIVATE
-  sftc_protocol sftc_sil_core sftc_catch_main sftc_warnings)
-catch_discover_tests(sftc_protocol_quantization_tests PROPERTIES LABELS closed-loop)
+# The quantization bound of issue 3 item 2 is measured through the real lockstep path in
+# tests/sil/test_lockstep_bus.cpp.

@@ -1,5 +1,7 @@
 #include "app/ecu_app.hpp"
 
+#include "app/frame_builder.hpp"
+
 namespace sftc::app {
 namespace {
 
@@ -9,15 +11,6 @@ using protocol::E2eStatus;
 protocol::E2eConfig e2e_config(const protocol::FrameDescriptor& d) {
   // One lost frame is tolerated by the counter check; the supervisor handles longer gaps.
   return {d.data_id, d.length_bytes, 2};
-}
-
-hal::CanFrame make_frame(const protocol::FrameDescriptor& d) {
-  hal::CanFrame f;
-  f.id = d.can_id;
-  f.fd = d.is_fd;
-  f.brs = d.is_fd;
-  f.len = d.length_bytes;
-  return f;
 }
 
 fw::SensorSample to_sample(const protocol::SensorFrame& s) {
@@ -108,7 +101,7 @@ void EcuApp::run_cycle(std::uint32_t step, std::uint64_t now_us, hal::CanPort& p
   // every transport (lockstep determinism).
   ++cycles_;
   if (status_every_ != 0U && cycles_ % status_every_ == 0U) send_status(port);
-  hal::CanFrame frame = make_frame(protocol::dbc::kValveCommand);
+  hal::CanFrame frame = frame_for(protocol::dbc::kValveCommand);
   protocol::encode(command, static_cast<std::uint8_t>(step & 0x0FU), frame.data.data(),
                    frame.data.size());
   if (port.send(frame) == hal::ErrorCode::kOk) {
@@ -128,7 +121,7 @@ void EcuApp::send_status(hal::CanPort& port) {
   }
   const std::uint32_t rejected = counters_.bad_crc + counters_.bad_counter + counters_.out_of_range;
   status.rejected_frames = static_cast<std::uint16_t>(rejected > 0xFFFFU ? 0xFFFFU : rejected);
-  hal::CanFrame frame = make_frame(protocol::dbc::kEcuStatus);
+  hal::CanFrame frame = frame_for(protocol::dbc::kEcuStatus);
   protocol::encode(status, status_alive_++, frame.data.data(), frame.data.size());
   if (port.send(frame) != hal::ErrorCode::kOk) ++counters_.send_failures;
   fault_bits_ = 0;
