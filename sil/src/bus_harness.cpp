@@ -2,6 +2,7 @@
 
 #include <poll.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -20,6 +21,8 @@ volatile std::sig_atomic_t g_interrupted = 0;
 void on_interrupt(int /*signal*/) { g_interrupted = 1; }
 
 constexpr std::uint16_t kFallbackUdpPort = 47000;
+constexpr useconds_t kRecorderBatch_us = 1000;
+constexpr int kRecorderBuffer_bytes = 32 << 20;
 
 std::string sibling(const std::string& name) {
   std::error_code ec;
@@ -68,6 +71,12 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
     std::cerr << "error: --bus " << request.bus << ": " << error << "\n";
     return 2;
   }
+  // The recorder must not lose a frame while the lockstep pair keeps both cores busy: a deep
+  // receive buffer (FORCE works as root past rmem_max; otherwise the kernel caps it).
+  const int rcvbuf = kRecorderBuffer_bytes;
+  if (setsockopt(recorder->read_fd(), SOL_SOCKET, SO_RCVBUFFORCE, &rcvbuf, sizeof rcvbuf) != 0) {
+    setsockopt(recorder->read_fd(), SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
+  }
   std::filesystem::create_directories(request.out_dir);
   std::ofstream log(request.out_dir + "/bus.log");
   const std::string iface = bus.rfind("udp:", 0) == 0 ? "udp" + bus.substr(4) : bus;
@@ -84,13 +93,15 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
 
   int plant_status = 0;
   bool plant_done = false, ecu_failed = false;
-  pollfd pfd{recorder->read_fd(), POLLIN, 0};
   const auto drain = [&] {
     hal::CanFrame f;
     while (recorder->receive(f) == hal::ErrorCode::kOk) log << format_candump_line(f.timestamp_us, iface, f) << '\n';
   };
   while (!plant_done && g_interrupted == 0) {
-    poll(&pfd, 1, 50);
+    // Drain in batches: waking per frame would steal the cores the lockstep pair spins on. At
+    // 20x real time 1 ms of wall time is ~80 datagrams, well inside the socket's receive buffer;
+    // a loss would still be counted and reported below.
+    usleep(kRecorderBatch_us);
     drain();
     int status = 0;
     if (waitpid(plant, &plant_status, WNOHANG) == plant) plant_done = true;
@@ -107,6 +118,11 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
   if (g_interrupted != 0 || ecu_failed || !WIFEXITED(plant_status) || WEXITSTATUS(plant_status) > 1) {
     std::cerr << "error: " << (g_interrupted ? "interrupted" : ecu_failed ? "sftc-ecu stopped early" : "sftc-plant failed")
               << "; children stopped\n";
+    return 1;
+  }
+  if (recorder->counters().rx_dropped > 0) {
+    std::cerr << "error: " << recorder->counters().rx_dropped
+              << " frames were lost before reaching bus.log (receive buffer overflow)\n";
     return 1;
   }
   std::ifstream trace(request.out_dir + "/trace.csv");

@@ -10,6 +10,7 @@
 #include "hal/linux/bus_factory.hpp"
 #include "sil/experiment.hpp"
 #include "sil/node_options.hpp"
+#include "sil/wait_readable.hpp"
 
 using namespace sftc;
 
@@ -50,8 +51,7 @@ int main(int argc, char** argv) {
   const auto period_us = static_cast<std::uint64_t>(std::llround(e.period_s * 1e6));
   pollfd pfd{port->read_fd(), POLLIN, 0};
   while (g_stop == 0) {
-    const int ready = poll(&pfd, 1, kIdleTimeout_ms);
-    if (ready == 0) break;  // idle: nobody drives us any more
+    if (!sil::wait_readable(pfd, kIdleTimeout_ms)) break;  // idle: nobody drives us any more
     hal::CanFrame frame;
     while (port->receive(frame) == hal::ErrorCode::kOk) {
       std::uint32_t step = 0;

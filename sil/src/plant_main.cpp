@@ -4,6 +4,7 @@
 #include <poll.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -11,6 +12,7 @@
 #include "hal/linux/bus_factory.hpp"
 #include "sil/experiment.hpp"
 #include "sil/node_options.hpp"
+#include "sil/wait_readable.hpp"
 #include "sil/plant_link.hpp"
 #include "sil/trace.hpp"
 
@@ -41,14 +43,17 @@ int main(int argc, char** argv) {
     return 2;
   }
   pollfd pfd{port->read_fd(), POLLIN, 0};
-  sil::PlantLink link(*port, [&] { return poll(&pfd, 1, timeout_ms) > 0; });
+  sil::PlantLink link(*port, [&] { return sil::wait_readable(pfd, timeout_ms); });
+  const auto t0 = std::chrono::steady_clock::now();
   const sil::RunResult result = sil::run_loop(sil::run_config(e), std::ref(link));
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string dir = opt.run.out_dir ? *opt.run.out_dir : "out/plant-node";
   std::filesystem::create_directories(dir);
   std::ofstream out(dir + "/trace.csv");
   sil::write_trace_csv(out, result.trace);
   const auto& c = link.counters();
   std::cerr << "sftc-plant: " << c.commands << " commands applied, " << c.missing_commands << " missing, "
-            << c.rejected << " rejected; wrote " << dir << "/trace.csv\n";
+            << c.rejected << " rejected; " << e.scenario.duration_s << " s simulated in " << wall_s
+            << " s (" << e.scenario.duration_s / wall_s << "x real time); wrote " << dir << "/trace.csv\n";
   return result.finite ? 0 : 1;
 }

@@ -17,7 +17,7 @@ namespace sftc::hal {
 
 class UdpCanPort final : public CanPort {
  public:
-  static constexpr std::uint16_t kDefaultEndpointCount = 8;
+  static constexpr std::uint16_t kDefaultEndpointCount = 4;
 
   struct Config {
     std::string address = "127.0.0.1";  ///< must be in 127.0.0.0/8
