@@ -148,15 +148,6 @@ bool parse_controller_kind(const std::string& name, fw::ControllerKind& kind) {
   return true;
 }
 
-const char* controller_kind_name(fw::ControllerKind kind) {
-  switch (kind) {
-    case fw::ControllerKind::kPassive: return "passive";
-    case fw::ControllerKind::kSmc: return "smc";
-    case fw::ControllerKind::kApidSmc: return "apid-smc";
-  }
-  return "?";
-}
-
 fw::ControllerParams default_controller_params(fw::ControllerKind kind, double spool_tau_s) {
   return fw::default_params_for_spool(kind, spool_tau_s);
 }

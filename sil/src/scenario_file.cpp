@@ -186,8 +186,6 @@ class Reader {
       const std::string c = string("controller", *n, controller_variant_list());
       if (!controller_variant(c, 1.0)) fail(n->source(), "'controller' must be one of " + controller_variant_list() + ", got '" + c + "'");
       sf.controller = c;
-      fw::ControllerKind kind{};
-      if (parse_controller_kind(c.rfind("apid-smc", 0) == 0 ? "apid-smc" : c, kind)) sc.controller = kind;
     }
     if (const auto* road = section(root, "road")) {
       if (const auto* n = road->get("enabled")) sc.road.enabled = boolean("road.enabled", *n);

@@ -47,7 +47,6 @@ class Controller {
 
   const ControlOutput& output() const { return out_; }
   const ControllerParams& params() const { return params_; }
-  const AdaptivePid& corner_pid(std::size_t i) const { return apid_[i]; }
 
  private:
   BodyReference body_reference(const SensorSample& y);

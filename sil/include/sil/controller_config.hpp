@@ -26,7 +26,6 @@ std::vector<ControllerParamValue> controller_param_values(const fw::ControllerPa
 
 /// passive | smc | apid-smc
 bool parse_controller_kind(const std::string& name, fw::ControllerKind& kind);
-const char* controller_kind_name(fw::ControllerKind kind);
 
 /// Controller defaults for a spool time constant: the 1/30 s set, or the 3 ms set (README).
 fw::ControllerParams default_controller_params(fw::ControllerKind kind, double spool_tau_s);

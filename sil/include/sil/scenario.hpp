@@ -20,7 +20,6 @@ struct Scenario {
   bool uncertain = false;  ///< draw the true vehicle from the seed (model.md §8.3)
   plant::UncertaintySpec uncertainty{};
   plant::PlantOptions plant{};
-  std::optional<fw::ControllerKind> controller;  ///< a scenario file may pin the controller
 };
 
 /// Built-in scenarios: nominal, uncertain, fault-fr, fault-fl, fault-rr, fault-rl, synchronous-faults.

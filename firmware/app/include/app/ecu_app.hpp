@@ -36,7 +36,6 @@ class EcuApp {
 
   fw::EcuMode mode() const { return supervisor_.mode(); }
   const EcuCounters& counters() const { return counters_; }
-  const fw::ControlOutput& last_output() const { return controller_.output(); }
 
  private:
   void on_sensors(const hal::CanFrame& frame);
