@@ -38,6 +38,8 @@ bool all_finite(const SensorSample& y) {
 Controller::Controller(const ControllerParams& params)
     : params_(params),
       w_(allocation_matrix(params.vehicle)),
+      w_plus_all_healthy_(weighted_right_inverse(w_, Vec4::Ones()) /
+                          to_real(params.vehicle.piston_area_m2)),
       smc_(params.smc, params.smc_fault, params.vehicle),
       effectiveness_(params.faults),
       dead_corner_ref_(params.faults, params.vehicle) {
@@ -80,7 +82,9 @@ Vec4 Controller::pressure_reference_pa(const Vec3& forces, const Vec4& pressure_
     demand -= w_ * (area * weakness.cwiseProduct(pressure_pa));
     q = out_.effectiveness.cwiseMax(params_.faults.q_min);
   }
-  const Mat43 w_plus = weighted_right_inverse(w_, q) / area;
+  // The 3x3 inverse only when some corner is weak; healthy, W⁺ is a constant.
+  const Mat43 w_plus = (q.array() == Real(1)).all() ? w_plus_all_healthy_
+                                                    : Mat43(weighted_right_inverse(w_, q) / area);
   if (!params_.guards.clamp_pressure_ref) return w_plus * demand;
   const Real limit =
       params_.guards.pressure_ref_fraction * to_real(params_.vehicle.supply_pressure_pa);

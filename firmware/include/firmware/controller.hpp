@@ -54,6 +54,7 @@ class Controller {
 
   ControllerParams params_;
   Mat34 w_;
+  Mat43 w_plus_all_healthy_;  ///< (1/A_p)·Wᵀ(WWᵀ)⁻¹, the allocation while no corner is weak
   ChassisSmc smc_;
   PerCorner<AdaptivePid> apid_{};
   PerCorner<PressureSmc> pressure_smc_{};
