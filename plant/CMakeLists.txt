@@ -3,6 +3,7 @@ add_library(sftc_plant
   src/plant.cpp
   src/road.cpp
   src/fault_schedule.cpp
-  src/uncertainty.cpp)
+  src/uncertainty.cpp
+  src/sensors.cpp)
 target_include_directories(sftc_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sftc_plant PUBLIC Eigen3::Eigen sftc_firmware_params PRIVATE sftc_warnings)

@@ -39,12 +39,13 @@ add_executable(sftc_plant_tests
   plant/test_plant_physics.cpp
   plant/test_road.cpp
   plant/test_fault_schedule.cpp
-  plant/test_uncertainty.cpp)
+  plant/test_uncertainty.cpp
+  plant/test_sensors.cpp)
 target_link_libraries(sftc_plant_tests PRIVATE sftc_plant sftc_catch_main sftc_warnings)
 catch_discover_tests(sftc_plant_tests)
 
 add_executable(sftc_sil_tests sil/test_metrics.cpp sil/test_candump_log.cpp sil/test_lockstep_bus.cpp
-  sil/test_plant_link_degradation.cpp)
+  sil/test_plant_link_degradation.cpp sil/test_scenario_sensors.cpp)
 target_link_libraries(sftc_sil_tests PRIVATE sftc_sil_core sftc_catch_main sftc_warnings)
 catch_discover_tests(sftc_sil_tests)
 
@@ -74,6 +75,7 @@ add_executable(sftc_closed_loop_tests
   closed_loop/test_nominal_goals.cpp
   closed_loop/test_fault_goals.cpp)
 target_link_libraries(sftc_closed_loop_tests PRIVATE sftc_sil_core sftc_catch_main sftc_warnings)
+target_compile_definitions(sftc_closed_loop_tests PRIVATE SFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 catch_discover_tests(sftc_closed_loop_tests PROPERTIES LABELS closed-loop)
 
 # Benchmark, reported not asserted (README "Measured"): build only.

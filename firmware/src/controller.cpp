@@ -40,7 +40,8 @@ Controller::Controller(const ControllerParams& params)
       w_(allocation_matrix(params.vehicle)),
       w_plus_all_healthy_(weighted_right_inverse(w_, Vec4::Ones()) /
                           to_real(params.vehicle.piston_area_m2)),
-      smc_(params.smc, params.smc_fault, params.vehicle),
+      smc_(params.smc, params.smc_fault, params.vehicle, params.passive_filter_s,
+           params.passive_observer_hz),
       effectiveness_(params.faults),
       dead_corner_ref_(params.faults, params.vehicle) {
   const ValveModel valve{to_real(params.vehicle.supply_pressure_pa) / kPaPerMPa,

@@ -37,6 +37,8 @@ std::map<std::string, Entry> registry() {
     r["smc_fault.epsilon." + ax] =
         Entry{"m/s | rad/s", [a](auto& p) { return &p.smc_fault.epsilon[a]; }, nullptr};
   }
+  real("passive_filter", "s", [](auto& p) { return &p.passive_filter_s; });
+  real("passive_observer", "Hz", [](auto& p) { return &p.passive_observer_hz; });
   real("apid.kp0", "1/s", [](auto& p) { return &p.apid.kp0_per_s; });
   real("apid.ki0", "1/s^2", [](auto& p) { return &p.apid.ki0_per_s2; });
   real("apid.kd0", "-", [](auto& p) { return &p.apid.kd0; });

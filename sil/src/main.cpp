@@ -68,9 +68,15 @@ int main(int argc, char** argv) {
   r->add_option("--period", run.period_s, "control period [s] (default 1e-3; 1e-4 = the paper's)");
   auto* o_out = r->add_option("--out", out_dir, "output folder (default out/run/<scenario>-<controller>)");
   r->add_option("--set", run.sets, "controller parameter override key=value (repeatable)");
+  r->add_option("--sensors", run.sensors,
+                "sensor emulation: off or datasheet (noise of a production sensor set, README "
+                "\"Sensor emulation\"); default: the scenario's [sensors], else off")
+      ->check(CLI::IsMember({"off", "datasheet"}));
   r->add_option("--bus", run.bus,
                 "run over CAN in lockstep: 'inproc' (in-memory bus, every signal through the DBC "
-                "codec; frames logged to DIR/bus.log as candump -L); without it the direct run");
+                "codec), 'udp:PORT' (sftc-plant and sftc-ecu over the loopback transport) or a "
+                "SocketCAN interface (vcan0); frames logged to DIR/bus.log as candump -L; without "
+                "it the direct run");
   r->footer(run_footer());
 
   PlantCliOptions plant;

@@ -72,6 +72,7 @@ std::vector<std::string> child_args(const RunOptions& o, const Experiment& e) {
   std::snprintf(buf, sizeof buf, "%.17g", o.period_s);
   a.insert(a.end(), {"--period", buf});
   for (const auto& s : o.sets) a.insert(a.end(), {"--set", s});
+  if (o.sensors) a.insert(a.end(), {"--sensors", *o.sensors});
   return a;
 }
 
@@ -95,6 +96,11 @@ int resolve_experiment(const RunOptions& o, Experiment& e) {
     if (o.duration_s) {
       if (!(*o.duration_s > 0.0)) throw UsageError("--duration expects a number of seconds > 0");
       scenario.duration_s = *o.duration_s;
+    }
+    if (o.sensors) {
+      if (*o.sensors == "off") scenario.sensors = plant::SensorSpec{};
+      else if (*o.sensors == "datasheet") scenario.sensors = plant::datasheet_sensors();
+      else throw UsageError("--sensors must be off or datasheet, got '" + *o.sensors + "'");
     }
     ParamOverrides overrides = sf.gains;
     for (auto& kv : parse_sets(o.sets)) overrides.push_back(std::move(kv));

@@ -23,7 +23,9 @@ constexpr double kPi = 3.14159265358979323846;
 const std::map<std::string, std::vector<std::string>>& sections() {
   static const std::map<std::string, std::vector<std::string>> s{
       {"", {"name", "description", "duration_s", "controller", "road", "uncertainty", "faults", "plant",
-            "gains"}},
+            "gains", "sensors"}},
+      {"sensors", {"preset", "pressure_fr", "pressure_fl", "pressure_rr", "pressure_rl", "heave",
+                   "heave_rate", "pitch", "pitch_rate", "roll", "roll_rate"}},
       {"road", {"enabled", "omega_scale"}},
       {"uncertainty", {"enabled", "spread", "tyre_spread", "seed"}},
       {"faults", {"fr", "fl", "rr", "rl", "preset"}},
@@ -131,6 +133,47 @@ class Reader {
       knots.emplace_back(t, rho);
     }
     return plant::PiecewiseLinear(std::move(knots));
+  }
+
+  // [sensors]: preset = "off" | "datasheet", then per-channel tables override it, e.g.
+  // [sensors.pressure_fr] noise_sigma = 2e4, bias = 5e3, delay_samples = 1 (SI units).
+  void sensors(const toml::table& t, plant::SensorSpec& spec) const {
+    if (const auto* n = t.get("preset")) {
+      const std::string p = string("sensors.preset", *n, "\"off\" or \"datasheet\"");
+      if (p == "datasheet") spec = plant::datasheet_sensors();
+      else if (p == "off") spec = plant::SensorSpec{};
+      else fail(n->source(), "'sensors.preset' must be \"off\" or \"datasheet\", got '" + p + "'");
+    }
+    const auto& names = plant::sensor_channel_names();
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      const toml::node* n = t.get(names[i]);
+      if (n == nullptr) continue;
+      const std::string key = std::string("sensors.") + names[i];
+      if (!n->is_table()) wrong(key, *n, "a table of noise_sigma, bias, delay_samples");
+      plant::SensorChannel& c = spec.channel[i];
+      for (const auto& [k, v] : *n->as_table()) {
+        const std::string sub(k.str());
+        const std::string full = key + "." + sub;
+        if (sub == "noise_sigma") {
+          c.noise_sigma = number(full, v, 0.0, 1e300, false, "a number >= 0 (SI unit of the channel)");
+        } else if (sub == "bias") {
+          c.bias = number(full, v, -1e300, 1e300, false, "a finite number (SI unit of the channel)");
+        } else if (sub == "delay_samples") {
+          if (!v.is_integer()) wrong(full, v, "an integer number of control samples");
+          const std::int64_t d = *v.value<std::int64_t>();
+          if (d < 0 || d > plant::kMaxSensorDelaySamples) {
+            fail(v.source(), "'" + full + "' must be an integer in [0, " +
+                                 std::to_string(plant::kMaxSensorDelaySamples) + "], got " + std::to_string(d));
+          }
+          c.delay_samples = static_cast<std::uint32_t>(d);
+        } else if (sub == "bandwidth_hz") {
+          c.bandwidth_hz = number(full, v, 0.0, 1e12, false, "a number of Hz >= 0 (0: no filter)");
+        } else {
+          fail(k.source(), "unknown key '" + full + "'; expected one of " + key + ".noise_sigma, " + key +
+                               ".bias, " + key + ".delay_samples, " + key + ".bandwidth_hz");
+        }
+      }
+    }
   }
 
   void flatten_gains(const toml::table& t, const std::string& prefix,
@@ -248,6 +291,7 @@ class Reader {
       if (const auto* n = pl->get("reverse_flow")) sc.plant.reverse_flow = boolean("plant.reverse_flow", *n);
     }
     if (const auto* n = root.get("gains")) gains(*n, sf);
+    if (const auto* sens = section(root, "sensors")) sensors(*sens, sc.sensors);
     return sf;
   }
 
@@ -281,9 +325,11 @@ std::vector<std::string> scenario_file_keys() {
   for (const auto& [section, names] : sections()) {
     for (const auto& n : names) {
       if (section.empty() && (sections().count(n) != 0 || n == "gains")) continue;
+      if (section == "sensors" && n != "preset") continue;
       keys.push_back(section.empty() ? n : section + "." + n);
     }
   }
+  keys.emplace_back("sensors.<pressure_fr|...|roll_rate>.{noise_sigma,bias,delay_samples,bandwidth_hz}");
   keys.emplace_back("gains.<controller key>");
   return keys;
 }

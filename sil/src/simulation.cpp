@@ -59,10 +59,13 @@ RunResult run_loop(const RunConfig& config, const ControlFn& control) {
   result.trace.reserve(static_cast<std::size_t>(total / per_record + 1));
 
   ControlSample out;
+  // The controller sees the sensors' reading; the trace keeps the true states.
+  const bool sensed = sc.sensors.enabled();
+  plant::SensorModel sensors(sc.sensors, config.seed, static_cast<double>(config.controller.period_s));
   for (std::int64_t n = 0; n <= total; ++n) {
     const double t = static_cast<double>(n) * h;
     if (n % per_control == 0) {
-      control(plant.outputs(), static_cast<std::uint64_t>(std::llround(t * 1e6)), out);
+      control(sensed ? sensors.measure(plant.outputs()) : plant.outputs(), static_cast<std::uint64_t>(std::llround(t * 1e6)), out);
     }
     const Eigen::Vector4d& spool_cmd = out.spool_cmd_m;
     const Eigen::Vector4d rho = sc.faults.rho(t);

@@ -2,6 +2,8 @@
 #include <catch2/catch.hpp>
 
 #include "goal_runs.hpp"
+#include "sil/experiment.hpp"
+#include "sil/scenario_file.hpp"
 
 using namespace sftc;
 
@@ -47,4 +49,33 @@ TEST_CASE("APID-SMC beats the SMC baseline on heave and pitch", "[closed-loop]")
     CHECK(apid.heave.rms < smc.heave.rms);
     CHECK(apid.pitch.rms < smc.pitch.rms);
   }
+}
+
+TEST_CASE("With datasheet sensor noise the calibrated APID-SMC still meets the nominal goals",
+          "[closed-loop]") {
+  // Property: sil/scenarios/nominal-datasheet-sensors.toml (noisy sensors, passive-term observer)
+  // keeps RMS ratios ≤ 0.2 / ≤ 0.5 against passive, while noise-free gains on the same noise do not.
+  const sil::ScenarioFile sf =
+      sil::load_scenario_file(SFTC_SOURCE_DIR "/sil/scenarios/nominal-datasheet-sensors.toml");
+  REQUIRE(sf.scenario.sensors.enabled());
+  double period_s = 1e-3;
+  sil::RunConfig cfg;
+  cfg.scenario = sf.scenario;
+  cfg.controller = sil::make_controller_params(*sf.controller, test::kDefaultTau, period_s, sf.gains);
+  const auto controlled = sil::run_in_process(cfg);
+  sil::RunConfig uncalibrated = cfg;
+  uncalibrated.controller = *sil::controller_variant("apid-smc", test::kDefaultTau);
+  const auto naive = sil::run_in_process(uncalibrated);
+  const auto passive = test::run("nominal", "passive", kSeed);
+  REQUIRE(controlled.finite);
+  const auto p = sil::compute_metrics(passive.trace);
+  const auto r = test::ratios(sil::compute_metrics(controlled.trace), p);
+  CHECK(r.heave <= kDisplacementRatioMax);
+  CHECK(r.pitch <= kDisplacementRatioMax);
+  CHECK(r.roll <= kDisplacementRatioMax);
+  CHECK(r.acc_heave <= kAccelerationRatioMax);
+  CHECK(r.acc_pitch <= kAccelerationRatioMax);
+  CHECK(r.acc_roll <= kAccelerationRatioMax);
+  // The noise is strong enough to matter: differentiating it breaks the goal.
+  CHECK(test::ratios(sil::compute_metrics(naive.trace), p).roll > kDisplacementRatioMax);
 }

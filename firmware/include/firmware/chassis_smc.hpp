@@ -28,7 +28,8 @@ class ChassisSmc {
       : ChassisSmc(gains, gains, vehicle) {}
   /// `fault_gains` are blended in by step()'s fault_blend (gain scheduling on ρ̂).
   ChassisSmc(const ChassisSmcGains& gains, const ChassisSmcGains& fault_gains,
-             const VehicleParams& vehicle);
+             const VehicleParams& vehicle, Real passive_filter_s = Real(0),
+             Real passive_observer_hz = Real(0));
 
   void reset();
   /// Desired generalized actuator forces [u_z N, u_θ N·m, u_φ N·m] for this period;
@@ -47,6 +48,10 @@ class ChassisSmc {
   Mat34 w_ = Mat34::Zero();
   Vec3 inertia_ = Vec3::Ones();  // (M, I_yy, I_xx)
   Real piston_area_m2_ = 0;
+  Real passive_filter_s_ = 0;
+  Real observer_l1_ = 0;  ///< 2ζω of the disturbance observer [1/s] (0: time-delay estimate)
+  Real observer_l2_ = 0;  ///< ω² [1/s²]
+  Vec3 rate_estimate_ = Vec3::Zero();
   Vec3 prev_rate_ = Vec3::Zero();
   Vec4 prev_pressure_pa_ = Vec4::Zero();
   Vec3 passive_ = Vec3::Zero();

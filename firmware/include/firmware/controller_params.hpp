@@ -93,6 +93,12 @@ struct ControllerParams {
       to_real(1e-3);  ///< control period T (1 kHz default; 1e-4 for the paper's setting)
   VehicleParams vehicle = kNominalVehicle;  ///< the controller's (nominal) model
   ChassisSmcGains smc{};
+  /// First-order low-pass time constant on the chassis SMC's time-delay estimate of the passive
+  /// body accelerations [s]; it differentiates the measured rates, so it carries their noise / T.
+  Real passive_filter_s = to_real(0.0);
+  /// > 0: estimate the passive accelerations with a second-order disturbance observer of this
+  /// bandwidth [Hz] on the measured rates instead (no differentiation of the noisy rates).
+  Real passive_observer_hz = to_real(0.0);
   /// The chassis SMC gains with a weak corner (blended in by faults.schedule_smc_gains).
   ChassisSmcGains smc_fault{{to_real(8.215), to_real(3.01), to_real(16.9)},
                             {to_real(3.6), to_real(5.114), to_real(4.408)},

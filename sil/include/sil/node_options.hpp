@@ -18,6 +18,8 @@ struct NodeOptions {
   CLI::Option* o_seed = nullptr;
   CLI::Option* o_duration = nullptr;
   CLI::Option* o_out = nullptr;
+  std::string sensors;
+  CLI::Option* o_sensors = nullptr;
 
   void add_to(CLI::App& app) {
     app.add_option("--bus", bus, "vcan0 (a SocketCAN interface), udp:PORT or inproc")->required();
@@ -29,6 +31,7 @@ struct NodeOptions {
     app.add_option("--period", run.period_s, "control period [s]");
     app.add_option("--set", run.sets, "controller parameter override key=value");
     o_out = app.add_option("--out", out_dir, "output folder");
+    o_sensors = app.add_option("--sensors", sensors, "off or datasheet (sensor noise; default: the scenario's)");
   }
   /// Copies what was given into `run` (call after parsing).
   void finish() {
@@ -36,6 +39,7 @@ struct NodeOptions {
     if (*o_seed) run.seed = seed;
     if (*o_duration) run.duration_s = duration;
     if (*o_out) run.out_dir = out_dir;
+    if (*o_sensors) run.sensors = sensors;
   }
 };
 

@@ -8,6 +8,7 @@
 #include "plant/fault_schedule.hpp"
 #include "plant/plant.hpp"
 #include "plant/road.hpp"
+#include "plant/sensors.hpp"
 #include "plant/uncertainty.hpp"
 
 namespace sftc::sil {
@@ -20,6 +21,7 @@ struct Scenario {
   bool uncertain = false;  ///< draw the true vehicle from the seed (model.md §8.3)
   plant::UncertaintySpec uncertainty{};
   plant::PlantOptions plant{};
+  plant::SensorSpec sensors{};  ///< noise, bias, delay per measured output; off by default
 };
 
 /// Built-in scenarios: nominal, uncertain, fault-fr, fault-fl, fault-rr, fault-rl, synchronous-faults.
