@@ -11,7 +11,8 @@ add_library(sftc_sil_core
   src/experiment.cpp
   src/run_output.cpp
   src/candump_log.cpp
-  src/plant_link.cpp)
+  src/plant_link.cpp
+  src/realtime.cpp)
 target_include_directories(sftc_sil_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sftc_sil_core PUBLIC sftc_plant sftc_firmware sftc_ecu_app sftc_hal_inmemory nlohmann_json::nlohmann_json
   tomlplusplus::tomlplusplus PRIVATE sftc_warnings)

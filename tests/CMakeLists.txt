@@ -101,3 +101,7 @@ add_test(NAME sil_bus_udp_trace_is_bit_identical_to_inproc
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sil/bus_determinism.sh $<TARGET_FILE:sftc-sil>
           ${Python3_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/bus_determinism)
 set_tests_properties(sil_bus_udp_trace_is_bit_identical_to_inproc PROPERTIES LABELS bus)
+add_test(NAME sil_realtime_mode_runs_the_loop_on_the_wall_clock
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sil/realtime_run.sh $<TARGET_FILE:sftc-sil>
+          ${Python3_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/realtime_run)
+set_tests_properties(sil_realtime_mode_runs_the_loop_on_the_wall_clock PROPERTIES LABELS bus)

@@ -13,6 +13,8 @@
 
 #include "hal/linux/bus_factory.hpp"
 #include "sil/candump_log.hpp"
+#include "sil/realtime.hpp"
+#include "protocol/suspension_dbc.hpp"
 
 namespace sftc::sil {
 namespace {
@@ -83,8 +85,9 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
 
   std::vector<std::string> common{"--bus", bus};
   common.insert(common.end(), request.child_args.begin(), request.child_args.end());
+  if (request.realtime) common.insert(common.end(), {"--mode", "realtime", "--out", request.out_dir});
   auto plant_args = common;
-  plant_args.insert(plant_args.end(), {"--out", request.out_dir});
+  if (!request.realtime) plant_args.insert(plant_args.end(), {"--out", request.out_dir});
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);
   const pid_t ecu = spawn(sibling("sftc-ecu"), common);
@@ -92,10 +95,21 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
   const pid_t plant = spawn(sibling("sftc-plant"), plant_args);
 
   int plant_status = 0;
-  bool plant_done = false, ecu_failed = false;
+  bool plant_done = false, ecu_failed = false, ecu_done = false;
+  // Sensor frame to command frame, as an observer on the bus sees them (kernel receive times).
+  TimingStats latency_us;
+  std::uint64_t last_sensors_us = 0;
   const auto drain = [&] {
     hal::CanFrame f;
-    while (recorder->receive(f) == hal::ErrorCode::kOk) log << format_candump_line(f.timestamp_us, iface, f) << '\n';
+    while (recorder->receive(f) == hal::ErrorCode::kOk) {
+      log << format_candump_line(f.timestamp_us, iface, f) << '\n';
+      if (f.id == protocol::dbc::kSensors.can_id) last_sensors_us = f.timestamp_us;
+      if (f.id == protocol::dbc::kValveCommand.can_id && last_sensors_us != 0) {
+        // The first command after a sensor frame answers it; one without a new frame is stale.
+        latency_us.add(static_cast<double>(f.timestamp_us) - static_cast<double>(last_sensors_us));
+        last_sensors_us = 0;
+      }
+    }
   };
   while (!plant_done && g_interrupted == 0) {
     // Drain in batches: waking per frame would steal the cores the lockstep pair spins on. At
@@ -105,14 +119,18 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
     drain();
     int status = 0;
     if (waitpid(plant, &plant_status, WNOHANG) == plant) plant_done = true;
-    if (waitpid(ecu, &status, WNOHANG) == ecu) {
-      ecu_failed = true;
-      break;
+    if (!ecu_done && waitpid(ecu, &status, WNOHANG) == ecu) {
+      // Exit 0 is the ECU's idle stop (the plant may still be writing its trace, slowly in a VM).
+      ecu_done = true;
+      if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        ecu_failed = true;
+        break;
+      }
     }
   }
   drain();
   if (!plant_done) kill(plant, SIGTERM), waitpid(plant, &plant_status, 0);
-  if (!ecu_failed) kill(ecu, SIGTERM), waitpid(ecu, nullptr, 0);
+  if (!ecu_done) kill(ecu, SIGTERM), waitpid(ecu, nullptr, 0);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   if (g_interrupted != 0 || ecu_failed || !WIFEXITED(plant_status) || WEXITSTATUS(plant_status) > 1) {
@@ -124,6 +142,12 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
     std::cerr << "error: " << recorder->counters().rx_dropped
               << " frames were lost before reaching bus.log (receive buffer overflow)\n";
     return 1;
+  }
+  if (request.realtime) {
+    std::cerr << "sftc-sil: sensor frame -> command frame latency " << latency_us.summary() << "\n";
+    std::ofstream j(request.out_dir + "/bus_latency.json");
+    j << "{\"sensor_to_command_us\": {\"n\": " << latency_us.count() << ", \"p50\": " << latency_us.percentile(50)
+      << ", \"p99\": " << latency_us.percentile(99) << ", \"max\": " << latency_us.max() << "}}\n";
   }
   std::ifstream trace(request.out_dir + "/trace.csv");
   const std::string what = read_trace_csv(trace, request.out_dir + "/trace.csv", result.trace);

@@ -1,15 +1,19 @@
 // sftc-ecu: the firmware ECU application behind the Linux HAL, on a CAN bus. Lockstep: one control
-// cycle per SYNC frame, time taken from the SYNC step (the plant owns simulated time).
+// cycle per SYNC frame, time taken from the SYNC step (the plant owns simulated time). Real time:
+// a fixed-rate loop on absolute deadlines, started by the plant's first SENSORS frame.
 #include <poll.h>
 
 #include <CLI/CLI.hpp>
 #include <csignal>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "app/ecu_app.hpp"
 #include "hal/linux/bus_factory.hpp"
 #include "sil/experiment.hpp"
 #include "sil/node_options.hpp"
+#include "sil/realtime.hpp"
 #include "sil/wait_readable.hpp"
 
 using namespace sftc;
@@ -18,6 +22,40 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int /*signal*/) { g_stop = 1; }
 constexpr int kIdleTimeout_ms = 10000;  // no frame for this long: the plant is gone, exit
+
+void print_counters(const app::EcuApp& ecu) {
+  const auto& c = ecu.counters();
+  std::cerr << "sftc-ecu: " << c.commands_sent << " commands, " << c.sensor_frames << " sensor frames, rejected "
+            << c.bad_crc << " crc / " << c.bad_counter << " counter / " << c.out_of_range << " range, "
+            << c.missed_cycles << " missed cycles\n";
+}
+
+int run_realtime(app::EcuApp& ecu, hal::CanPort& port, std::uint64_t period_us, std::uint64_t window_us,
+                 int priority, const sil::NodeOptions& opt) {
+  sil::enter_realtime("sftc-ecu", priority);
+  sil::EcuRealtimeOptions o;
+  o.period_us = period_us;
+  o.sensor_window_us = window_us;
+  sil::EcuRealtimeReport r;
+  sil::run_ecu_realtime(ecu, port, o, g_stop, r);
+  print_counters(ecu);
+  std::cerr << "sftc-ecu: realtime " << r.cycles << " cycles, " << r.missed_deadlines << " missed deadlines, "
+            << r.stale_cycles << " without a fresh sensor frame; wake lateness " << r.wake_lateness_us.summary()
+            << "; compute " << r.compute_us.summary() << "\n";
+  if (opt.run.out_dir) {
+    std::filesystem::create_directories(*opt.run.out_dir);
+    std::ofstream j(*opt.run.out_dir + "/ecu_timing.json");
+    const auto stats = [](const sil::TimingStats& s) {
+      return "{\"n\": " + std::to_string(s.count()) + ", \"p50\": " + std::to_string(s.percentile(50)) +
+             ", \"p99\": " + std::to_string(s.percentile(99)) + ", \"max\": " + std::to_string(s.max()) + "}";
+    };
+    j << "{\"cycles\": " << r.cycles << ", \"missed_deadlines\": " << r.missed_deadlines
+      << ", \"stale_cycles\": " << r.stale_cycles << ",\n \"wake_lateness_us\": " << stats(r.wake_lateness_us)
+      << ",\n \"period_us\": " << stats(r.period_us) << ",\n \"compute_us\": " << stats(r.compute_us) << "}\n";
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -25,9 +63,14 @@ int main(int argc, char** argv) {
   sil::NodeOptions opt;
   opt.add_to(app);
   std::string mode = "lockstep";
-  app.add_option("--mode", mode, "lockstep (default); realtime is not implemented yet")
-      ->check(CLI::IsMember({"lockstep"}));
-  app.footer("Exit status: 0 stopped by SIGINT/SIGTERM or idle, 2 usage or bus error.");
+  app.add_option("--mode", mode, "lockstep (default: one cycle per SYNC) or realtime (fixed rate)")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  int priority = 80;
+  app.add_option("--priority", priority, "SCHED_FIFO priority in realtime mode (when permitted)");
+  std::uint64_t window_us = 500;
+  app.add_option("--sensor-window", window_us, "realtime: wait after a deadline for its SENSORS frame [us]");
+  app.footer("Realtime writes DIR/ecu_timing.json (with --out). Exit status: 0 stopped by SIGINT/SIGTERM "
+             "or idle (realtime: the plant went quiet), 2 usage or bus error.");
   CLI11_PARSE(app, argc, argv);
   opt.finish();
   if (!opt.run.controller) opt.run.controller = "apid-smc";
@@ -49,6 +92,7 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   app::EcuApp ecu(e.params, fw::SupervisorConfig{});
   const auto period_us = static_cast<std::uint64_t>(std::llround(e.period_s * 1e6));
+  if (mode == "realtime") return run_realtime(ecu, *port, period_us, window_us, priority, opt);
   pollfd pfd{port->read_fd(), POLLIN, 0};
   while (g_stop == 0) {
     if (!sil::wait_readable(pfd, kIdleTimeout_ms)) break;  // idle: nobody drives us any more
@@ -58,9 +102,6 @@ int main(int argc, char** argv) {
       if (ecu.on_frame(frame, step)) ecu.run_cycle(step, static_cast<std::uint64_t>(step) * period_us, *port);
     }
   }
-  const auto& c = ecu.counters();
-  std::cerr << "sftc-ecu: " << c.commands_sent << " commands, " << c.sensor_frames << " sensor frames, rejected "
-            << c.bad_crc << " crc / " << c.bad_counter << " counter / " << c.out_of_range << " range, "
-            << c.missed_cycles << " missed cycles\n";
+  print_counters(ecu);
   return 0;
 }

@@ -68,6 +68,10 @@ int main(int argc, char** argv) {
   r->add_option("--period", run.period_s, "control period [s] (default 1e-3; 1e-4 = the paper's)");
   auto* o_out = r->add_option("--out", out_dir, "output folder (default out/run/<scenario>-<controller>)");
   r->add_option("--set", run.sets, "controller parameter override key=value (repeatable)");
+  r->add_option("--mode", run.mode,
+                "lockstep (default: the plant owns simulated time, as fast as the pair runs) or "
+                "realtime (both processes on the wall clock; DIR/ecu_timing.json, DIR/bus_latency.json)")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
   r->add_option("--sensors", run.sensors,
                 "sensor emulation: off or datasheet (noise of a production sensor set, README "
                 "\"Sensor emulation\"); default: the scenario's [sensors], else off")

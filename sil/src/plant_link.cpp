@@ -10,7 +10,6 @@
 #include "sil/candump_log.hpp"
 
 namespace sftc::sil {
-namespace {
 
 using app::frame_for;
 
@@ -26,6 +25,8 @@ protocol::SensorFrame sensor_frame(const plant::Outputs& y) {
   s.roll_rate_radps = static_cast<float>(y[9]);
   return s;
 }
+
+namespace {
 
 /// The simulated clock of a lockstep run: the plant's time.
 class StepClock final : public hal::MonotonicClock {

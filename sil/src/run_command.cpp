@@ -129,12 +129,15 @@ int run_command(const RunOptions& o) {
     auto passive_f = std::async(std::launch::async, [&] { return run_in_process(passive_config(e)); });
     auto nominal_f = std::async(faults ? std::launch::async : std::launch::deferred,
                                 [&] { return faults ? run_in_process(nominal_config(e)) : RunResult{}; });
+    if (o.mode == "realtime" && (!o.bus || *o.bus == "inproc")) {
+      throw std::invalid_argument("--mode realtime needs two processes on a bus: --bus udp:PORT or a SocketCAN interface");
+    }
     if (o.bus && *o.bus == "inproc") {
       std::filesystem::create_directories(out_dir);
       std::ofstream log(out_dir + "/bus.log");
       run = run_lockstep_in_process(run_config(e), &log);
     } else if (o.bus) {
-      BusRunRequest request{*o.bus, child_args(o, e), out_dir};
+      BusRunRequest request{*o.bus, child_args(o, e), out_dir, o.mode == "realtime"};
       if (const int rc = run_over_bus(request, run); rc != 0) return rc;
     } else {
       run = run_in_process(run_config(e));

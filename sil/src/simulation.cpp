@@ -26,6 +26,20 @@ void copy_to(std::array<double, N>& dst, const V& src) {
 
 }  // namespace
 
+TraceRow trace_row(double t_s, const plant::Plant& plant, const Eigen::Vector4d& spool_cmd_m,
+                   const Eigen::Vector4d& rho, const ControlSample& control) {
+  TraceRow row;
+  row.t_s = t_s;
+  copy_to(row.x, plant.state());
+  copy_to(row.spool_cmd_m, spool_cmd_m);
+  copy_to(row.rho, rho);
+  copy_to(row.pressure_ref_pa, control.pressure_ref_pa);
+  copy_to(row.rho_hat, control.rho_hat);
+  copy_to(row.road_m, plant.road().heights(t_s));
+  copy_to(row.body_accel, plant.body_acceleration());
+  return row;
+}
+
 VehicleParams true_vehicle(const Scenario& scenario, std::uint64_t seed, double nominal_tau_s) {
   VehicleParams nominal = kNominalVehicle;
   nominal.spool_tau_s = nominal_tau_s;
@@ -69,18 +83,7 @@ RunResult run_loop(const RunConfig& config, const ControlFn& control) {
     }
     const Eigen::Vector4d& spool_cmd = out.spool_cmd_m;
     const Eigen::Vector4d rho = sc.faults.rho(t);
-    if (n % per_record == 0) {
-      TraceRow row;
-      row.t_s = t;
-      copy_to(row.x, plant.state());
-      copy_to(row.spool_cmd_m, spool_cmd);
-      copy_to(row.rho, rho);
-      copy_to(row.pressure_ref_pa, out.pressure_ref_pa);
-      copy_to(row.rho_hat, out.rho_hat);
-      copy_to(row.road_m, plant.road().heights(t));
-      copy_to(row.body_accel, plant.body_acceleration());
-      result.trace.push_back(row);
-    }
+    if (n % per_record == 0) result.trace.push_back(trace_row(t, plant, spool_cmd, rho, out));
     if (n == total) break;
     plant.step(rho.cwiseProduct(spool_cmd));
     if (!plant.state().allFinite()) {

@@ -12,6 +12,7 @@ struct BusRunRequest {
   std::string bus;                      ///< as given: udp:PORT or a SocketCAN interface
   std::vector<std::string> child_args;  ///< experiment options both children get
   std::string out_dir;
+  bool realtime = false;  ///< both children on the wall clock (--mode realtime)
 };
 
 /// 0 and `result` filled on success; otherwise prints why and returns the exit code (1 a child

@@ -9,6 +9,7 @@
 #include "hal/can_port.hpp"
 #include "plant/plant.hpp"
 #include "protocol/e2e.hpp"
+#include "protocol/messages.hpp"
 #include "sil/simulation.hpp"
 
 namespace sftc::sil {
@@ -41,6 +42,9 @@ class PlantLink {
   Eigen::Vector4d rho_hat_ = Eigen::Vector4d::Ones();
   PlantLinkCounters counters_{};
 };
+
+/// y as the SENSORS frame's signals (float, SI).
+protocol::SensorFrame sensor_frame(const plant::Outputs& y);
 
 /// Lockstep SIL in one process over the in-memory bus: plant, ECU app and a recorder on one bus,
 /// every signal through the CAN codec. `log` (optional) receives every frame as a candump line.

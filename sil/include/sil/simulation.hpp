@@ -38,6 +38,10 @@ struct ControlSample {
 /// y(t_k) and t_k [us] in, this period's command out; called once per control period.
 using ControlFn = std::function<void(const plant::Outputs& y, std::uint64_t t_us, ControlSample& out)>;
 
+/// One trace row of the plant at t_s with the command applied (spool_cmd_m, before ρ).
+TraceRow trace_row(double t_s, const plant::Plant& plant, const Eigen::Vector4d& spool_cmd_m,
+                   const Eigen::Vector4d& rho, const ControlSample& control);
+
 /// The plant loop with any controller side: in process (run_in_process), or over a bus.
 RunResult run_loop(const RunConfig& config, const ControlFn& control);
 
