@@ -12,7 +12,8 @@ add_library(sftc_sil_core
   src/run_output.cpp
   src/candump_log.cpp
   src/plant_link.cpp
-  src/realtime.cpp)
+  src/realtime.cpp
+  src/fault_injection.cpp)
 target_include_directories(sftc_sil_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sftc_sil_core PUBLIC sftc_plant sftc_firmware sftc_ecu_app sftc_hal_inmemory nlohmann_json::nlohmann_json
   tomlplusplus::tomlplusplus PRIVATE sftc_warnings)
@@ -37,3 +38,6 @@ add_executable(sftc-ecu src/ecu_main.cpp)
 target_link_libraries(sftc-ecu PRIVATE sftc_sil_core sftc_sil_run sftc_hal_linux CLI11::CLI11 sftc_warnings)
 add_executable(sftc-plant src/plant_main.cpp)
 target_link_libraries(sftc-plant PRIVATE sftc_sil_core sftc_sil_run sftc_hal_linux CLI11::CLI11 sftc_warnings)
+# Fault injection between plant and ECU (degradation tests on any transport).
+add_executable(sftc-can-proxy src/proxy_main.cpp)
+target_link_libraries(sftc-can-proxy PRIVATE sftc_sil_core sftc_hal_linux CLI11::CLI11 sftc_warnings)

@@ -45,7 +45,7 @@ target_link_libraries(sftc_plant_tests PRIVATE sftc_plant sftc_catch_main sftc_w
 catch_discover_tests(sftc_plant_tests)
 
 add_executable(sftc_sil_tests sil/test_metrics.cpp sil/test_candump_log.cpp sil/test_lockstep_bus.cpp
-  sil/test_plant_link_degradation.cpp sil/test_scenario_sensors.cpp)
+  sil/test_plant_link_degradation.cpp sil/test_scenario_sensors.cpp sil/test_fault_injection.cpp)
 target_link_libraries(sftc_sil_tests PRIVATE sftc_sil_core sftc_catch_main sftc_warnings)
 catch_discover_tests(sftc_sil_tests)
 

@@ -44,6 +44,34 @@ pid_t spawn(const std::string& exe, const std::vector<std::string>& args) {
   _exit(127);
 }
 
+/// The bus behind the fault-injecting proxy: the next udp range, or the next vcan (created as
+/// root when missing). Empty and `error` when there is none.
+std::string ecu_side_bus(const std::string& bus, std::string& error) {
+  if (bus.rfind("udp:", 0) == 0) {
+    const int port = std::stoi(bus.substr(4)) + 4;
+    if (port > 65535 - 4) {
+      error = "no udp range above " + bus + " for the ECU's side";
+      return {};
+    }
+    return "udp:" + std::to_string(port);
+  }
+  const auto digits = bus.find_last_not_of("0123456789");
+  if (digits == std::string::npos || digits + 1 == bus.size()) {
+    error = "the ECU's side of " + bus + " must be the next interface (e.g. vcan0 -> vcan1); " + bus +
+            " has no number";
+    return {};
+  }
+  const std::string next = bus.substr(0, digits + 1) + std::to_string(std::stoi(bus.substr(digits + 1)) + 1);
+  if (geteuid() == 0 && next.rfind("vcan", 0) == 0) {
+    const std::string cmd = "ip link add dev " + next + " type vcan 2>/dev/null; ip link set up " + next + " 2>/dev/null";
+    if (std::system(cmd.c_str()) != 0) {
+      error = "cannot create " + next;
+      return {};
+    }
+  }
+  return next;
+}
+
 /// SocketCAN when the kernel has it (creating a vcan interface as root if missing), else the
 /// loopback transport; says which in one line.
 std::unique_ptr<hal::CanPort> open_recorder(std::string& bus_text, std::string& error) {
@@ -88,6 +116,20 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
   if (request.realtime) common.insert(common.end(), {"--mode", "realtime", "--out", request.out_dir});
   auto plant_args = common;
   if (!request.realtime) plant_args.insert(plant_args.end(), {"--out", request.out_dir});
+  pid_t proxy = -1;
+  if (!request.inject.empty()) {
+    const std::string ecu_bus = ecu_side_bus(bus, error);
+    if (ecu_bus.empty()) {
+      std::cerr << "error: --inject: " << error << "\n";
+      return 2;
+    }
+    std::vector<std::string> proxy_args{"--plant-bus", bus, "--ecu-bus", ecu_bus};
+    for (const auto& r : request.inject) proxy_args.insert(proxy_args.end(), {"--inject", r});
+    proxy = spawn(sibling("sftc-can-proxy"), proxy_args);
+    common[1] = ecu_bus;
+    // Commands the proxy drops must not stall the lockstep plant for the default second.
+    plant_args.insert(plant_args.end(), {"--command-timeout", "50"});
+  }
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);
   const pid_t ecu = spawn(sibling("sftc-ecu"), common);
@@ -131,6 +173,7 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
   drain();
   if (!plant_done) kill(plant, SIGTERM), waitpid(plant, &plant_status, 0);
   if (!ecu_done) kill(ecu, SIGTERM), waitpid(ecu, nullptr, 0);
+  if (proxy > 0) kill(proxy, SIGTERM), waitpid(proxy, nullptr, 0);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   if (g_interrupted != 0 || ecu_failed || !WIFEXITED(plant_status) || WEXITSTATUS(plant_status) > 1) {

@@ -72,6 +72,9 @@ int main(int argc, char** argv) {
                 "lockstep (default: the plant owns simulated time, as fast as the pair runs) or "
                 "realtime (both processes on the wall clock; DIR/ecu_timing.json, DIR/bus_latency.json)")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
+  r->add_option("--inject", run.inject,
+                "fault between plant and ECU through sftc-can-proxy, repeatable: KIND:MESSAGE@FIRST[-LAST] "
+                "(KIND drop|crc|repeat|jump|range|delay; MESSAGE sensors|sync|command|status; frame indices)");
   r->add_option("--sensors", run.sensors,
                 "sensor emulation: off or datasheet (noise of a production sensor set, README "
                 "\"Sensor emulation\"); default: the scenario's [sensors], else off")

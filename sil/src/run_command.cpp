@@ -132,12 +132,15 @@ int run_command(const RunOptions& o) {
     if (o.mode == "realtime" && (!o.bus || *o.bus == "inproc")) {
       throw std::invalid_argument("--mode realtime needs two processes on a bus: --bus udp:PORT or a SocketCAN interface");
     }
+    if (!o.inject.empty() && (!o.bus || *o.bus == "inproc")) {
+      throw std::invalid_argument("--inject needs the processes on a bus: --bus udp:PORT or a SocketCAN interface");
+    }
     if (o.bus && *o.bus == "inproc") {
       std::filesystem::create_directories(out_dir);
       std::ofstream log(out_dir + "/bus.log");
       run = run_lockstep_in_process(run_config(e), &log);
     } else if (o.bus) {
-      BusRunRequest request{*o.bus, child_args(o, e), out_dir, o.mode == "realtime"};
+      BusRunRequest request{*o.bus, child_args(o, e), out_dir, o.mode == "realtime", o.inject};
       if (const int rc = run_over_bus(request, run); rc != 0) return rc;
     } else {
       run = run_in_process(run_config(e));

@@ -13,6 +13,9 @@ struct BusRunRequest {
   std::vector<std::string> child_args;  ///< experiment options both children get
   std::string out_dir;
   bool realtime = false;  ///< both children on the wall clock (--mode realtime)
+  /// Fault rules for sftc-can-proxy (sil/fault_injection.hpp); when given, the ECU sits on a
+  /// second bus (udp:PORT+4, or the next vcan) behind the proxy, and bus.log is the plant's side.
+  std::vector<std::string> inject;
 };
 
 /// 0 and `result` filled on success; otherwise prints why and returns the exit code (1 a child

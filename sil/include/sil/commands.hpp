@@ -22,7 +22,8 @@ struct RunOptions {
   std::optional<std::string> out_dir;  ///< default out/run/<scenario>-<controller>
   std::vector<std::string> sets;       ///< key=value
   std::string mode = "lockstep";       ///< or "realtime" (bus processes on the wall clock)
-  std::optional<std::string> sensors;  ///< "off" or "datasheet": replaces the scenario's [sensors]
+  std::optional<std::string> sensors;
+  std::vector<std::string> inject;     ///< fault rules for sftc-can-proxy between plant and ECU  ///< "off" or "datasheet": replaces the scenario's [sensors]
   std::optional<std::string> bus;      ///< none: the direct in-process run; "inproc": lockstep over
                                        ///< the in-memory CAN bus through the codec
 };
