@@ -24,6 +24,12 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 add_subdirectory(hal)
 add_subdirectory(firmware)
 
+# Cross targets (tools/toolchains set SFTC_TARGET): the target images and tests of tests/target.
+if(DEFINED SFTC_TARGET)
+  enable_testing()
+  add_subdirectory(tests/target)
+endif()
+
 if(SFTC_BUILD_HOST)
   find_package(CLI11 REQUIRED)
   find_package(nlohmann_json 3.11 REQUIRED)
@@ -33,4 +39,7 @@ if(SFTC_BUILD_HOST)
   add_subdirectory(sil)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(SFTC_BUILD_HOST)
+  add_subdirectory(tests/target/host)  # the golden-vector generator the target tests replay
 endif()

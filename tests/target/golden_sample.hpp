@@ -1,0 +1,16 @@
+#pragma once
+// The controller input of one golden record.
+#include "firmware/controller.hpp"
+#include "golden_format.hpp"
+
+namespace sftc::golden {
+
+inline fw::SensorSample sample_of(const Record& r) {
+  fw::SensorSample s;
+  s.pressure_pa = fw::Vec4(r.y[0], r.y[1], r.y[2], r.y[3]);
+  s.pose = fw::Vec3(r.y[4], r.y[5], r.y[6]);
+  s.rate = fw::Vec3(r.y[7], r.y[8], r.y[9]);
+  return s;
+}
+
+}  // namespace sftc::golden
