@@ -50,7 +50,8 @@ ErrorCode UdpCanPort::open(const Config& config, std::string& error) {
   }
   const std::uint32_t last_port =
       static_cast<std::uint32_t>(config.base_port) + config.endpoint_count - 1U;
-  if (config.base_port == 0 || config.endpoint_count < 2 || last_port > 65535U) {
+  if (config.base_port == 0 || config.endpoint_count < 2 || config.endpoint_count > kMaxEndpointCount ||
+      last_port > 65535U) {
     error = "udp: port range [" + std::to_string(config.base_port) + ", " +
             std::to_string(last_port + 1U) + ") must lie within 1..65535 and hold >= 2 ports";
     return ErrorCode::kInvalidArgument;
@@ -96,12 +97,26 @@ ErrorCode UdpCanPort::send(const CanFrame& frame) {
   const std::size_t size = encode_udp_can_datagram(frame, datagram);
   bool would_block = false;
   bool failed = false;
-  for (std::uint32_t i = 0; i < endpoint_count_; ++i) {
+  // One sendmmsg for every peer: the fan-out costs one system call per frame, not one per peer.
+  std::array<sockaddr_in, kMaxEndpointCount> peers{};
+  std::array<iovec, kMaxEndpointCount> iov{};
+  std::array<mmsghdr, kMaxEndpointCount> msgs{};
+  unsigned count = 0;
+  for (std::uint32_t i = 0; i < endpoint_count_ && count < kMaxEndpointCount; ++i) {
     const auto port = static_cast<std::uint16_t>(base_port_ + i);
     if (port == bound_port_ && !receive_own_) continue;
-    const sockaddr_in peer = loopback_endpoint(address_, port);
-    if (sendto(fd_, datagram.data(), size, 0, reinterpret_cast<const sockaddr*>(&peer),
-               sizeof(peer)) >= 0) {
+    peers[count] = loopback_endpoint(address_, port);
+    iov[count] = iovec{datagram.data(), size};
+    msgs[count].msg_hdr.msg_name = &peers[count];
+    msgs[count].msg_hdr.msg_namelen = sizeof(sockaddr_in);
+    msgs[count].msg_hdr.msg_iov = &iov[count];
+    msgs[count].msg_hdr.msg_iovlen = 1;
+    ++count;
+  }
+  for (unsigned sent = 0; sent < count;) {
+    const int n = sendmmsg(fd_, msgs.data() + sent, count - sent, 0);
+    if (n > 0) {
+      sent += static_cast<unsigned>(n);
       continue;
     }
     if (errno == EAGAIN || errno == EWOULDBLOCK || errno == ENOBUFS) {
@@ -109,6 +124,7 @@ ErrorCode UdpCanPort::send(const CanFrame& frame) {
     } else if (errno != ECONNREFUSED) {  // a stale ICMP "port unreachable" from an empty slot
       failed = true;
     }
+    ++sent;  // that peer missed the frame; go on with the others
   }
   // A full socket buffer may have cost only some peers the frame; it is reported (and counted)
   // as a dropped send all the same, so a sender that retries never goes unnoticed.

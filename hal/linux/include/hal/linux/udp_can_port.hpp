@@ -18,11 +18,12 @@ namespace sftc::hal {
 class UdpCanPort final : public CanPort {
  public:
   static constexpr std::uint16_t kDefaultEndpointCount = 4;
+  static constexpr std::uint16_t kMaxEndpointCount = 16;
 
   struct Config {
     std::string address = "127.0.0.1";  ///< must be in 127.0.0.0/8
     std::uint16_t base_port = 0;
-    std::uint16_t endpoint_count = kDefaultEndpointCount;  ///< processes the bus can hold (>= 2)
+    std::uint16_t endpoint_count = kDefaultEndpointCount;  ///< processes the bus can hold (2..16)
     bool receive_own_messages = false;
   };
 
