@@ -105,3 +105,16 @@ add_test(NAME sil_realtime_mode_runs_the_loop_on_the_wall_clock
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sil/realtime_run.sh $<TARGET_FILE:sftc-sil>
           ${Python3_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/realtime_run)
 set_tests_properties(sil_realtime_mode_runs_the_loop_on_the_wall_clock PROPERTIES LABELS bus)
+
+# Real SocketCAN in a VM (tools/vcan-vm: Debian's kernel under qemu TCG, vcan0, candump): the
+# lockstep run of synchronous-faults over vcan0 against the same run over udp on the host. Release
+# only (label vm, left out of the debug preset by tools/run-tests). RUN_SERIAL: the emulated pair
+# spins while waiting for each other, so the VM needs both host cores to finish in ~1-2 min.
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_test(NAME sil_vm_vcan0_synchronous_faults_matches_udp
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/vm_synchronous_faults.sh ${PROJECT_SOURCE_DIR}/tools/vcan-vm
+            $<TARGET_FILE_DIR:sftc-sil> $<TARGET_FILE:sftc_socketcan_loopback_check>
+            ${Python3_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/vm_synchronous_faults)
+  set_tests_properties(sil_vm_vcan0_synchronous_faults_matches_udp PROPERTIES
+    LABELS vm TIMEOUT 600 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+endif()

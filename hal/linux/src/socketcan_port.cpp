@@ -77,6 +77,14 @@ ErrorCode SocketCanPort::open(const Config& config, std::string& error) {
   }
   ifreq request{};
   std::strncpy(request.ifr_name, config.interface_name.c_str(), IFNAMSIZ - 1);
+  if (ioctl(fd, SIOCGIFFLAGS, &request) != 0) return fail(ErrorCode::kIoError, "SIOCGIFFLAGS", fd);
+  if ((request.ifr_flags & IFF_UP) == 0) {
+    // Bound to a down interface every write fails with ENETDOWN: refuse at open, with the fix.
+    error = "socketcan " + config.interface_name + ": interface is down (ip link set up " +
+            config.interface_name + ")";
+    close(fd);
+    return ErrorCode::kInvalidArgument;
+  }
   fd_capable_ =
       ioctl(fd, SIOCGIFMTU, &request) == 0 && request.ifr_mtu >= static_cast<int>(CANFD_MTU);
 

@@ -24,7 +24,7 @@ class SocketCanPort final : public CanPort {
   SocketCanPort& operator=(const SocketCanPort&) = delete;
 
   /// kUnsupported when the kernel has no AF_CAN (EAFNOSUPPORT); kInvalidArgument for an unknown
-  /// interface; the reason in error.
+  /// interface or one that is down (writes would fail with ENETDOWN); the reason in error.
   ErrorCode open(const Config& config, std::string& error);
   /// True when the interface's MTU admits FD frames (CANFD_MTU); FD sends fail otherwise.
   bool fd_capable() const { return fd_capable_; }
