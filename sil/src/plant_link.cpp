@@ -73,8 +73,8 @@ void PlantLink::operator()(const plant::Outputs& y, std::uint64_t /*t_us*/, Cont
   protocol::encode(sensor_frame(y), alive, sensors.data.data(), sensors.data.size());
   hal::CanFrame sync = frame_for(protocol::dbc::kSync);
   protocol::encode(protocol::SyncFrame{step_}, alive, sync.data.data(), sync.data.size());
-  port_.send(sensors);
-  port_.send(sync);
+  const hal::CanFrame frames[] = {sensors, sync};
+  port_.send_all(frames, 2);  // one hand-over: the ECU finds both when it wakes
 
   bool got_command = false;
   for (;;) {

@@ -169,3 +169,32 @@ TEST_CASE("udp CAN bus reports a full range instead of sharing a port") {
   CHECK(one_too_many.open(bus_config(base), error) == ErrorCode::kInvalidArgument);
   CHECK_THAT(error, Catch::Contains("bus full"));
 }
+
+TEST_CASE("udp CAN send_all hands every frame to every other endpoint, in order") {
+  // Property: 6 frames in one call (more than one system-call batch) reach two receivers in
+  // order, and the counters count each frame once; an invalid frame is refused, the rest sent.
+  const std::uint16_t base = free_udp_base_port();
+  REQUIRE(base != 0);
+  UdpCanPort sender, a, b;
+  open_or_fail(sender, bus_config(base));
+  open_or_fail(a, bus_config(base));
+  open_or_fail(b, bus_config(base));
+  std::array<CanFrame, 6> frames{};
+  for (std::size_t i = 0; i < frames.size(); ++i) frames[i] = classic_frame(static_cast<std::uint32_t>(0x100 + i));
+  REQUIRE(sender.send_all(frames.data(), frames.size()) == ErrorCode::kOk);
+  CHECK(sender.counters().tx == frames.size());
+  for (UdpCanPort* r : {&a, &b}) {
+    for (const CanFrame& f : frames) {
+      CanFrame got;
+      REQUIRE(receive_within(*r, got, kDeliveryTimeoutMs) == ErrorCode::kOk);
+      CHECK(same_frame(got, f));
+    }
+  }
+  CanFrame bad = classic_frame(0x123);
+  bad.id = 0x800;  // past the 11-bit range
+  const std::array<CanFrame, 2> mixed{bad, classic_frame(0x124)};
+  CHECK(sender.send_all(mixed.data(), mixed.size()) == ErrorCode::kInvalidFrame);
+  CanFrame got;
+  REQUIRE(receive_within(a, got, kDeliveryTimeoutMs) == ErrorCode::kOk);
+  CHECK(got.id == 0x124);
+}

@@ -1,6 +1,7 @@
 #pragma once
 // The CAN port the firmware app sees. Both calls are non-blocking so the app's fixed-rate loop owns
 // all waiting (poll() on read_fd() on a host, the tick on a target); no exceptions, no heap.
+#include <cstddef>
 #include <cstdint>
 
 #include "hal/can_frame.hpp"
@@ -39,6 +40,16 @@ class CanPort {
   /// Queues one frame; kWouldBlock (counted in tx_dropped) when the queue is full, kBusOff when
   /// the controller is bus-off, kInvalidFrame when frame_is_valid() fails.
   virtual ErrorCode send(const CanFrame& frame) = 0;
+  /// Queues frames in order, as send() each would; a port may hand them over in one go (the
+  /// loopback transport: one system call). Returns the first error, after trying every frame.
+  virtual ErrorCode send_all(const CanFrame* frames, std::size_t count) {
+    ErrorCode first = ErrorCode::kOk;
+    for (std::size_t i = 0; i < count; ++i) {
+      const ErrorCode e = send(frames[i]);
+      if (first == ErrorCode::kOk) first = e;
+    }
+    return first;
+  }
   /// Takes the oldest received frame; kEmpty when none is queued.
   virtual ErrorCode receive(CanFrame& frame) = 0;
   virtual BusState state() const = 0;

@@ -90,31 +90,57 @@ ErrorCode UdpCanPort::open(const Config& config, std::string& error) {
   return ErrorCode::kInvalidArgument;
 }
 
-ErrorCode UdpCanPort::send(const CanFrame& frame) {
+ErrorCode UdpCanPort::send(const CanFrame& frame) { return send_all(&frame, 1); }
+
+ErrorCode UdpCanPort::send_all(const CanFrame* frames, std::size_t count) {
   if (fd_ < 0) return ErrorCode::kNotOpen;
-  if (!frame_is_valid(frame)) return ErrorCode::kInvalidFrame;
-  std::array<std::uint8_t, kUdpCanMaxDatagramBytes> datagram{};
-  const std::size_t size = encode_udp_can_datagram(frame, datagram);
-  bool would_block = false;
-  bool failed = false;
-  // One sendmmsg for every peer: the fan-out costs one system call per frame, not one per peer.
+  std::size_t done = 0;
+  ErrorCode first = ErrorCode::kOk;
+  while (done < count) {  // kMaxBatchFrames frames per system call
+    const std::size_t n = count - done < kMaxBatchFrames ? count - done : kMaxBatchFrames;
+    const ErrorCode e = send_batch(frames + done, n);
+    if (first == ErrorCode::kOk) first = e;
+    done += n;
+  }
+  return first;
+}
+
+ErrorCode UdpCanPort::send_batch(const CanFrame* frames, std::size_t count) {
+  // One sendmmsg for every frame to every peer: the fan-out costs one system call, not one per
+  // peer and frame.
+  std::array<std::array<std::uint8_t, kUdpCanMaxDatagramBytes>, kMaxBatchFrames> datagrams{};
   std::array<sockaddr_in, kMaxEndpointCount> peers{};
-  std::array<iovec, kMaxEndpointCount> iov{};
-  std::array<mmsghdr, kMaxEndpointCount> msgs{};
-  unsigned count = 0;
-  for (std::uint32_t i = 0; i < endpoint_count_ && count < kMaxEndpointCount; ++i) {
+  std::array<iovec, kMaxBatchFrames * kMaxEndpointCount> iov{};
+  std::array<mmsghdr, kMaxBatchFrames * kMaxEndpointCount> msgs{};
+  std::array<bool, kMaxBatchFrames> valid{};
+  unsigned peer_count = 0;
+  for (std::uint32_t i = 0; i < endpoint_count_ && peer_count < kMaxEndpointCount; ++i) {
     const auto port = static_cast<std::uint16_t>(base_port_ + i);
     if (port == bound_port_ && !receive_own_) continue;
-    peers[count] = loopback_endpoint(address_, port);
-    iov[count] = iovec{datagram.data(), size};
-    msgs[count].msg_hdr.msg_name = &peers[count];
-    msgs[count].msg_hdr.msg_namelen = sizeof(sockaddr_in);
-    msgs[count].msg_hdr.msg_iov = &iov[count];
-    msgs[count].msg_hdr.msg_iovlen = 1;
-    ++count;
+    peers[peer_count++] = loopback_endpoint(address_, port);
   }
-  for (unsigned sent = 0; sent < count;) {
-    const int n = sendmmsg(fd_, msgs.data() + sent, count - sent, 0);
+  unsigned count_msgs = 0;
+  bool invalid = false;
+  for (std::size_t f = 0; f < count; ++f) {
+    valid[f] = frame_is_valid(frames[f]);
+    if (!valid[f]) {
+      invalid = true;
+      continue;
+    }
+    const std::size_t size = encode_udp_can_datagram(frames[f], datagrams[f]);
+    for (unsigned p = 0; p < peer_count; ++p) {
+      iov[count_msgs] = iovec{datagrams[f].data(), size};
+      msgs[count_msgs].msg_hdr.msg_name = &peers[p];
+      msgs[count_msgs].msg_hdr.msg_namelen = sizeof(sockaddr_in);
+      msgs[count_msgs].msg_hdr.msg_iov = &iov[count_msgs];
+      msgs[count_msgs].msg_hdr.msg_iovlen = 1;
+      ++count_msgs;
+    }
+  }
+  bool would_block = false;
+  bool failed = false;
+  for (unsigned sent = 0; sent < count_msgs;) {
+    const int n = sendmmsg(fd_, msgs.data() + sent, count_msgs - sent, 0);
     if (n > 0) {
       sent += static_cast<unsigned>(n);
       continue;
@@ -126,17 +152,18 @@ ErrorCode UdpCanPort::send(const CanFrame& frame) {
     }
     ++sent;  // that peer missed the frame; go on with the others
   }
-  // A full socket buffer may have cost only some peers the frame; it is reported (and counted)
+  // A full socket buffer may have cost only some peers a frame; it is reported (and counted)
   // as a dropped send all the same, so a sender that retries never goes unnoticed.
+  if (invalid) return ErrorCode::kInvalidFrame;
   if (would_block) {
-    ++counters_.tx_dropped;
+    counters_.tx_dropped += count;
     return ErrorCode::kWouldBlock;
   }
   if (failed) {
     ++counters_.errors;
     return ErrorCode::kIoError;
   }
-  ++counters_.tx;
+  counters_.tx += count;
   return ErrorCode::kOk;
 }
 

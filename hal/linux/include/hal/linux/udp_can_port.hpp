@@ -46,12 +46,16 @@ class UdpCanPort final : public CanPort {
   const RejectCounters& rejects() const { return rejects_; }
 
   ErrorCode send(const CanFrame& frame) override;
+  ErrorCode send_all(const CanFrame* frames, std::size_t count) override;
   ErrorCode receive(CanFrame& frame) override;
   BusState state() const override { return BusState::kErrorActive; }  // no bus errors on UDP
   const CanCounters& counters() const override { return counters_; }
   int read_fd() const override { return fd_; }
 
  private:
+  static constexpr std::size_t kMaxBatchFrames = 4;
+  ErrorCode send_batch(const CanFrame* frames, std::size_t count);
+
   int fd_ = -1;
   std::uint32_t address_ = 0;  ///< network byte order
   std::uint16_t base_port_ = 0;
