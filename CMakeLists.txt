@@ -8,6 +8,7 @@ project(suspension_ftc VERSION 0.1.0 LANGUAGES CXX)
 #   sil/       the only place that knows about processes and files
 option(SFTC_BUILD_HOST "Build the host plant, SIL runner and tests" ON)
 option(SFTC_FIRMWARE_DOUBLE "Build the firmware core in double instead of float" OFF)
+option(SFTC_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; the fuzz preset)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -23,6 +24,9 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 add_subdirectory(hal)
 add_subdirectory(firmware)
+if(SFTC_FUZZ)
+  add_subdirectory(tests/fuzz)  # the log parsers and frame decoders under libFuzzer (tools/fuzz)
+endif()
 
 # Cross targets (tools/toolchains set SFTC_TARGET): the target images and tests of tests/target.
 if(DEFINED SFTC_TARGET)
@@ -37,6 +41,7 @@ if(SFTC_BUILD_HOST)
   find_package(Catch2 2.13 REQUIRED)
   add_subdirectory(plant)
   add_subdirectory(sil)
+  add_subdirectory(tools/replay)
   enable_testing()
   add_subdirectory(tests)
 endif()

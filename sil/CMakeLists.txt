@@ -1,3 +1,9 @@
+# CAN log files (candump -L, Vector ASC) and DBC files: host code about files, on the frame type only
+# (also built alone by tests/fuzz).
+add_library(sftc_can_log src/candump_log.cpp src/asc_log.cpp src/can_log.cpp src/dbc.cpp)
+target_include_directories(sftc_can_log PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(sftc_can_log PUBLIC sftc_hal PRIVATE sftc_warnings)
+
 # The only place that knows about processes and files: scenarios, the in-process run, traces,
 # metrics, the sftc-sil command.
 add_library(sftc_sil_core
@@ -10,12 +16,11 @@ add_library(sftc_sil_core
   src/scenario_file.cpp
   src/experiment.cpp
   src/run_output.cpp
-  src/candump_log.cpp
   src/plant_link.cpp
   src/realtime.cpp
   src/fault_injection.cpp)
 target_include_directories(sftc_sil_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sftc_sil_core PUBLIC sftc_plant sftc_firmware sftc_ecu_app sftc_hal_inmemory nlohmann_json::nlohmann_json
+target_link_libraries(sftc_sil_core PUBLIC sftc_can_log sftc_plant sftc_firmware sftc_ecu_app sftc_hal_inmemory nlohmann_json::nlohmann_json
   tomlplusplus::tomlplusplus PRIVATE sftc_warnings)
 
 find_package(Threads REQUIRED)

@@ -95,6 +95,7 @@ endif()
 
 add_subdirectory(hal)
 add_subdirectory(protocol)
+add_subdirectory(replay)
 
 # SIL over a bus: udp (two processes) bit-identical to inproc; python-can reads the log.
 add_test(NAME sil_bus_udp_trace_is_bit_identical_to_inproc

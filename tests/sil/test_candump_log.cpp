@@ -44,7 +44,7 @@ TEST_CASE("candump lines round-trip through the parser", "[candump]") {
   for (const CanFrame& f : {classic(0x000, {}), classic(0x10, {1, 2, 3, 4, 5, 6, 7, 8}), fd}) {
     LoggedFrame back;
     REQUIRE(parse_candump_line(format_candump_line(123456789, "vcan0", f), back).empty());
-    CHECK(back.time_us == 123456789U);
+    CHECK(back.time_us() == 123456789U);
     CHECK(back.iface == "vcan0");
     CHECK(back.frame.id == f.id);
     CHECK(back.frame.fd == f.fd);
@@ -56,15 +56,19 @@ TEST_CASE("candump lines round-trip through the parser", "[candump]") {
 // Property: malformed lines are rejected with a reason, and the reader names file and line.
 TEST_CASE("candump reader rejects malformed lines naming file and line", "[candump]") {
   LoggedFrame f;
-  CHECK_FALSE(parse_candump_line("(1.000000) vcan0 12#00", f).empty());    // 2-digit id
-  CHECK_FALSE(parse_candump_line("(1.000000) vcan0 123#001", f).empty());  // odd digits
-  CHECK_FALSE(parse_candump_line("(1.000000) vcan0 123#001122334455667788", f).empty());  // 9 B
-  CHECK_FALSE(parse_candump_line("(1.0) vcan0 123#00", f).empty());  // short fraction
-  CHECK_FALSE(parse_candump_line("(1.000000) vcan0 20000080#0000000000000000", f).empty());
+  CHECK(parse_candump_line("(1.000000) vcan0 12#00", f) ==
+        "id '12' must be 3 (standard) or 8 (extended) hex digits");
+  CHECK(parse_candump_line("(1.000000) vcan0 123#001", f) == "data '001' has an odd number of hex digits");
+  CHECK(parse_candump_line("(1.000000) vcan0 123#001122334455667788", f) ==
+        "payload of 9 bytes is not a valid classic CAN length");
+  CHECK(parse_candump_line("(1.0) vcan0 123#00", f) == "timestamp '1.0' needs 6 or 9 fractional digits, has 1");
+  // Error frames (CAN_ERR_FLAG in an 8-digit id) are read; tests/replay has every form.
+  CHECK(parse_candump_line("(1.000000) vcan0 20000080#0000000000000000", f).empty());
+  CHECK(f.frame.error);
   std::istringstream log("# comment\n(1.000000) vcan0 123#00\n(2.000000) vcan0 XYZ#00\n");
   std::vector<LoggedFrame> frames;
   std::string error;
   CHECK_FALSE(sftc::sil::read_candump_log(log, "bus.log", frames, error));
-  CHECK(error.rfind("bus.log:3: ", 0) == 0);
+  CHECK(error == "bus.log:3: id 'XYZ' is not hexadecimal");
   CHECK(frames.size() == 1);
 }

@@ -16,6 +16,9 @@ struct CanFrame {
   bool extended = false;  ///< 29-bit identifier
   bool fd = false;        ///< CAN FD frame (FDF)
   bool brs = false;       ///< FD bit-rate switch; only meaningful when fd
+  bool esi = false;       ///< FD error state indicator (as received or logged); only when fd
+  bool rtr = false;       ///< classic remote frame: len is the requested length, no data
+  bool error = false;     ///< error frame (SocketCAN CAN_ERR_FLAG): id holds the error class bits
   std::uint8_t len = 0;   ///< payload bytes: 0..8 classic, FD lengths per fd_len_is_valid
   std::array<std::uint8_t, kMaxFdLen> data{};
   std::uint64_t timestamp_us = 0;  ///< receive time on the port's monotonic clock [us]
@@ -43,11 +46,13 @@ constexpr bool frame_len_is_valid(std::uint8_t len, bool fd) {
   return len <= kMaxFdLen && dlc_to_len(len_to_dlc(len)) == len;
 }
 
-/// The checks every port applies before transmitting.
+/// The checks every port applies before transmitting. Remote and error frames appear in logs
+/// only: no port of this protocol transmits them.
 constexpr bool frame_is_valid(const CanFrame& frame) {
   const std::uint32_t max_id = frame.extended ? kMaxExtendedId : kMaxStandardId;
   if (frame.id > max_id) return false;
-  if (frame.brs && !frame.fd) return false;
+  if ((frame.brs || frame.esi) && !frame.fd) return false;
+  if (frame.rtr || frame.error) return false;
   return frame_len_is_valid(frame.len, frame.fd);
 }
 

@@ -1,33 +1,67 @@
 #pragma once
-// candump -L log lines: "(sec.usec) iface frame", frame = "ID#DATA" (classic, 3 or 8 hex digit id),
-// "ID##FDATA" (CAN FD, F = flags nibble: 1 BRS, 2 ESI), readable by can-utils' canplayer and
-// python-can's CanutilsLogReader. Error frames are not produced by the SIL and are rejected on
-// read.
+// candump -L log lines, as can-utils (candump, canplayer, log2asc) and python-can's
+// CanutilsLogReader/Writer use them:
+//   (SEC.FRAC) IFACE FRAME [R|T]
+//   SEC.FRAC  seconds with 6 (us) or 9 (ns) fractional digits
+//   FRAME     ID#DATA       classic data frame: ID 3 hex digits (standard) or 8 (extended);
+//                           an 8-digit ID with CAN_ERR_FLAG (0x20000000) is an error frame
+//             ID#R, ID#Rn   classic remote frame, n = requested length 0..8
+//             ID##FDATA     CAN FD, F = flags nibble: 1 BRS, 2 ESI, 4 FDF (newer kernels)
+//             DATA          hex byte pairs, optionally separated by '.'
+//   R|T       direction (received / transmitted), written by newer can-utils and python-can
+// Lines whose first non-blank character is '#' are comments; blank lines are skipped. Every
+// other line is a frame or an error: nothing else is skipped.
 #include <cstdint>
 #include <iosfwd>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hal/can_frame.hpp"
 
 namespace sftc::sil {
 
+enum class Direction : std::uint8_t { kNone, kRx, kTx };
+
+/// One frame of a log (candump or ASC), with where and when it was seen.
 struct LoggedFrame {
-  std::uint64_t time_us = 0;  ///< log timestamp [us]
-  std::string iface;
-  hal::CanFrame frame{};
+  std::uint64_t time_ns = 0;       ///< log timestamp [ns]
+  std::uint8_t time_digits = 6;    ///< fractional digits it was written with: 6 (us) or 9 (ns)
+  std::string iface;               ///< candump interface name; ASC: the channel number
+  Direction direction = Direction::kNone;
+  hal::CanFrame frame{};           ///< frame.timestamp_us = time_ns / 1000
+  std::uint64_t time_us() const { return time_ns / 1000U; }
 };
+
+/// CAN_ERR_FLAG of SocketCAN: in an 8-digit candump id it marks an error frame.
+constexpr std::uint32_t kCanErrFlag = 0x20000000U;
+
+/// The FRAME field alone, e.g. "123#0011AABB", "01ABCDEF##1001122", "123#R4", "20000080#".
+std::string format_candump_frame(const hal::CanFrame& frame);
 
 /// One log line without the newline, e.g. "(0000000001.000250) vcan0 123#0011AABB".
 std::string format_candump_line(std::uint64_t time_us, const std::string& iface,
                                 const hal::CanFrame& frame);
+/// The same from a logged frame: 6 or 9 fractional digits as it was read, the direction if known.
+std::string format_candump_line(const LoggedFrame& frame);
 
-/// Parse one line; returns an empty string on success, else what is wrong with it.
-std::string parse_candump_line(const std::string& line, LoggedFrame& out);
+/// Parse one frame line (no comment, not blank); returns an empty string on success, else what
+/// is wrong with it (out is then unspecified).
+std::string parse_candump_line(std::string_view line, LoggedFrame& out);
 
-/// Read a whole log. Lines not starting with '(' are skipped as canplayer does (comments); any
-/// other malformed line is an error "FILE:LINE: what" in `error` and reading stops.
+/// True for the lines a candump reader skips: blank, or a '#' comment.
+bool is_candump_comment_or_blank(std::string_view line);
+
+/// Read a whole log. Any malformed line is an error "FILE:LINE: what" in `error`; reading stops
+/// there (frames before it stay in `out`).
 bool read_candump_log(std::istream& in, const std::string& file_name, std::vector<LoggedFrame>& out,
                       std::string& error);
+
+/// The same over text already in memory.
+bool read_candump_text(std::string_view text, const std::string& file_name, std::vector<LoggedFrame>& out,
+                       std::string& error);
+
+/// Writes one line per frame.
+void write_candump_log(std::ostream& out, const std::vector<LoggedFrame>& frames);
 
 }  // namespace sftc::sil

@@ -1,0 +1,28 @@
+# libFuzzer targets (clang only): the log parsers, the DBC reader and the firmware frame decoders.
+# Built by the `fuzz` preset (CMakePresets.json: clang++-14, ASan + UBSan, every library compiled
+# with -fsanitize=fuzzer-no-link) and run for a bounded time by tools/fuzz.
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "SFTC_FUZZ needs clang (libFuzzer); use the fuzz preset (clang++-14)")
+endif()
+set(sftc_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
+
+# The log readers straight from sil/src: the host tree (sftc_sil_core and its packages) is not needed.
+add_library(sftc_fuzz_can_log STATIC
+  ${PROJECT_SOURCE_DIR}/sil/src/candump_log.cpp
+  ${PROJECT_SOURCE_DIR}/sil/src/asc_log.cpp
+  ${PROJECT_SOURCE_DIR}/sil/src/can_log.cpp
+  ${PROJECT_SOURCE_DIR}/sil/src/dbc.cpp)
+target_include_directories(sftc_fuzz_can_log PUBLIC ${PROJECT_SOURCE_DIR}/sil/include)
+target_link_libraries(sftc_fuzz_can_log PUBLIC sftc_hal PRIVATE sftc_warnings)
+
+foreach(target IN ITEMS fuzz_candump_line fuzz_asc_line fuzz_dbc fuzz_frame_decoders)
+  add_executable(${target} ${target}.cpp)
+  target_compile_options(${target} PRIVATE ${sftc_fuzz_flags})
+  target_link_options(${target} PRIVATE ${sftc_fuzz_flags})
+  target_link_libraries(${target} PRIVATE sftc_warnings)
+endforeach()
+target_link_libraries(fuzz_candump_line PRIVATE sftc_fuzz_can_log)
+target_link_libraries(fuzz_asc_line PRIVATE sftc_fuzz_can_log)
+target_link_libraries(fuzz_dbc PRIVATE sftc_fuzz_can_log)
+target_link_libraries(fuzz_frame_decoders PRIVATE sftc_protocol)
+add_custom_target(sftc_fuzz_targets DEPENDS fuzz_candump_line fuzz_asc_line fuzz_dbc fuzz_frame_decoders)

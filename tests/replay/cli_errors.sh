@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# sftc-replay's input and usage errors: exit status 2 and the exact message (file, line, reason).
+# Usage: cli_errors.sh SFTC_REPLAY WORKDIR
+set -euo pipefail
+replay=$1 work=$2
+rm -rf "$work" && mkdir -p "$work"
+printf '# ok\n(1.000000) vcan0 100#00\n(1.000000) vcan0 100#0\n' >"$work/bad.log"
+printf 'date x\n 0.1 1 100 Rx d 1 00\n 0.2 1 100 Rx d 9 00\n' >"$work/bad.asc"
+printf '(1.000000) vcan0 100#00\n' >"$work/good.log"
+expect() {  # STATUS MESSAGE -- COMMAND...
+  local status=$1 message=$2
+  shift 3
+  local got=0
+  "$@" >"$work/out" 2>"$work/err" || got=$?
+  if [[ $got -ne $status ]] || ! grep -qxF -- "$message" "$work/err"; then
+    echo "FAIL: $* -> exit $got, stderr:"; cat "$work/err"
+    echo "expected exit $status and: $message"
+    exit 1
+  fi
+}
+expect 2 "sftc-replay: $work/bad.log:3: data '0' has an odd number of hex digits" -- "$replay" decode "$work/bad.log"
+expect 2 "sftc-replay: $work/bad.asc:3: classic DLC '9' above 8 is not supported" -- "$replay" resim "$work/bad.asc"
+expect 2 "sftc-replay: $work/missing.log: cannot open" -- "$replay" play "$work/missing.log" --bus udp:47990
+expect 2 "sftc-replay play: give --bus or at least one --map" -- "$replay" play "$work/good.log"
+expect 2 "sftc-replay play: --map vcan0: expected LOGIFACE=BUS (e.g. vcan0=udp:47310)" -- \
+  "$replay" play "$work/good.log" --map vcan0
+expect 2 "sftc-replay play: 'xyz' is not a hex id or ID:MASK (e.g. 100, 0x110, 100:7F0)" -- \
+  "$replay" play "$work/good.log" --bus udp:47990 --id 100,xyz
+# The SocketCAN reason depends on the kernel (no AF_CAN here, no such interface there).
+status=0
+"$replay" play "$work/good.log" --bus nosuch0 2>"$work/err" || status=$?
+[[ $status -eq 2 ]] && grep -q '^sftc-replay play: bus nosuch0: socketcan nosuch0: ' "$work/err" || {
+  echo "FAIL: play --bus nosuch0 -> exit $status:"; cat "$work/err"; exit 1; }
+expect 2 "sftc-replay resim: --tol CMD_SpoolFr: expected SIGNAL=VALUE (e.g. CMD_SpoolFr=1e-5)" -- \
+  "$replay" resim "$work/good.log" --tol CMD_SpoolFr
+expect 2 "sftc-replay resim: $work/good.log: no SYNC frame the ECU accepted, nothing was resimulated" -- \
+  "$replay" resim "$work/good.log"
+expect 2 "sftc-replay decode: $work/nosuch.dbc: cannot open" -- "$replay" decode "$work/good.log" --dbc "$work/nosuch.dbc"
+echo "sftc-replay: every input and usage error exits 2 with its exact message"

@@ -1,0 +1,128 @@
+#include "replay/decode.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <ostream>
+#include <set>
+
+namespace sftc::replay {
+namespace {
+
+std::string format_time(const sil::LoggedFrame& f, std::uint64_t t0, bool absolute, std::uint8_t digits) {
+  const bool negative = !absolute && f.time_ns < t0;
+  const std::uint64_t ns = absolute ? f.time_ns : (negative ? t0 - f.time_ns : f.time_ns - t0);
+  char b[48];
+  if (digits == 9) {
+    std::snprintf(b, sizeof b, "%s%llu.%09llu", negative ? "-" : "", static_cast<unsigned long long>(ns / 1000000000ULL),
+                  static_cast<unsigned long long>(ns % 1000000000ULL));
+  } else {
+    std::snprintf(b, sizeof b, "%s%llu.%06llu", negative ? "-" : "", static_cast<unsigned long long>(ns / 1000000000ULL),
+                  static_cast<unsigned long long>(ns % 1000000000ULL / 1000ULL));
+  }
+  return b;
+}
+
+std::string hex_id(const sil::DbcMessage& m) {
+  char b[16];
+  std::snprintf(b, sizeof b, m.extended ? "0x%08X" : "0x%03X", static_cast<unsigned>(m.id));
+  return b;
+}
+
+}  // namespace
+
+std::string format_value(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  if (v == 0.0) return "0";
+  char b[64];
+  const auto res = std::to_chars(b, b + sizeof b, v);
+  return std::string(b, res.ptr);
+}
+
+DecodeStats decode_log(const std::vector<sil::LoggedFrame>& log, const sil::Dbc& dbc, const DecodeOptions& options,
+                       std::ostream& csv) {
+  DecodeStats stats;
+  // Column names: the signal name, MESSAGE.SIGNAL where it is not unique.
+  std::map<std::string, int> uses;
+  for (const auto& m : dbc.messages) {
+    for (const auto& s : m.signals) ++uses[s.name];
+  }
+  std::vector<std::size_t> first_column(dbc.messages.size());
+  std::vector<std::string> columns;
+  for (std::size_t i = 0; i < dbc.messages.size(); ++i) {
+    first_column[i] = columns.size();
+    for (const auto& s : dbc.messages[i].signals) {
+      columns.push_back(uses[s.name] > 1 ? dbc.messages[i].name + "." + s.name : s.name);
+    }
+  }
+  std::uint8_t digits = 6;
+  for (const auto& f : log) {
+    if (f.time_digits == 9) digits = 9;
+  }
+  const std::uint64_t t0 = log.empty() ? 0 : log.front().time_ns;
+  if (options.format == CsvFormat::kWide) {
+    csv << "t";
+    for (const auto& c : columns) csv << ',' << c;
+    csv << '\n';
+  } else {
+    csv << "t,id,message,signal,value\n";
+  }
+  std::string row;
+  for (const auto& f : log) {
+    if (f.frame.error || f.frame.rtr) {
+      ++stats.error_or_remote;
+      continue;
+    }
+    const sil::DbcMessage* m = dbc.find(f.frame.id, f.frame.extended);
+    if (m == nullptr) {
+      ++stats.not_in_dbc;
+      ++stats.unknown_ids[f.frame.id];
+      continue;
+    }
+    if (f.frame.len < m->length) {
+      ++stats.too_short;
+      continue;
+    }
+    ++stats.decoded;
+    const std::string t = format_time(f, t0, options.absolute_time, digits);
+    const auto index = static_cast<std::size_t>(m - dbc.messages.data());
+    if (options.format == CsvFormat::kWide) {
+      row = t;
+      for (std::size_t c = 0; c < first_column[index]; ++c) row += ',';
+      for (const auto& s : m->signals) {
+        row += ',';
+        row += format_value(sil::dbc_physical(s, f.frame.data.data(), f.frame.len));
+      }
+      for (std::size_t c = first_column[index] + m->signals.size(); c < columns.size(); ++c) row += ',';
+      csv << row << '\n';
+    } else {
+      const std::string id = hex_id(*m);
+      for (const auto& s : m->signals) {
+        csv << t << ',' << id << ',' << m->name << ',' << s.name << ','
+            << format_value(sil::dbc_physical(s, f.frame.data.data(), f.frame.len)) << '\n';
+      }
+    }
+  }
+  return stats;
+}
+
+std::string describe_skipped(const DecodeStats& s) {
+  std::string out;
+  if (s.not_in_dbc > 0) {
+    out += std::to_string(s.not_in_dbc) + " frames with ids not in the DBC (";
+    bool first = true;
+    for (const auto& [id, n] : s.unknown_ids) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%s0x%X: %zu", first ? "" : ", ", static_cast<unsigned>(id), n);
+      out += b;
+      first = false;
+    }
+    out += ")";
+  }
+  if (s.too_short > 0) out += std::string(out.empty() ? "" : "; ") + std::to_string(s.too_short) + " frames shorter than their DBC message";
+  if (s.error_or_remote > 0) out += std::string(out.empty() ? "" : "; ") + std::to_string(s.error_or_remote) + " error/remote frames";
+  return out;
+}
+
+}  // namespace sftc::replay
