@@ -107,6 +107,14 @@ add_test(NAME sil_realtime_mode_runs_the_loop_on_the_wall_clock
           ${Python3_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/realtime_run)
 set_tests_properties(sil_realtime_mode_runs_the_loop_on_the_wall_clock PROPERTIES LABELS bus)
 
+# Degradation on the bus: plant and ECU processes with sftc-can-proxy injecting each fault.
+add_executable(sftc_bus_degradation_tests sil/test_bus_degradation.cpp)
+target_link_libraries(sftc_bus_degradation_tests PRIVATE sftc_sil_core sftc_catch_main sftc_warnings)
+target_compile_definitions(sftc_bus_degradation_tests PRIVATE SFTC_SIL_EXE="$<TARGET_FILE:sftc-sil>"
+  SFTC_TEST_WORKDIR="${CMAKE_CURRENT_BINARY_DIR}")
+add_dependencies(sftc_bus_degradation_tests sftc-sil sftc-ecu sftc-plant sftc-can-proxy)
+catch_discover_tests(sftc_bus_degradation_tests PROPERTIES LABELS bus)
+
 # Real SocketCAN in a VM (tools/vcan-vm: Debian's kernel under qemu TCG, vcan0, candump): the
 # lockstep run of synchronous-faults over vcan0 against the same run over udp on the host. Release
 # only (label vm, left out of the debug preset by tools/run-tests). RUN_SERIAL: the emulated pair
@@ -115,7 +123,8 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_test(NAME sil_vm_vcan0_synchronous_faults_matches_udp
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/vm_synchronous_faults.sh ${PROJECT_SOURCE_DIR}/tools/vcan-vm
             $<TARGET_FILE_DIR:sftc-sil> $<TARGET_FILE:sftc_socketcan_loopback_check>
-            ${Python3_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/vm_synchronous_faults)
+            ${Python3_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/vm_synchronous_faults
+            $<TARGET_FILE:sftc_bus_degradation_tests> $<TARGET_FILE:sftc-replay>)
   set_tests_properties(sil_vm_vcan0_synchronous_faults_matches_udp PROPERTIES
     LABELS vm TIMEOUT 600 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 endif()

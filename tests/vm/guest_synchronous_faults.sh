@@ -47,6 +47,16 @@ until grep -q ' 7FF#' /tmp/candump.log 2>/dev/null; do
   sleep 0.1
 done
 kill "$candump_pid"
+
+# The fault-injection cases of the bus degradation tests, on SocketCAN (plant on vcan0, the ECU
+# behind sftc-can-proxy on vcan1): the state machine walk and the CRC rejection.
+SFTC_TEST_BUS=vcan0 SFTC_SIL_EXE=sftc-sil SFTC_TEST_WORKDIR=/tmp sftc_bus_degradation_tests \
+  --warn NoTests "[vm]" >/out/degradation.txt 2>&1
+echo $? >/out/degradation.status
+
+# can-utils' canplayer plays our log onto vcan0, candump records it: the same frames (issue 5).
+sh /out/vm_canplayer_roundtrip.sh "" /tmp/canplayer >/out/canplayer.txt 2>&1
+echo $? >/out/canplayer.status
 wait "$candump_pid" 2>/dev/null
 cp /tmp/candump.log /out/candump.log || rc=1
 cp -r /tmp/vcan /out/vcan || rc=1

@@ -7,11 +7,14 @@
 # bus.log over udp hold the same frames (ids and data; each id's frames in the same order, the
 # interleaving of ids within a few places, see compare_frames.py); python-can reads candump's log.
 # Prints the VM's boot time, the time of the sftc-sil run inside and of the whole check.
-# Usage: vm_synchronous_faults.sh VCAN_VM BIN_DIR LOOPBACK_CHECK PYTHON3 WORKDIR
+# Also runs two cases of the bus degradation tests (fault-injecting proxy) on vcan0/vcan1, and
+# can-utils' canplayer playing our log onto vcan0 against candump (tests/replay).
+# Usage: vm_synchronous_faults.sh VCAN_VM BIN_DIR LOOPBACK_CHECK PYTHON3 WORKDIR DEGRADATION_TESTS
+#        SFTC_REPLAY
 # (BIN_DIR holds sftc-sil, sftc-ecu and sftc-plant: build/default/sil)
 # Exits 77 (skipped) when qemu-system-x86_64 is missing.
 set -euo pipefail
-vcan_vm=$1 bin_dir=$2 loopback_check=$3 python=$4 work=$5
+vcan_vm=$1 bin_dir=$2 loopback_check=$3 python=$4 work=$5 degradation_tests=$6 replay=$7
 here=$(cd "$(dirname "$0")" && pwd)
 start=$(date +%s.%N)
 elapsed() { awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }'; }
@@ -29,9 +32,10 @@ port=$((30000 + ($$ % 1200) * 8))  # a range no other test of this run uses
 "$bin_dir/sftc-sil" run --scenario $scenario --controller $controller --bus "udp:$port" \
   --out "$work/udp" >"$work/udp.out" 2>"$work/udp.err" || { cat "$work/udp.err"; fail "udp run"; }
 
-# VM: vcan0 (a failing step inside makes vcan-vm exit non-zero).
+# VM: vcan0 (a failing step inside makes vcan-vm exit non-zero). /out is $work/vm.
+cp "$here/../replay/vm_canplayer_roundtrip.sh" "$work/vm/"
 status=0
-"$vcan_vm" --bin-dir "$bin_dir" --bin "$loopback_check" --out "$work/vm" --timeout 400 \
+"$vcan_vm" --bin-dir "$bin_dir" --bin "$loopback_check" --bin "$degradation_tests" --bin "$replay" --out "$work/vm" --timeout 400 \
   --script "$here/guest_synchronous_faults.sh" -- $scenario $controller || status=$?
 vm=$work/vm
 echo "--- sftc-sil in the VM (stderr):"; cat "$vm/sil.err" 2>/dev/null || true
@@ -64,6 +68,14 @@ cycles=$(awk '$3 ~ /^040#/ { n++ } END { print n + 0 }' "$vm/vcan/bus.log")
 py_status=0
 "$python" "$here/../sil/check_bus_log.py" "$work/candump.clean.log" --expect-cycles 10001 || py_status=$?
 [ "$py_status" -eq 0 ] || [ "$py_status" -eq 77 ] || fail "python-can check of candump's log"
+
+# The bus degradation cases over SocketCAN (fault-injecting proxy between vcan0 and vcan1).
+[ "$(cat "$vm/degradation.status")" = 0 ] || { cat "$vm/degradation.txt"; fail "bus degradation tests over vcan0"; }
+grep -q "All tests passed" "$vm/degradation.txt" || { cat "$vm/degradation.txt"; fail "bus degradation tests over vcan0"; }
+grep -h "All tests passed" "$vm/degradation.txt" | sed 's/^/degradation over vcan0: /'
+
+[ "$(cat "$vm/canplayer.status")" = 0 ] || { cat "$vm/canplayer.txt"; fail "canplayer -> candump round trip on vcan0"; }
+tail -n 1 "$vm/canplayer.txt" | sed 's/^/canplayer over vcan0: /'
 
 # The harness made vcan1 itself (it was not there) and ran over it.
 [ "$(cat "$vm/vcan1.status")" = 0 ] || { cat "$vm/vcan1.err"; fail "sftc-sil --bus vcan1 (created by the harness)"; }
