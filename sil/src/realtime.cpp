@@ -88,9 +88,6 @@ bool wait_readable_ns(int fd, std::uint64_t until_ns) {
   }
 }
 
-// Sleep to this long before a deadline, then spin: the timer wake-up of a (virtual) CPU is late
-// by tens of microseconds, a spin is not.
-constexpr std::uint64_t kSpin_ns = 150000;
 constexpr std::uint64_t kFirstFrameTimeout_ns = 10ULL * 1000000000ULL;  // the plant never started
 
 double us_between(std::uint64_t later_ns, std::uint64_t earlier_ns) {
@@ -135,7 +132,7 @@ void run_ecu_realtime(app::EcuApp& ecu, hal::CanPort& port, const EcuRealtimeOpt
   report.compute_us.reserve(1 << 20);
   while (stop == 0) {
     ++k;
-    sleep_until_ns(deadline_of(k), kSpin_ns);
+    sleep_until_ns(deadline_of(k), o.spin_us * 1000ULL);
     const std::uint64_t wake_ns = monotonic_ns();
     if (wake_ns >= deadline_of(k) + period_ns) {  // overran whole periods: skip them, say so
       const std::uint64_t skipped = (wake_ns - deadline_of(k)) / period_ns;
@@ -227,13 +224,13 @@ RunResult run_plant_realtime(const RunConfig& config, hal::CanPort& port,
   };
 
   const std::uint64_t t0_ns = monotonic_ns() + o.start_delay_us * 1000ULL;
-  sleep_until_ns(t0_ns, kSpin_ns);
+  sleep_until_ns(t0_ns, o.spin_us * 1000ULL);
   result.trace.push_back(trace_row(0.0, plant, control.spool_cmd_m, sc.faults.rho(0.0), control));
   publish(0);
   report.wake_lateness_us.reserve(static_cast<std::size_t>(periods) + 1);
   for (std::int64_t k = 1; k <= periods && stop == 0; ++k) {
     const std::uint64_t deadline_ns = t0_ns + static_cast<std::uint64_t>(k) * period_ns;
-    sleep_until_ns(deadline_ns, kSpin_ns);
+    sleep_until_ns(deadline_ns, o.spin_us * 1000ULL);
     const std::uint64_t wake_ns = monotonic_ns();
     report.wake_lateness_us.add(us_between(wake_ns, deadline_ns));
     if (wake_ns >= deadline_ns + period_ns) ++report.missed_deadlines;

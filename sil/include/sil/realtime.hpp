@@ -45,6 +45,9 @@ struct EcuRealtimeOptions {
   /// The deadlines fall this long before the SENSORS frames' earliest arrival phase, so that the
   /// loop is awake when the frame comes.
   std::uint64_t lead_us = 60;
+  /// Sleep until this long before each deadline, then spin to it. A halted virtual CPU wakes
+  /// from a timer hundreds of microseconds late when its host is busy; a spinning one does not.
+  std::uint64_t spin_us = 600;
 };
 
 struct EcuRealtimeReport {
@@ -65,6 +68,9 @@ void run_ecu_realtime(app::EcuApp& ecu, hal::CanPort& port, const EcuRealtimeOpt
 struct PlantRealtimeOptions {
   std::uint32_t hold_cycles = 3;  ///< periods a missing command is held before the spools close
   std::uint64_t start_delay_us = 100000;
+  /// Sleep until this long before each deadline, then spin to it. A halted virtual CPU wakes
+  /// from a timer hundreds of microseconds late when its host is busy; a spinning one does not.
+  std::uint64_t spin_us = 600;
 };
 
 struct PlantRealtimeReport {
