@@ -12,18 +12,20 @@ constexpr double kDisplacementRatioMax = 0.20;  // ≥ 80 % lower RMS heave, pit
 constexpr double kAccelerationRatioMax = 0.50;  // ≥ 50 % lower RMS accelerations
 constexpr std::uint64_t kSeed = 1;              // nominal is deterministic; the seed is unused
 
-void require_nominal_goals(double tau_s) {
-  const auto controlled = test::run("nominal", "apid-smc", kSeed, tau_s);
-  const auto passive = test::run("nominal", "passive", kSeed, tau_s);
-  REQUIRE(controlled.finite);
-  const auto r =
-      test::ratios(sil::compute_metrics(controlled.trace), sil::compute_metrics(passive.trace));
+void check_goals(const test::Ratios& r) {
   CHECK(r.heave <= kDisplacementRatioMax);
   CHECK(r.pitch <= kDisplacementRatioMax);
   CHECK(r.roll <= kDisplacementRatioMax);
   CHECK(r.acc_heave <= kAccelerationRatioMax);
   CHECK(r.acc_pitch <= kAccelerationRatioMax);
   CHECK(r.acc_roll <= kAccelerationRatioMax);
+}
+
+void require_nominal_goals(double tau_s) {
+  const auto controlled = test::run("nominal", "apid-smc", kSeed, tau_s);
+  const auto passive = test::run("nominal", "passive", kSeed, tau_s);
+  REQUIRE(controlled.finite);
+  check_goals(test::ratios(sil::compute_metrics(controlled.trace), sil::compute_metrics(passive.trace)));
 }
 }  // namespace
 
@@ -69,13 +71,7 @@ TEST_CASE("With datasheet sensor noise the calibrated APID-SMC still meets the n
   const auto passive = test::run("nominal", "passive", kSeed);
   REQUIRE(controlled.finite);
   const auto p = sil::compute_metrics(passive.trace);
-  const auto r = test::ratios(sil::compute_metrics(controlled.trace), p);
-  CHECK(r.heave <= kDisplacementRatioMax);
-  CHECK(r.pitch <= kDisplacementRatioMax);
-  CHECK(r.roll <= kDisplacementRatioMax);
-  CHECK(r.acc_heave <= kAccelerationRatioMax);
-  CHECK(r.acc_pitch <= kAccelerationRatioMax);
-  CHECK(r.acc_roll <= kAccelerationRatioMax);
+  check_goals(test::ratios(sil::compute_metrics(controlled.trace), p));
   // The noise is strong enough to matter: differentiating it breaks the goal.
   CHECK(test::ratios(sil::compute_metrics(naive.trace), p).roll > kDisplacementRatioMax);
 }
