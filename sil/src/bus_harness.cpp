@@ -189,8 +189,7 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
   if (request.realtime) {
     std::cerr << "sftc-sil: sensor frame -> command frame latency " << latency_us.summary() << "\n";
     std::ofstream j(request.out_dir + "/bus_latency.json");
-    j << "{\"sensor_to_command_us\": {\"n\": " << latency_us.count() << ", \"p50\": " << latency_us.percentile(50)
-      << ", \"p99\": " << latency_us.percentile(99) << ", \"max\": " << latency_us.max() << "}}\n";
+    j << "{\"sensor_to_command_us\": " << latency_us.json() << "}\n";
   }
   std::ifstream trace(request.out_dir + "/trace.csv");
   const std::string what = read_trace_csv(trace, request.out_dir + "/trace.csv", result.trace);

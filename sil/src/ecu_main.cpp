@@ -45,13 +45,9 @@ int run_realtime(app::EcuApp& ecu, hal::CanPort& port, std::uint64_t period_us, 
   if (opt.run.out_dir) {
     std::filesystem::create_directories(*opt.run.out_dir);
     std::ofstream j(*opt.run.out_dir + "/ecu_timing.json");
-    const auto stats = [](const sil::TimingStats& s) {
-      return "{\"n\": " + std::to_string(s.count()) + ", \"p50\": " + std::to_string(s.percentile(50)) +
-             ", \"p99\": " + std::to_string(s.percentile(99)) + ", \"max\": " + std::to_string(s.max()) + "}";
-    };
     j << "{\"cycles\": " << r.cycles << ", \"missed_deadlines\": " << r.missed_deadlines
-      << ", \"stale_cycles\": " << r.stale_cycles << ",\n \"wake_lateness_us\": " << stats(r.wake_lateness_us)
-      << ",\n \"period_us\": " << stats(r.period_us) << ",\n \"compute_us\": " << stats(r.compute_us) << "}\n";
+      << ", \"stale_cycles\": " << r.stale_cycles << ",\n \"wake_lateness_us\": " << r.wake_lateness_us.json()
+      << ",\n \"period_us\": " << r.period_us.json() << ",\n \"compute_us\": " << r.compute_us.json() << "}\n";
   }
   return 0;
 }

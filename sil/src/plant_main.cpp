@@ -84,11 +84,9 @@ int main(int argc, char** argv) {
               << " missed deadlines; wake lateness " << rt.wake_lateness_us.summary() << "; wrote " << dir
               << "/trace.csv\n";
     std::ofstream j(dir + "/plant_timing.json");
-    const auto& w = rt.wake_lateness_us;
-    j << "{\"periods\": " << w.count() << ", \"missed_deadlines\": " << rt.missed_deadlines
-      << ", \"missing_commands\": " << rt.missing_commands << ", \"wake_lateness_us\": {\"n\": " << w.count()
-      << ", \"p50\": " << w.percentile(50) << ", \"p99\": " << w.percentile(99) << ", \"max\": " << w.max()
-      << "}}\n";
+    j << "{\"periods\": " << rt.wake_lateness_us.count() << ", \"missed_deadlines\": " << rt.missed_deadlines
+      << ", \"missing_commands\": " << rt.missing_commands
+      << ", \"wake_lateness_us\": " << rt.wake_lateness_us.json() << "}\n";
     return result.finite ? 0 : 1;
   }
   const auto& c = link.counters();

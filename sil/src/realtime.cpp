@@ -38,6 +38,13 @@ std::string TimingStats::summary() const {
   return buf;
 }
 
+std::string TimingStats::json() const {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "{\"n\": %zu, \"p50\": %.3f, \"p99\": %.3f, \"max\": %.3f}", count(),
+                percentile(50), percentile(99), max());
+  return buf;
+}
+
 bool enter_realtime(const char* who, int priority) {
   std::string refused;
   if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) refused += std::string(" mlockall: ") + std::strerror(errno) + ";";

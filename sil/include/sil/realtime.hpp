@@ -23,6 +23,8 @@ class TimingStats {
   double max() const { return percentile(100); }
   /// "n=… p50=… p99=… max=… us"
   std::string summary() const;
+  /// {"n": …, "p50": …, "p99": …, "max": …} (us), for the timing reports.
+  std::string json() const;
 
  private:
   std::vector<double> samples_;
