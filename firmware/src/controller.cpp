@@ -7,28 +7,6 @@
 namespace sftc::fw {
 namespace {
 
-/// Largest s ∈ [0, 1] with |base + s·extra| ≤ limit on every corner (base already within it).
-Real feasible_fraction(const Vec4& base, const Vec4& extra, Real limit) {
-  Real s = Real(1);
-  for (Eigen::Index i = 0; i < 4; ++i) {
-    if (extra[i] > Real(0)) s = std::min(s, (limit - base[i]) / extra[i]);
-    if (extra[i] < Real(0)) s = std::min(s, (-limit - base[i]) / extra[i]);
-  }
-  return std::max(s, Real(0));
-}
-
-/// Pressure references within ±limit, filled in stages so that saturation costs heave first:
-/// pitch and roll (in their demanded direction) up to `tilt_share`·limit, then heave, then the rest
-/// of pitch and roll. tilt_share = 1 puts heave last; 0 puts it first.
-Vec4 prioritized_allocation(const Mat43& w_plus, const Vec3& demand, Real limit, Real tilt_share) {
-  const Vec4 tilt = w_plus * Vec3(Real(0), demand[1], demand[2]);
-  const Vec4 heave = w_plus * Vec3(demand[0], Real(0), Real(0));
-  const Real first = feasible_fraction(Vec4::Zero(), tilt, tilt_share * limit);
-  Vec4 p = first * tilt;
-  p += feasible_fraction(p, heave, limit) * heave;
-  return p + feasible_fraction(p, (Real(1) - first) * tilt, limit) * (Real(1) - first) * tilt;
-}
-
 bool all_finite(const SensorSample& y) {
   return y.pressure_pa.allFinite() && y.pose.allFinite() && y.rate.allFinite();
 }

@@ -2,32 +2,14 @@
 
 #include <algorithm>
 
+#include "firmware/allocation.hpp"
+
 namespace sftc::target {
 namespace {
 using fw::Mat43;
 using fw::Real;
 using fw::Vec3;
 using fw::Vec4;
-
-// Copied from firmware/src/controller.cpp (anonymous there); the harness's bit-for-bit check
-// against Controller::step() says when the two differ.
-Real feasible_fraction(const Vec4& base, const Vec4& extra, Real limit) {
-  Real s = Real(1);
-  for (Eigen::Index i = 0; i < 4; ++i) {
-    if (extra[i] > Real(0)) s = std::min(s, (limit - base[i]) / extra[i]);
-    if (extra[i] < Real(0)) s = std::min(s, (-limit - base[i]) / extra[i]);
-  }
-  return std::max(s, Real(0));
-}
-
-Vec4 prioritized_allocation(const Mat43& w_plus, const Vec3& demand, Real limit, Real tilt_share) {
-  const Vec4 tilt = w_plus * Vec3(Real(0), demand[1], demand[2]);
-  const Vec4 heave = w_plus * Vec3(demand[0], Real(0), Real(0));
-  const Real first = feasible_fraction(Vec4::Zero(), tilt, tilt_share * limit);
-  Vec4 p = first * tilt;
-  p += feasible_fraction(p, heave, limit) * heave;
-  return p + feasible_fraction(p, (Real(1) - first) * tilt, limit) * (Real(1) - first) * tilt;
-}
 }  // namespace
 
 ShadowStep::ShadowStep(const fw::ControllerParams& p)
@@ -63,7 +45,7 @@ Vec4 ShadowStep::allocate(const Vec3& forces, const Vec4& pressure_pa) const {
   if (!p_.guards.clamp_pressure_ref) return w_plus * demand;
   const Real limit = p_.guards.pressure_ref_fraction * fw::to_real(p_.vehicle.supply_pressure_pa);
   if (!p_.guards.prioritize_tilt) return (w_plus * demand).cwiseMax(-limit).cwiseMin(limit);
-  return prioritized_allocation(w_plus, demand, limit, p_.guards.tilt_share)
+  return fw::prioritized_allocation(w_plus, demand, limit, p_.guards.tilt_share)
       .cwiseMax(-limit)
       .cwiseMin(limit);
 }

@@ -13,4 +13,9 @@ Mat34 allocation_matrix(const VehicleParams& vehicle);
 /// With Q = diag(ρ̂) the healthy corners take over the work of weak ones; W·W⁺_Q = I for any Q > 0.
 Mat43 weighted_right_inverse(const Mat34& w, const Vec4& q);
 
+/// Pressure references W⁺·demand within ±limit, filled in stages so that saturation costs heave
+/// first: pitch and roll (in their demanded direction) up to `tilt_share`·limit, then heave, then
+/// the rest of pitch and roll. tilt_share = 1 puts heave last; 0 puts it first.
+Vec4 prioritized_allocation(const Mat43& w_plus, const Vec3& demand, Real limit, Real tilt_share);
+
 }  // namespace sftc::fw
