@@ -38,8 +38,9 @@ Vec3 ChassisSmc::step(const BodyMeasurement& body, const Vec4& pressure_pa,
   // cos θ and cos φ scale the pitch and roll channels (G_θ, G_φ of the paper).
   const Vec3 gain_scale(Real(1), std::cos(body.pose[1]), std::cos(body.pose[2]));
   if (observer_l2_ > Real(0)) {
-    // v̂' = a_act(P) + d̂ + l1 (v − v̂), d̂' = l2 (v − v̂): the rates enter only through the
-    // innovation, so their noise reaches d̂ low-passed twice instead of differentiated.
+    // v̂' = a_act(P) + d̂ + l1 (v − v̂), d̂' = l2 (v − v̂): from v to d̂ this is ω²s/(s² + 2ωs + ω²),
+    // a derivative behind a second-order low-pass, so rate noise above ω rolls off instead of
+    // being amplified by 1/T as in the time-delay estimate.
     if (!have_previous_) rate_estimate_ = body.rate;
     const Vec3 innovation = body.rate - rate_estimate_;
     passive_ += dt_s * observer_l2_ * innovation;

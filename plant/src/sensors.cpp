@@ -13,7 +13,7 @@ constexpr std::uint64_t kSensorStream = 0x5EB5'0A5E'D00D'F00DULL;
 
 bool SensorSpec::enabled() const {
   for (const auto& c : channel) {
-    if (c.noise_sigma != 0 || c.bias != 0 || c.delay_samples != 0) return true;
+    if (c.noise_sigma != 0 || c.bias != 0 || c.delay_samples != 0 || c.bandwidth_hz != 0) return true;
   }
   return false;
 }

@@ -32,8 +32,10 @@ std::string sibling(const std::string& name) {
   return (ec ? std::filesystem::path(".") : self.parent_path()) / name;
 }
 
+/// The child's pid, or -1 (fork failed, said on stderr): never a pid to kill or wait for.
 pid_t spawn(const std::string& exe, const std::vector<std::string>& args) {
   const pid_t pid = fork();
+  if (pid < 0) std::perror(("fork for " + exe).c_str());
   if (pid != 0) return pid;
   std::vector<char*> argv;
   argv.push_back(const_cast<char*>(exe.c_str()));
@@ -49,7 +51,7 @@ pid_t spawn(const std::string& exe, const std::vector<std::string>& args) {
 std::string ecu_side_bus(const std::string& bus, std::string& error) {
   if (bus.rfind("udp:", 0) == 0) {
     const int port = std::stoi(bus.substr(4)) + 4;
-    if (port > 65535 - 4) {
+    if (port > 65535 - 3) {  // the range PORT+4 .. PORT+7 must fit
       error = "no udp range above " + bus + " for the ECU's side";
       return {};
     }
@@ -133,11 +135,22 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);
   const pid_t ecu = spawn(sibling("sftc-ecu"), common);
+  if (ecu < 0 || (!request.inject.empty() && proxy < 0)) {
+    if (proxy > 0) kill(proxy, SIGTERM), waitpid(proxy, nullptr, 0);
+    if (ecu > 0) kill(ecu, SIGTERM), waitpid(ecu, nullptr, 0);
+    return 1;
+  }
   usleep(200000);  // let the ECU bind its endpoint before the plant's first SYNC
   const pid_t plant = spawn(sibling("sftc-plant"), plant_args);
+  if (plant < 0) {
+    kill(ecu, SIGTERM), waitpid(ecu, nullptr, 0);
+    if (proxy > 0) kill(proxy, SIGTERM), waitpid(proxy, nullptr, 0);
+    return 1;
+  }
 
   int plant_status = 0;
-  bool plant_done = false, ecu_failed = false, ecu_done = false;
+  bool plant_done = false, ecu_failed = false, ecu_done = false, proxy_failed = false;
+  int proxy_status = 0;
   // Sensor frame to command frame, as an observer on the bus sees them (kernel receive times).
   TimingStats latency_us;
   std::uint64_t last_sensors_us = 0;
@@ -169,15 +182,31 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
         break;
       }
     }
+    // The proxy lives as long as the run: if it goes, the plant runs uncontrolled.
+    if (proxy > 0 && waitpid(proxy, &proxy_status, WNOHANG) == proxy) {
+      proxy_failed = true;
+      proxy = -1;
+      break;
+    }
   }
   drain();
   if (!plant_done) kill(plant, SIGTERM), waitpid(plant, &plant_status, 0);
   if (!ecu_done) kill(ecu, SIGTERM), waitpid(ecu, nullptr, 0);
-  if (proxy > 0) kill(proxy, SIGTERM), waitpid(proxy, nullptr, 0);
+  if (proxy > 0) {
+    kill(proxy, SIGTERM);
+    waitpid(proxy, &proxy_status, 0);
+    // It exits 1 when a frame could not be forwarded: a loss nobody injected.
+    proxy_failed = !WIFEXITED(proxy_status) || WEXITSTATUS(proxy_status) != 0;
+  }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  if (g_interrupted != 0 || ecu_failed || !WIFEXITED(plant_status) || WEXITSTATUS(plant_status) > 1) {
-    std::cerr << "error: " << (g_interrupted ? "interrupted" : ecu_failed ? "sftc-ecu stopped early" : "sftc-plant failed")
+  if (g_interrupted != 0 || ecu_failed || proxy_failed || !WIFEXITED(plant_status) ||
+      WEXITSTATUS(plant_status) > 1) {
+    std::cerr << "error: "
+              << (g_interrupted  ? "interrupted"
+                  : ecu_failed   ? "sftc-ecu stopped early"
+                  : proxy_failed ? "sftc-can-proxy stopped early or lost frames"
+                                 : "sftc-plant failed")
               << "; children stopped\n";
     return 1;
   }

@@ -39,6 +39,16 @@ fw::ControllerParams make_controller_params(const std::string& variant, double t
       if (!(period_s > 0.0)) throw std::invalid_argument("'period' must be > 0, got '" + value + "'");
     }
   }
+  // The explicit-Euler observer is stable for ω·T below ~0.83; keep a margin.
+  const double observer_wt = 2.0 * 3.14159265358979 * static_cast<double>(params->passive_observer_hz) * period_s;
+  if (params->passive_observer_hz < 0 || observer_wt >= 0.8) {
+    throw std::invalid_argument("'passive_observer' must be >= 0 Hz and below 0.8/(2*pi*period) = " +
+                                fmt(0.8 / (2.0 * 3.14159265358979 * period_s)) + " Hz, got " +
+                                fmt(static_cast<double>(params->passive_observer_hz)));
+  }
+  if (params->passive_filter_s < 0) {
+    throw std::invalid_argument("'passive_filter' must be >= 0 s, got " + fmt(static_cast<double>(params->passive_filter_s)));
+  }
   return *params;
 }
 

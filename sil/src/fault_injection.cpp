@@ -126,7 +126,7 @@ void FaultInjector::process(const hal::CanFrame& in, std::vector<hal::CanFrame>&
         forward = false;
         break;
       case FaultKind::kCrc:
-        f.data[f.len - 1U] ^= 0x01U;  // a payload bit: the CRC byte no longer matches
+        if (f.len >= protocol::kE2eMinFrameBytes) f.data[f.len - 1U] ^= 0x01U;  // the CRC no longer matches
         break;
       case FaultKind::kRepeat:
         if (s.has_previous) f = s.previous;
@@ -145,8 +145,10 @@ void FaultInjector::process(const hal::CanFrame& in, std::vector<hal::CanFrame>&
         break;
     }
   }
-  s.previous = in;  // what a sender repeating itself would send: the last genuine frame
-  s.has_previous = true;
+  if (forward && !hold) {  // what the receiver last saw from the sender, to send again on "repeat"
+    s.previous = f;
+    s.has_previous = true;
+  }
   const bool release = s.has_delayed;
   const hal::CanFrame delayed = s.delayed;
   s.has_delayed = false;

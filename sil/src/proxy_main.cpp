@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
   app.add_option("--inject", rules_text,
                  "KIND:MESSAGE@FIRST[-LAST], repeatable; KIND drop|crc|repeat|jump|range|delay, MESSAGE "
                  "sensors|sync|command|status, FIRST/LAST per-message frame indices (LAST may be end)");
-  app.footer("Exit status: 0 stopped by SIGINT/SIGTERM or idle (10 s), 2 usage or bus error.");
+  app.footer("Exit status: 0 stopped by SIGINT/SIGTERM or idle (10 s), 1 some frame could not be forwarded, "
+             "2 usage or bus error.");
   CLI11_PARSE(app, argc, argv);
   std::vector<sil::FaultRule> rules;
   for (const auto& t : rules_text) {
@@ -93,5 +94,5 @@ int main(int argc, char** argv) {
   }
   std::cerr << "sftc-can-proxy: " << forwarded << " frames forwarded, " << injector.injected() << " faults injected, "
             << send_failures << " send failures\n";
-  return 0;
+  return send_failures == 0 ? 0 : 1;
 }

@@ -56,7 +56,7 @@ bool enter_realtime(const char* who, int priority) {
   prctl(PR_SET_TIMERSLACK, 1UL);  // 1 ns: no 50 us default slack on our deadlines
   if (refused.empty()) return true;
   std::cerr << who << ": real-time not fully permitted (" << refused.substr(1)
-            << " running on the default scheduler)\n";
+            << " carrying on without it)\n";
   return false;
 }
 
@@ -95,6 +95,7 @@ bool wait_readable_ns(int fd, std::uint64_t until_ns) {
   }
 }
 
+constexpr std::uint64_t kMinSleep_ns = 100000;  // of each period, at least, off the CPU
 constexpr std::uint64_t kFirstFrameTimeout_ns = 10ULL * 1000000000ULL;  // the plant never started
 
 double us_between(std::uint64_t later_ns, std::uint64_t earlier_ns) {
@@ -106,6 +107,12 @@ double us_between(std::uint64_t later_ns, std::uint64_t earlier_ns) {
 void run_ecu_realtime(app::EcuApp& ecu, hal::CanPort& port, const EcuRealtimeOptions& o,
                       const volatile std::sig_atomic_t& stop, EcuRealtimeReport& report) {
   const std::uint64_t period_ns = o.period_us * 1000ULL;
+  // The wait for a late frame must end in time to sleep before the next deadline's spin, or a
+  // run of stale cycles would keep the core busy for good.
+  const std::uint64_t spin_ns = o.spin_us * 1000ULL;
+  const std::uint64_t window_ns =
+      std::min<std::uint64_t>(o.sensor_window_us * 1000ULL,
+                              period_ns > spin_ns + kMinSleep_ns ? period_ns - spin_ns - kMinSleep_ns : 0);
   // The plant publishes SENSORS then SYNC(k) on its absolute grid origin + k·T. A frame can come
   // late, never early, so the earliest (arrival − k·T) seen is the grid plus the least transport
   // delay: the ECU's deadlines sit `lead` before it. The first frames of a cold process are late;
@@ -153,7 +160,7 @@ void run_ecu_realtime(app::EcuApp& ecu, hal::CanPort& port, const EcuRealtimeOpt
     // Spin for this cycle's frames (SENSORS then SYNC(k)) rather than block: waking a halted
     // (virtual) CPU from poll() costs 200-350 us on these machines. A frame of an earlier slot
     // that came late is taken on the way, but does not end the wait.
-    const std::uint64_t window_end_ns = deadline_ns + o.sensor_window_us * 1000ULL;
+    const std::uint64_t window_end_ns = deadline_ns + window_ns;
     do {
       feed();
     } while (latest_step < static_cast<std::int64_t>(k) && monotonic_ns() < window_end_ns);
@@ -218,6 +225,7 @@ RunResult run_plant_realtime(const RunConfig& config, hal::CanPort& port,
         }
         for (int i = 0; i < 4; ++i) pending[i] = static_cast<double>(cmd.spool_cmd_m[static_cast<std::size_t>(i)]);
         // Kernel receive time on CLOCK_MONOTONIC [us]: when the command reached the actuator.
+        // Of two commands in one period the later-received one wins (a ZOH valve driver).
         pending_arrival_ns = f.timestamp_us * 1000ULL;
         has_pending = true;
       } else if (f.id == protocol::dbc::kEcuStatus.can_id) {

@@ -21,6 +21,9 @@ TEST_CASE("Sensors that are off read the true outputs exactly", "[sensors]") {
   // Property: an all-zero spec is not enabled and measure() returns y bit for bit.
   const plant::SensorSpec off;
   REQUIRE_FALSE(off.enabled());
+  plant::SensorSpec lag_only;  // a sensor that only filters is a sensor too
+  lag_only.channel[7].bandwidth_hz = 50.0;
+  CHECK(lag_only.enabled());
   plant::SensorModel m(off, 7, kPeriod);
   for (int k = 0; k < 50; ++k) REQUIRE(m.measure(ramp(k)) == ramp(k));
 }

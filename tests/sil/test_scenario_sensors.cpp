@@ -1,6 +1,7 @@
 // The [sensors] table of scenario files: presets, per-channel overrides, and exact errors.
 #include <catch2/catch.hpp>
 
+#include "sil/experiment.hpp"
 #include "sil/scenario_file.hpp"
 
 using namespace sftc;
@@ -33,4 +34,14 @@ TEST_CASE("Bad [sensors] entries are refused with file, line and the expected fo
                       Catch::StartsWith("s.toml:2:1: unknown key 'sensors.heave.gain'"));
   REQUIRE_THROWS_WITH(sil::parse_scenario_text("[sensors.yaw_rate]\nbias = 1.0\n", "s.toml"),
                       Catch::StartsWith("s.toml:1:10: unknown key 'sensors.yaw_rate'"));
+}
+
+TEST_CASE("The passive-term observer refuses a bandwidth its discretization cannot hold", "[scenario]") {
+  // Property: negative or ω·T ≥ 0.8 is an input error naming the key and the limit; 40 Hz is fine.
+  double period_s = 1e-3;
+  CHECK_NOTHROW(sil::make_controller_params("apid-smc", 1.0 / 30.0, period_s, {{"passive_observer", "40"}}));
+  REQUIRE_THROWS_WITH(sil::make_controller_params("apid-smc", 1.0 / 30.0, period_s, {{"passive_observer", "200"}}),
+                      Catch::StartsWith("'passive_observer' must be >= 0 Hz and below 0.8/(2*pi*period) = 127.3"));
+  REQUIRE_THROWS_WITH(sil::make_controller_params("apid-smc", 1.0 / 30.0, period_s, {{"passive_observer", "-1"}}),
+                      Catch::EndsWith("got -1"));
 }

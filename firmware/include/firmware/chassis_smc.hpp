@@ -2,7 +2,8 @@
 // Chassis sliding-mode controller (paper Section III-A, eq. (21) with boundary layer) on heave z,
 // pitch θ and roll φ. The passive body terms f_f18, f_f20, f_f22 need unmeasured wheel states
 // (model.md §5 item 9); they are estimated from y alone by time-delay estimation: the body
-// acceleration seen over the last period minus what the measured actuator pressures explain.
+// acceleration seen over the last period minus what the measured actuator pressures explain, or
+// (passive_observer_hz > 0) by a second-order disturbance observer on the measured rates.
 #include "firmware/controller_params.hpp"
 #include "firmware/real.hpp"
 
