@@ -4,6 +4,7 @@
 // VALVE_CMD bytes the ECU answers with can be compared byte for byte.
 #include <cstdint>
 
+#include "app/ecu_app.hpp"
 #include "app/frame_builder.hpp"
 #include "firmware/controller.hpp"
 #include "golden_format.hpp"
@@ -25,6 +26,18 @@ inline hal::CanFrame sensors_frame(const Record& r, std::uint32_t step) {
   hal::CanFrame f = app::frame_for(protocol::dbc::kSensors);
   protocol::encode(s, static_cast<std::uint8_t>(step & 0x0FU), f.data.data(), f.data.size());
   return f;
+}
+
+inline hal::CanFrame sync_frame(std::uint32_t step);
+
+/// The ECU app's cycle for one record, fed as the plant would: SENSORS, then SYNC(step).
+template <typename Port>
+void ecu_cycle(app::EcuApp& ecu, const Record& r, std::uint32_t step, std::uint64_t period_us, Port& port) {
+  std::uint32_t sync_step = 0;
+  ecu.on_frame(sensors_frame(r, step), sync_step);
+  if (ecu.on_frame(sync_frame(step), sync_step)) {
+    ecu.run_cycle(sync_step, static_cast<std::uint64_t>(sync_step) * period_us, port);
+  }
 }
 
 inline hal::CanFrame sync_frame(std::uint32_t step) {

@@ -13,4 +13,15 @@ inline fw::SensorSample sample_of(const Record& r) {
   return s;
 }
 
+/// Stores the controller's outputs of one step into the record (what the targets compare).
+inline void store_outputs(const fw::ControlOutput& o, Record& r) {
+  for (int i = 0; i < 4; ++i) {
+    const auto c = static_cast<std::size_t>(i);
+    r.spool_cmd_m[c] = o.spool_cmd_m[i];
+    r.pressure_ref_pa[c] = o.pressure_ref_pa[i];
+    r.rho_hat[c] = o.effectiveness[i];
+  }
+  r.flags = o.flags;
+}
+
 }  // namespace sftc::golden

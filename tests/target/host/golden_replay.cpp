@@ -95,18 +95,8 @@ int main(int argc, char** argv) {
     golden::Record r;
     golden::read_record(bytes, r);
     const fw::ControlOutput& o = controller.step(golden::sample_of(r), r.t_us);
-    for (int i = 0; i < 4; ++i) {
-      const auto c = static_cast<std::size_t>(i);
-      r.spool_cmd_m[c] = o.spool_cmd_m[i];
-      r.pressure_ref_pa[c] = o.pressure_ref_pa[i];
-      r.rho_hat[c] = o.effectiveness[i];
-    }
-    r.flags = o.flags;
-    std::uint32_t step = 0;
-    ecu.on_frame(golden::sensors_frame(r, k), step);
-    if (ecu.on_frame(golden::sync_frame(k), step)) {
-      ecu.run_cycle(step, static_cast<std::uint64_t>(step) * h.period_us, port);
-    }
+    golden::store_outputs(o, r);
+    golden::ecu_cycle(ecu, r, k, h.period_us, port);
     r.valve_cmd.fill(0);
     std::copy_n(port.valve.data.begin(), port.valve.len, r.valve_cmd.begin());
     records.push_back(r);

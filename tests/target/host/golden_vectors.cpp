@@ -90,19 +90,9 @@ int main(int argc, char** argv) {
           r.y[static_cast<std::size_t>(7 + i)] = s.rate[i];
         }
         const fw::ControlOutput& o = controller.step(golden::sample_of(r), t_us);
-        for (int i = 0; i < 4; ++i) {
-          const auto k = static_cast<std::size_t>(i);
-          r.spool_cmd_m[k] = o.spool_cmd_m[i];
-          r.pressure_ref_pa[k] = o.pressure_ref_pa[i];
-          r.rho_hat[k] = o.effectiveness[i];
-        }
-        r.flags = o.flags;
+        golden::store_outputs(o, r);
         // The ECU app on the same input, as frames (what the target's loopback test sends).
-        std::uint32_t sync_step = 0;
-        ecu.on_frame(golden::sensors_frame(r, step), sync_step);
-        if (ecu.on_frame(golden::sync_frame(step), sync_step)) {
-          ecu.run_cycle(sync_step, static_cast<std::uint64_t>(sync_step) * 1000U, port);
-        }
+        golden::ecu_cycle(ecu, r, step, 1000U, port);
         std::copy_n(port.valve.data.begin(), port.valve.len, r.valve_cmd.begin());
         records.push_back(r);
         ++step;
