@@ -32,7 +32,8 @@ inline hal::CanFrame sync_frame(std::uint32_t step);
 
 /// The ECU app's cycle for one record, fed as the plant would: SENSORS, then SYNC(step).
 template <typename Port>
-void ecu_cycle(app::EcuApp& ecu, const Record& r, std::uint32_t step, std::uint64_t period_us, Port& port) {
+void ecu_cycle(app::EcuApp& ecu, const Record& r, std::uint32_t step, std::uint64_t period_us,
+               Port& port) {
   std::uint32_t sync_step = 0;
   ecu.on_frame(sensors_frame(r, step), sync_step);
   if (ecu.on_frame(sync_frame(step), sync_step)) {
