@@ -1,11 +1,13 @@
 cmake_minimum_required(VERSION 3.25)
 project(suspension_ftc VERSION 0.1.0 LANGUAGES CXX)
 
-# Layout = architecture: plant -> sensors -> (CAN) -> hal -> firmware -> hal -> (CAN) -> plant.
-#   firmware/  portable control core (Eigen + hal interfaces only; runs on a Cortex-M4F)
+# Layout = architecture (README "Layout"); each layer includes and links only the ones below it,
+# checked by tools/check-layers.py (ctest label lint):
 #   hal/       the interfaces the firmware app sees, one folder per platform
-#   plant/     host-only physics (double precision), knows nothing of CAN
-#   sil/       the only place that knows about processes and files
+#   firmware/  vehicle -> control -> protocol -> app -> image (the MCU image's wiring)
+#   plant/     host-only physics (double precision) on the vehicle parameters; knows nothing of CAN
+#   sil/       canlog -> experiment -> bus -> report -> cli, and replay: processes and files
+#   tools/     scripts only
 option(SFTC_BUILD_HOST "Build the host plant, SIL runner and tests" ON)
 option(SFTC_FIRMWARE_DOUBLE "Build the firmware core in double instead of float" OFF)
 option(SFTC_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; the fuzz preset)" OFF)
@@ -25,7 +27,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 add_subdirectory(hal)
 add_subdirectory(firmware)
 if(SFTC_FUZZ)
-  add_subdirectory(tests/fuzz)  # the log parsers and frame decoders under libFuzzer (tools/fuzz)
+  add_subdirectory(tests/fuzz)  # the log parsers and frame decoders under libFuzzer (tools/fuzz.sh)
 endif()
 
 # Cross targets (tools/toolchains set SFTC_TARGET): the target images and tests of tests/target.
@@ -41,7 +43,6 @@ if(SFTC_BUILD_HOST)
   find_package(Catch2 2.13 REQUIRED)
   add_subdirectory(plant)
   add_subdirectory(sil)
-  add_subdirectory(tools/replay)
   enable_testing()
   add_subdirectory(tests)
 endif()

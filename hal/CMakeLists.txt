@@ -15,8 +15,10 @@ if(SFTC_TARGET MATCHES "^cortex-m")
 endif()
 
 if(SFTC_BUILD_HOST)
-  # Linux: clock, periodic tick, SocketCAN, CAN-over-loopback UDP, the --bus factory.
+  # Linux: the real-time helpers, clock, periodic tick, SocketCAN, CAN-over-loopback UDP, the
+  # --bus factory.
   add_library(sftc_hal_linux STATIC
+    linux/src/realtime.cpp
     linux/src/linux_monotonic_clock.cpp
     linux/src/linux_periodic_tick.cpp
     linux/src/socket_receive.cpp

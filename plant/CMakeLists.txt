@@ -6,4 +6,4 @@ add_library(sftc_plant
   src/uncertainty.cpp
   src/sensors.cpp)
 target_include_directories(sftc_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sftc_plant PUBLIC Eigen3::Eigen sftc_firmware_params PRIVATE sftc_warnings)
+target_link_libraries(sftc_plant PUBLIC Eigen3::Eigen sftc_vehicle PRIVATE sftc_warnings)

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "sil/controller_variant.hpp"
-#include "sil/simulation.hpp"
+#include "experiment/controller_variant.hpp"
+#include "experiment/simulation.hpp"
 
 using namespace sftc;
 

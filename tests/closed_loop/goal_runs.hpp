@@ -3,9 +3,9 @@
 // passive twin (same scenario and seed) and the metric ratios between them.
 #include <string>
 
-#include "sil/controller_variant.hpp"
-#include "sil/metrics.hpp"
-#include "sil/simulation.hpp"
+#include "experiment/controller_variant.hpp"
+#include "experiment/metrics.hpp"
+#include "experiment/simulation.hpp"
 
 namespace sftc::test {
 

@@ -2,8 +2,8 @@
 #include <catch2/catch.hpp>
 
 #include "goal_runs.hpp"
-#include "sil/experiment.hpp"
-#include "sil/scenario_file.hpp"
+#include "experiment/experiment.hpp"
+#include "experiment/scenario_file.hpp"
 
 using namespace sftc;
 

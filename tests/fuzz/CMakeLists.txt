@@ -1,18 +1,18 @@
 # libFuzzer targets (clang only): the log parsers, the DBC reader and the firmware frame decoders.
 # Built by the `fuzz` preset (CMakePresets.json: clang++-14, ASan + UBSan, every library compiled
-# with -fsanitize=fuzzer-no-link) and run for a bounded time by tools/fuzz.
+# with -fsanitize=fuzzer-no-link) and run for a bounded time by tools/fuzz.sh.
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "SFTC_FUZZ needs clang (libFuzzer); use the fuzz preset (clang++-14)")
 endif()
 set(sftc_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
 
-# The log readers straight from sil/src: the host tree (sftc_sil_core and its packages) is not needed.
+# The log readers straight from sil/canlog: the host tree and its packages are not needed.
 add_library(sftc_fuzz_can_log STATIC
-  ${PROJECT_SOURCE_DIR}/sil/src/candump_log.cpp
-  ${PROJECT_SOURCE_DIR}/sil/src/asc_log.cpp
-  ${PROJECT_SOURCE_DIR}/sil/src/can_log.cpp
-  ${PROJECT_SOURCE_DIR}/sil/src/dbc.cpp)
-target_include_directories(sftc_fuzz_can_log PUBLIC ${PROJECT_SOURCE_DIR}/sil/include)
+  ${PROJECT_SOURCE_DIR}/sil/canlog/src/candump_log.cpp
+  ${PROJECT_SOURCE_DIR}/sil/canlog/src/asc_log.cpp
+  ${PROJECT_SOURCE_DIR}/sil/canlog/src/can_log.cpp
+  ${PROJECT_SOURCE_DIR}/sil/canlog/src/dbc.cpp)
+target_include_directories(sftc_fuzz_can_log PUBLIC ${PROJECT_SOURCE_DIR}/sil/canlog/include)
 target_link_libraries(sftc_fuzz_can_log PUBLIC sftc_hal PRIVATE sftc_warnings)
 
 foreach(target IN ITEMS fuzz_candump_line fuzz_asc_line fuzz_dbc fuzz_frame_decoders)

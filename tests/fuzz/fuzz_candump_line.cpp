@@ -5,7 +5,7 @@
 #include <string>
 
 #include "fuzz_frame_checks.hpp"
-#include "sil/can_log.hpp"
+#include "canlog/can_log.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

@@ -3,7 +3,7 @@
 // the same frame (the writer and the reader agree on everything the reader accepts).
 #include <cstdlib>
 
-#include "sil/candump_log.hpp"
+#include "canlog/candump_log.hpp"
 
 namespace sftc::fuzz {
 

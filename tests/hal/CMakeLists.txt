@@ -7,7 +7,8 @@ add_executable(sftc_hal_tests
   test_udp_can_processes.cpp
   test_can_error_frame.cpp
   test_bus_argument.cpp
-  test_periodic_tick.cpp)
+  test_periodic_tick.cpp
+  test_timing_stats.cpp)
 target_link_libraries(sftc_hal_tests PRIVATE sftc_hal_linux sftc_catch_main sftc_warnings)
 # The prefix keeps every HAL test selectable with `ctest -R hal`.
 catch_discover_tests(sftc_hal_tests TEST_PREFIX "hal: ")

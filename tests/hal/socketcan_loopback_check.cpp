@@ -24,7 +24,7 @@ namespace {
 constexpr int kSkip = 77;
 constexpr int kDeliveryTimeoutMs = 1000;
 
-ErrorCode receive_within(CanPort& port, CanFrame& frame, int timeout_ms) {
+ErrorCode receive_within(PollableCanPort& port, CanFrame& frame, int timeout_ms) {
   pollfd waiting{port.read_fd(), POLLIN, 0};
   poll(&waiting, 1, timeout_ms);
   return port.receive(frame);

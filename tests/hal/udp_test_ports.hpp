@@ -43,7 +43,7 @@ inline std::uint16_t free_udp_base_port() {
 }
 
 /// receive() after waiting up to timeout_ms for the port's descriptor to become readable.
-inline ErrorCode receive_within(CanPort& port, CanFrame& frame, int timeout_ms) {
+inline ErrorCode receive_within(PollableCanPort& port, CanFrame& frame, int timeout_ms) {
   pollfd waiting{port.read_fd(), POLLIN, 0};
   poll(&waiting, 1, timeout_ms);
   return port.receive(frame);

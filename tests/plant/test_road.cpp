@@ -2,7 +2,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "firmware/vehicle_params.hpp"
+#include "vehicle/vehicle_params.hpp"
 #include "plant/road.hpp"
 
 namespace {

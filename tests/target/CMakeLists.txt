@@ -23,7 +23,7 @@ if(SFTC_TARGET MATCHES "^cortex-m")
 
   sftc_add_image(sftc_golden_test golden_mcu.cpp shadow_step.cpp)
   target_include_directories(sftc_golden_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(sftc_golden_test PRIVATE sftc_firmware)
+  target_link_libraries(sftc_golden_test PRIVATE sftc_control)
   add_dependencies(sftc_golden_test sftc_golden_vectors)
 
   # The host's synchronous-faults inputs through Controller::step on the target: outputs bit-exact.
@@ -37,7 +37,7 @@ if(SFTC_TARGET MATCHES "^cortex-m")
   # Costs of the image (flash, RAM, step stack, instructions per step and per part) -> costs.json,
   # held to the issue's goals (set for the M4; the M7 meets them too).
   add_test(NAME target_costs_within_goals
-    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/target-costs
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/target-costs.py
             --qemu ${SFTC_QEMU_SYSTEM_ARM} --machine ${SFTC_QEMU_MACHINE} --size ${SFTC_ARM_SIZE}
             --golden-elf $<TARGET_FILE:sftc_golden_test> --golden ${sftc_golden}
             --golden-scalar ${sftc_golden_scalar}
@@ -71,20 +71,20 @@ if(SFTC_TARGET MATCHES "^cortex-m")
   # that does use the heap, naming the symbol and who pulled it in.
   sftc_add_image(sftc_heap_canary heap_canary.cpp NO_HEAP_CHECK)
   add_test(NAME target_no_heap_check_catches_malloc_and_names_its_user
-    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check-no-heap
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check-no-heap.py
             --elf $<TARGET_FILE:sftc_heap_canary>
             --map $<TARGET_FILE_DIR:sftc_heap_canary>/sftc_heap_canary.map --nm ${SFTC_ARM_NM})
   set_tests_properties(target_no_heap_check_catches_malloc_and_names_its_user PROPERTIES
     PASS_REGULAR_EXPRESSION "malloc: defined.*pulled in by [^\n]*heap_canary.cpp")
   add_test(NAME target_no_heap_check_catches_operator_new
-    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check-no-heap
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check-no-heap.py
             --elf $<TARGET_FILE:sftc_heap_canary>
             --map $<TARGET_FILE_DIR:sftc_heap_canary>/sftc_heap_canary.map --nm ${SFTC_ARM_NM})
   set_tests_properties(target_no_heap_check_catches_operator_new PROPERTIES
     PASS_REGULAR_EXPRESSION "_Znwj: defined")
   foreach(image sftc_golden_test sftc_ecu_loopback_test sftc_ecu_skeleton)
     add_test(NAME target_no_heap_symbols_in_${image}
-      COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check-no-heap
+      COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check-no-heap.py
               --elf $<TARGET_FILE:${image}> --map $<TARGET_FILE_DIR:${image}>/${image}.map
               --nm ${SFTC_ARM_NM})
   endforeach()
@@ -106,20 +106,21 @@ if(SFTC_TARGET STREQUAL "aarch64-linux")
   add_library(sftc_target_catch_main STATIC ${tests_dir}/main.cpp)
   target_include_directories(sftc_target_catch_main SYSTEM PUBLIC ${sftc_shim})
 
-  file(GLOB firmware_tests CONFIGURE_DEPENDS ${tests_dir}/firmware/test_*.cpp)
-  list(FILTER firmware_tests EXCLUDE REGEX "test_(ecu_app|zero_allocation)\\.cpp$")
-  add_executable(sftc_firmware_tests ${firmware_tests})
-  target_link_libraries(sftc_firmware_tests PRIVATE sftc_firmware sftc_target_catch_main sftc_warnings)
-  catch_discover_tests(sftc_firmware_tests TEST_PREFIX "aarch64: ")
+  file(GLOB control_tests CONFIGURE_DEPENDS ${tests_dir}/firmware/control/test_*.cpp)
+  list(FILTER control_tests EXCLUDE REGEX "test_zero_allocation\\.cpp$")
+  add_executable(sftc_control_tests ${control_tests})
+  target_link_libraries(sftc_control_tests PRIVATE sftc_control sftc_target_catch_main sftc_warnings)
+  catch_discover_tests(sftc_control_tests TEST_PREFIX "aarch64: ")
 
-  add_executable(sftc_ecu_app_tests ${tests_dir}/firmware/test_ecu_app.cpp)
+  file(GLOB app_tests CONFIGURE_DEPENDS ${tests_dir}/firmware/app/test_*.cpp)
+  add_executable(sftc_ecu_app_tests ${app_tests})
   target_link_libraries(sftc_ecu_app_tests PRIVATE
     sftc_ecu_app sftc_hal_inmemory sftc_target_catch_main sftc_warnings)
   catch_discover_tests(sftc_ecu_app_tests TEST_PREFIX "aarch64: ")
 
-  add_executable(sftc_zero_allocation_test ${tests_dir}/firmware/test_zero_allocation.cpp)
+  add_executable(sftc_zero_allocation_test ${tests_dir}/firmware/control/test_zero_allocation.cpp)
   target_link_libraries(sftc_zero_allocation_test PRIVATE
-    sftc_firmware sftc_target_catch_main sftc_warnings)
+    sftc_control sftc_target_catch_main sftc_warnings)
   target_link_options(sftc_zero_allocation_test PRIVATE
     "LINKER:--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free"
     "LINKER:--wrap=aligned_alloc,--wrap=posix_memalign,--wrap=memalign")
@@ -129,16 +130,16 @@ if(SFTC_TARGET STREQUAL "aarch64-linux")
   set(sftc_dbc ${PROJECT_SOURCE_DIR}/sil/protocol/suspension.dbc)
   set(sftc_dbc_json ${CMAKE_CURRENT_BINARY_DIR}/suspension_dbc.json)
   add_custom_command(OUTPUT ${sftc_dbc_json}
-    COMMAND ${Python3_EXECUTABLE} ${tests_dir}/protocol/dbc_reader.py ${sftc_dbc} --out ${sftc_dbc_json}
-    DEPENDS ${sftc_dbc} ${tests_dir}/protocol/dbc_reader.py
+    COMMAND ${Python3_EXECUTABLE} ${tests_dir}/firmware/protocol/dbc_reader.py ${sftc_dbc} --out ${sftc_dbc_json}
+    DEPENDS ${sftc_dbc} ${tests_dir}/firmware/protocol/dbc_reader.py
     COMMENT "Parsing sil/protocol/suspension.dbc to JSON")
   add_custom_target(sftc_target_dbc_json DEPENDS ${sftc_dbc_json})
-  file(GLOB protocol_tests CONFIGURE_DEPENDS ${tests_dir}/protocol/test_*.cpp)
+  file(GLOB protocol_tests CONFIGURE_DEPENDS ${tests_dir}/firmware/protocol/test_*.cpp)
   add_executable(sftc_protocol_tests ${protocol_tests})
   add_dependencies(sftc_protocol_tests sftc_target_dbc_json)
   target_compile_definitions(sftc_protocol_tests PRIVATE SFTC_DBC_JSON="${sftc_dbc_json}")
   target_link_libraries(sftc_protocol_tests PRIVATE
-    sftc_protocol sftc_firmware sftc_target_catch_main sftc_warnings)
+    sftc_protocol sftc_control sftc_target_catch_main sftc_warnings)
   catch_discover_tests(sftc_protocol_tests TEST_PREFIX "aarch64: ")
 
   # The golden vectors on aarch64 Linux too: the product build (Eigen's NEON kernels, fused
@@ -146,15 +147,15 @@ if(SFTC_TARGET STREQUAL "aarch64-linux")
   # its own copy of the sources) bit-exact with the host's scalar reference (golden_linux.cpp).
   add_executable(sftc_golden_test_linux golden_linux.cpp)
   target_include_directories(sftc_golden_test_linux PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(sftc_golden_test_linux PRIVATE sftc_firmware sftc_warnings)
+  target_link_libraries(sftc_golden_test_linux PRIVATE sftc_control sftc_warnings)
   add_dependencies(sftc_golden_test_linux sftc_golden_vectors)
   add_test(NAME aarch64_golden_vectors_neon_within_one_lsb_of_host
     COMMAND sftc_golden_test_linux ${sftc_golden} ${sftc_golden_scalar})
-  get_target_property(fw_srcs sftc_firmware SOURCES)
-  list(TRANSFORM fw_srcs PREPEND ${PROJECT_SOURCE_DIR}/firmware/)
+  get_target_property(fw_srcs sftc_control SOURCES)
+  list(TRANSFORM fw_srcs PREPEND ${PROJECT_SOURCE_DIR}/firmware/control/)
   add_executable(sftc_golden_test_linux_scalar golden_linux.cpp ${fw_srcs})
   target_include_directories(sftc_golden_test_linux_scalar PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
-    ${PROJECT_SOURCE_DIR}/firmware/include)
+    ${PROJECT_SOURCE_DIR}/firmware/control/include ${PROJECT_SOURCE_DIR}/firmware/vehicle/include)
   target_compile_definitions(sftc_golden_test_linux_scalar PRIVATE
     EIGEN_DONT_VECTORIZE EIGEN_NO_IO EIGEN_MPL2_ONLY)
   target_link_libraries(sftc_golden_test_linux_scalar PRIVATE Eigen3::Eigen sftc_hal sftc_warnings)

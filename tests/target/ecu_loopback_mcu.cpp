@@ -1,12 +1,14 @@
-// The M4 port skeleton end to end: the firmware app (EcuApp in EcuNode) behind McuCanPort on the
+// The M4 port skeleton end to end: the firmware app (EcuApp in the app's lockstep loop) behind McuCanPort on the
 // loopback CAN mock, paced by SysTick. The far end of the mock plays the plant: each period it
-// sends SENSORS (the golden inputs) and SYNC(k), the ECU node services its port, and the VALVE_CMD
+// sends SENSORS (the golden inputs) and SYNC(k), the lockstep loop services its port, and the VALVE_CMD
 // it answers with is compared with the payload the host's EcuApp produced for the same frames:
 // byte for byte with the scalar host build, within one 5 µm LSB with the SSE host build (a
 // sub-µm difference can round to the neighbouring LSB; golden_compare.hpp).
 #include <cstring>
 
-#include "firmware/gain_sets.hpp"
+#include "app/ecu_app.hpp"
+#include "app/lockstep_ecu.hpp"
+#include "control/gain_sets.hpp"
 #include "golden_format.hpp"
 #include "golden_frames.hpp"
 #include "hal/cortex_m/loopback_can.hpp"
@@ -14,7 +16,6 @@
 #include "hal/cortex_m/semihosting.hpp"
 #include "hal/cortex_m/static_object.hpp"
 #include "hal/cortex_m/systick.hpp"
-#include "port/ecu_node.hpp"
 #include "valve_compare.hpp"
 
 namespace {
@@ -23,11 +24,12 @@ using namespace sftc::hal::cortex_m;
 namespace sh = sftc::hal::cortex_m::semihosting;
 
 const fw::ControllerParams g_params =
-    fw::default_params_for_spool(fw::ControllerKind::kApidSmc, 1.0 / 30.0);
+    fw::default_params_for_spool(fw::ControllerKind::kApidSmc, kDefaultSpoolTau_s);
 LoopbackCanBus g_bus;
 StaticObject<SysTick> g_tick;
 StaticObject<McuCanPort> g_port;
-StaticObject<EcuNode> g_node;
+StaticObject<app::EcuApp> g_ecu;
+StaticObject<app::LockstepEcu> g_loop;
 
 bool fail(const char* what) {
   sh::Line line;
@@ -66,7 +68,8 @@ bool run() {
     return fail("CAN start");
   }
   McuCanPort& port = g_port.emplace(g_bus.ecu_end(), tick);
-  EcuNode& node = g_node.emplace(g_params, port);
+  app::EcuApp& ecu = g_ecu.emplace(g_params, app::SupervisorConfig{});
+  app::LockstepEcu& loop = g_loop.emplace(ecu, app::period_us_of(g_params));
 
   std::uint32_t exact = 0, within_lsb = 0, scalar_exact = 0, answered = 0, overruns = 0,
                 printed = 0;
@@ -88,7 +91,7 @@ bool run() {
       return fail("the mock bus refused a plant frame");
     }
     port.on_rx_interrupt();
-    node.service();
+    loop.service(port);
     hal::CanFrame frame;
     bool got = false;
     while (plant.receive(frame) == hal::ErrorCode::kOk) {
@@ -108,13 +111,13 @@ bool run() {
   }
   sh::close(fd);
   sh::close(fd_scalar);
-  const app::EcuCounters& c = node.app().counters();
+  const app::EcuCounters& c = ecu.counters();
   sh::Line line;
   line << "ECU periods " << header.records << " answered " << answered << " bytes_exact_scalar "
        << scalar_exact << " bytes_exact_host " << exact << " host_within_1_lsb " << within_lsb
        << " sensor_frames " << c.sensor_frames << " rejected "
        << (c.bad_crc + c.bad_counter + c.out_of_range) << " missed " << c.missed_cycles
-       << " overruns " << overruns << " mode " << static_cast<std::uint32_t>(node.app().mode());
+       << " overruns " << overruns << " mode " << static_cast<std::uint32_t>(ecu.mode());
   line.flush();
   if (answered != header.records) return fail("the ECU did not answer every SYNC");
   if (c.sensor_frames != header.records || c.missed_cycles != 0U) return fail("frames lost");

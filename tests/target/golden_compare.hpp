@@ -15,7 +15,7 @@
 #include <cstdint>
 #include <cstring>
 
-#include "firmware/controller.hpp"
+#include "control/controller.hpp"
 #include "golden_format.hpp"
 
 namespace sftc::target {

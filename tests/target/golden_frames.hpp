@@ -5,8 +5,9 @@
 #include <cstdint>
 
 #include "app/ecu_app.hpp"
+#include "app/lockstep_ecu.hpp"
 #include "app/frame_builder.hpp"
-#include "firmware/controller.hpp"
+#include "control/controller.hpp"
 #include "golden_format.hpp"
 #include "golden_sample.hpp"
 #include "hal/can_frame.hpp"
@@ -30,15 +31,12 @@ inline hal::CanFrame sensors_frame(const Record& r, std::uint32_t step) {
 
 inline hal::CanFrame sync_frame(std::uint32_t step);
 
-/// The ECU app's cycle for one record, fed as the plant would: SENSORS, then SYNC(step).
-template <typename Port>
-void ecu_cycle(app::EcuApp& ecu, const Record& r, std::uint32_t step, std::uint64_t period_us,
-               Port& port) {
-  std::uint32_t sync_step = 0;
-  ecu.on_frame(sensors_frame(r, step), sync_step);
-  if (ecu.on_frame(sync_frame(step), sync_step)) {
-    ecu.run_cycle(sync_step, static_cast<std::uint64_t>(sync_step) * period_us, port);
-  }
+/// The ECU app's cycle for one record, fed as the plant would: SENSORS, then SYNC(step), through
+/// the app's one lockstep loop.
+inline void ecu_cycle(app::LockstepEcu& ecu, const Record& r, std::uint32_t step,
+                      hal::CanPort& port) {
+  ecu.on_frame(sensors_frame(r, step), port);
+  ecu.on_frame(sync_frame(step), port);
 }
 
 inline hal::CanFrame sync_frame(std::uint32_t step) {

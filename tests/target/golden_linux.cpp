@@ -9,8 +9,8 @@
 // Usage: sftc_golden_test_linux GOLDEN SCALAR   (exit 0 pass, 1 fail, 2 usage or bad file)
 #include <cstdio>
 
-#include "firmware/controller.hpp"
-#include "firmware/gain_sets.hpp"
+#include "control/controller.hpp"
+#include "control/gain_sets.hpp"
 #include "golden_compare.hpp"
 #include "golden_format.hpp"
 #include "golden_sample.hpp"
@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
                  argv[1], argv[2]);
     return 2;
   }
-  fw::Controller controller(fw::default_params_for_spool(fw::ControllerKind::kApidSmc, 1.0 / 30.0));
+  fw::Controller controller(fw::default_params_for_spool(fw::ControllerKind::kApidSmc, kDefaultSpoolTau_s));
   target::GoldenComparison vs_host;
   target::GoldenComparison vs_scalar;
   for (std::uint32_t k = 0; k < host.header.records; ++k) {

@@ -4,12 +4,12 @@
 // results: bit for bit against the scalar host reference, within 1 µm against the SSE host build
 // (golden_compare.hpp says why). Under qemu -icount shift=0 it also reports, per period, the
 // instructions of step() and of each of its parts (ShadowStep), and the stack depth of step()
-// (painting); tools/target-costs turns those lines into costs.json.
+// (painting); tools/target-costs.py turns those lines into costs.json.
 //   "S k step reference smc allocation differentiators apid effectiveness stack_bytes"
 #include <cstring>
 
-#include "firmware/controller.hpp"
-#include "firmware/gain_sets.hpp"
+#include "control/controller.hpp"
+#include "control/gain_sets.hpp"
 #include "golden_compare.hpp"
 #include "golden_format.hpp"
 #include "golden_sample.hpp"
@@ -26,7 +26,7 @@ using hal::cortex_m::SysTick;
 namespace sh = hal::cortex_m::semihosting;
 
 const fw::ControllerParams g_params =
-    fw::default_params_for_spool(fw::ControllerKind::kApidSmc, 1.0 / 30.0);
+    fw::default_params_for_spool(fw::ControllerKind::kApidSmc, kDefaultSpoolTau_s);
 StaticObject<SysTick> g_tick;
 StaticObject<fw::Controller> g_controller;
 StaticObject<target::ShadowStep> g_shadow;

@@ -1,6 +1,6 @@
 #pragma once
 // The controller input of one golden record.
-#include "firmware/controller.hpp"
+#include "control/controller.hpp"
 #include "golden_format.hpp"
 
 namespace sftc::golden {

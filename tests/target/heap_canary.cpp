@@ -1,5 +1,5 @@
 // Deliberately uses the heap (malloc and the global operator new): the negative test of
-// tools/check-no-heap, which must fail on this image and name both and this file.
+// tools/check-no-heap.py, which must fail on this image and name both and this file.
 #include <cstdlib>
 
 extern "C" int sftc_image_main() {

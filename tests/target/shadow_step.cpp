@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "firmware/allocation.hpp"
+#include "control/allocation.hpp"
 
 namespace sftc::target {
 namespace {

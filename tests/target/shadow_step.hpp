@@ -5,13 +5,13 @@
 // if controller.cpp changes and they drift apart, the breakdown is reported as approximate.
 #include <cstdint>
 
-#include "firmware/adaptive_pid.hpp"
-#include "firmware/allocation.hpp"
-#include "firmware/chassis_smc.hpp"
-#include "firmware/controller.hpp"
-#include "firmware/dead_corner_reference.hpp"
-#include "firmware/effectiveness_estimator.hpp"
-#include "firmware/rate_estimator.hpp"
+#include "control/adaptive_pid.hpp"
+#include "control/allocation.hpp"
+#include "control/chassis_smc.hpp"
+#include "control/controller.hpp"
+#include "control/dead_corner_reference.hpp"
+#include "control/effectiveness_estimator.hpp"
+#include "control/rate_estimator.hpp"
 
 namespace sftc::target {
 

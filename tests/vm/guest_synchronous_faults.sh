@@ -1,5 +1,5 @@
 #!/bin/sh
-# Runs inside tools/vcan-vm (vcan0 up, /out shared with the host, the project binaries on PATH):
+# Runs inside tools/vcan-vm.py (vcan0 up, /out shared with the host, the project binaries on PATH):
 # the HAL's SocketCAN check, the harness creating an interface itself, then
 # `sftc-sil run --bus vcan0` while candump records the bus independently.
 # Usage (in the VM): sh guest_synchronous_faults.sh SCENARIO CONTROLLER

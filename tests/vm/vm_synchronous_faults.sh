@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Real SocketCAN in a VM (issue 3, item 6): inside tools/vcan-vm, `sftc-sil run --bus vcan0` on
+# Real SocketCAN in a VM (issue 3, item 6): inside tools/vcan-vm.py, `sftc-sil run --bus vcan0` on
 # synchronous-faults while candump records vcan0 independently; on the host the same run over
 # the loopback transport (udp, lockstep). Checks: the VM really used vcan0 (no fallback to udp);
 # the HAL's SocketCAN check passes there; the harness creates a missing vcan1 itself; trace.csv
@@ -8,10 +8,10 @@
 # interleaving of ids within a few places, see compare_frames.py); python-can reads candump's log.
 # Prints the VM's boot time, the time of the sftc-sil run inside and of the whole check.
 # Also runs two cases of the bus degradation tests (fault-injecting proxy) on vcan0/vcan1, and
-# can-utils' canplayer playing our log onto vcan0 against candump (tests/replay).
+# can-utils' canplayer playing our log onto vcan0 against candump (tests/sil/replay).
 # Usage: vm_synchronous_faults.sh VCAN_VM BIN_DIR LOOPBACK_CHECK PYTHON3 WORKDIR DEGRADATION_TESTS
 #        SFTC_REPLAY
-# (BIN_DIR holds sftc-sil, sftc-ecu and sftc-plant: build/default/sil)
+# (BIN_DIR holds sftc-sil, sftc-ecu and sftc-plant: build/default/bin)
 # Exits 77 (skipped) when qemu-system-x86_64 is missing.
 set -euo pipefail
 vcan_vm=$1 bin_dir=$2 loopback_check=$3 python=$4 work=$5 degradation_tests=$6 replay=$7
@@ -21,7 +21,7 @@ elapsed() { awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - 
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
 if ! command -v qemu-system-x86_64 >/dev/null; then
-  echo "SKIP: qemu-system-x86_64 is missing (tools/ensure-deps installs qemu-system-x86)"
+  echo "SKIP: qemu-system-x86_64 is missing (tools/ensure-deps.sh installs qemu-system-x86)"
   exit 77
 fi
 scenario=synchronous-faults controller=apid-smc
@@ -33,7 +33,7 @@ port=$((30000 + ($$ % 1200) * 8))  # a range no other test of this run uses
   --out "$work/udp" >"$work/udp.out" 2>"$work/udp.err" || { cat "$work/udp.err"; fail "udp run"; }
 
 # VM: vcan0 (a failing step inside makes vcan-vm exit non-zero). /out is $work/vm.
-cp "$here/../replay/vm_canplayer_roundtrip.sh" "$work/vm/"
+cp "$here/../sil/replay/vm_canplayer_roundtrip.sh" "$work/vm/"
 status=0
 "$vcan_vm" --bin-dir "$bin_dir" --bin "$loopback_check" --bin "$degradation_tests" --bin "$replay" --out "$work/vm" --timeout 400 \
   --script "$here/guest_synchronous_faults.sh" -- $scenario $controller || status=$?
@@ -66,7 +66,7 @@ awk '$2 != "vcan0" { bad = 1 } END { exit !bad }' "$vm/candump.log" && fail "can
 grep -v -E ' 7F[EF]#' "$vm/candump.log" >"$work/candump.clean.log"
 cycles=$(awk '$3 ~ /^040#/ { n++ } END { print n + 0 }' "$vm/vcan/bus.log")
 py_status=0
-"$python" "$here/../sil/check_bus_log.py" "$work/candump.clean.log" --expect-cycles 10001 || py_status=$?
+"$python" "$here/../sil/bus/check_bus_log.py" "$work/candump.clean.log" --expect-cycles 10001 || py_status=$?
 [ "$py_status" -eq 0 ] || [ "$py_status" -eq 77 ] || fail "python-can check of candump's log"
 
 # The bus degradation cases over SocketCAN (fault-injecting proxy between vcan0 and vcan1).

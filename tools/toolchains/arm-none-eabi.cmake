@@ -1,6 +1,6 @@
 # Shared part of the bare-metal Cortex-M toolchain files (cortex-m4f.cmake, cortex-m7.cmake):
 # arm-none-eabi-g++ with newlib-nano, no exceptions/RTTI, section-per-function so that
-# --gc-sections keeps only what the image reaches, and a map file per executable (tools/check-no-heap
+# --gc-sections keeps only what the image reaches, and a map file per executable (tools/check-no-heap.py
 # reads it to say who pulled a symbol in). The including file sets SFTC_TARGET and SFTC_MCU_FLAGS.
 set(CMAKE_SYSTEM_NAME Generic)
 set(CMAKE_SYSTEM_PROCESSOR arm)

@@ -8,6 +8,11 @@ namespace {
 using protocol::CodecStatus;
 using protocol::E2eStatus;
 
+// ECU_STATUS carries the control core's status flags in its low bits, unchanged.
+static_assert(protocol::kFaultInputRejected == fw::kInputRejected);
+static_assert(protocol::kFaultSpoolSaturated == fw::kSpoolSaturated);
+static_assert(protocol::kFaultCornerWeak == fw::kCornerWeak);
+
 protocol::E2eConfig e2e_config(const protocol::FrameDescriptor& d) {
   // One lost frame is tolerated by the counter check; the supervisor handles longer gaps.
   return {d.data_id, d.length_bytes, 2};
@@ -25,16 +30,17 @@ fw::SensorSample to_sample(const protocol::SensorFrame& s) {
 
 }  // namespace
 
-EcuApp::EcuApp(const fw::ControllerParams& controller, const fw::SupervisorConfig& supervisor)
+EcuApp::EcuApp(const fw::ControllerParams& controller, const app::SupervisorConfig& supervisor)
     : controller_(controller),
       supervisor_(supervisor),
       sensor_check_(e2e_config(protocol::dbc::kSensors)),
       sync_check_(e2e_config(protocol::dbc::kSync)),
-      // The status cycle time is in ms; the control period may be 1 ms or 0.1 ms.
-      status_every_(
-          static_cast<std::uint32_t>(static_cast<float>(protocol::dbc::kEcuStatus.cycle_time_ms) *
-                                         1e-3F / controller.period_s +
-                                     0.5F)) {}
+      // The status cycle time is in ms; the control period may be 1 ms or 0.1 ms. Both are
+      // positive, so + 0.5 and truncation round to nearest without libm on the MCU.
+      status_every_(static_cast<std::uint32_t>(  // NOLINT(bugprone-incorrect-roundings)
+          static_cast<float>(protocol::dbc::kEcuStatus.cycle_time_ms) * 1e-3F /
+              controller.period_s +
+          0.5F)) {}
 
 void EcuApp::on_sensors(const hal::CanFrame& frame) {
   const E2eStatus e2e = sensor_check_.check(frame.data.data(), frame.len);
@@ -55,8 +61,7 @@ void EcuApp::on_sensors(const hal::CanFrame& frame) {
     fault_bits_ |= protocol::kFaultSensorOutOfRange;
     return;
   }
-  sample_ = to_sample(decoded);
-  sensor_fresh_ = true;
+  sensors_.write(to_sample(decoded));
   ++counters_.sensor_frames;
 }
 
@@ -78,19 +83,21 @@ bool EcuApp::on_frame(const hal::CanFrame& frame, std::uint32_t& step) {
 }
 
 void EcuApp::run_cycle(std::uint32_t step, std::uint64_t now_us, hal::CanPort& port) {
-  if (!sensor_fresh_) {
+  const bool fresh = sensors_.fresh();
+  if (!fresh) {
     ++counters_.missed_cycles;
     fault_bits_ |= protocol::kFaultSensorTimeout;
   }
-  supervisor_.update({sensor_fresh_});
-  sensor_fresh_ = false;
+  supervisor_.update({fresh});
   // After an outage the counter history is stale: the first intact frame starts it afresh.
-  if (supervisor_.freshness(0) == fw::Freshness::kExpired) sensor_check_.reset();
+  if (supervisor_.freshness(0) == Freshness::kExpired) sensor_check_.reset();
 
   protocol::ValveCommandFrame command;
-  if (supervisor_.control_allowed()) {
+  // ACTIVE runs on a fresh or held sample, DEGRADED on the held one until SAFE: never older.
+  const fw::SensorSample* sample = sensors_.no_older_than(supervisor_.usable_age_cycles());
+  if (supervisor_.control_allowed() && sample != nullptr) {
     const fw::ControlOutput& out =
-        controller_.step(sample_, now_us, supervisor_.adaptation_allowed());
+        controller_.step(*sample, now_us, supervisor_.adaptation_allowed());
     for (std::size_t i = 0; i < protocol::kCorners; ++i) {
       command.spool_cmd_m[i] = out.spool_cmd_m[static_cast<Eigen::Index>(i)];
     }
@@ -101,6 +108,7 @@ void EcuApp::run_cycle(std::uint32_t step, std::uint64_t now_us, hal::CanPort& p
   // every transport (lockstep determinism).
   ++cycles_;
   if (status_every_ != 0U && cycles_ % status_every_ == 0U) send_status(port);
+  sensors_.end_cycle();
   hal::CanFrame frame = frame_for(protocol::dbc::kValveCommand);
   protocol::encode(command, static_cast<std::uint8_t>(step & 0x0FU), frame.data.data(),
                    frame.data.size());

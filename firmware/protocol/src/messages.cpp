@@ -211,9 +211,9 @@ CodecStatus decode(const std::uint8_t* payload, std::size_t size_bytes, EcuStatu
   Reader reader(dbc::kEcuStatus, payload);
   const std::int64_t mode = reader.integer(dbc::status_signal::kMode);
   // An out-of-range mode is reported as kOutOfRange and read as SAFE, the conservative reading.
-  frame.mode = mode <= static_cast<std::int64_t>(fw::EcuMode::kSafe)
-                   ? static_cast<fw::EcuMode>(mode)
-                   : fw::EcuMode::kSafe;
+  frame.mode = mode <= static_cast<std::int64_t>(protocol::EcuMode::kSafe)
+                   ? static_cast<protocol::EcuMode>(mode)
+                   : protocol::EcuMode::kSafe;
   frame.fault_flags = static_cast<std::uint16_t>(reader.integer(dbc::status_signal::kFaultFlags));
   for (std::size_t corner = 0; corner < kCorners; ++corner) {
     frame.effectiveness[corner] = reader.physical(dbc::status_signal::kEffectivenessFr + corner);

@@ -2,7 +2,7 @@
  * the image (our "flash"), SSRAM2/3 at 0x20000000 the data (hw/arm/mps2.c). The regions are cut
  * to the size of a mid-range MCU (STM32F4-class: 1 MiB flash, 128 KiB RAM) so an image that would
  * not fit one fails to link; the budgets (64 KiB flash, 16 KiB static RAM, 4 KiB step stack) are
- * checked by tools/target-costs. */
+ * checked by tools/target-costs.py. */
 ENTRY(Reset_Handler)
 
 MEMORY
@@ -11,7 +11,7 @@ MEMORY
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 128K
 }
 
-/* Only when newlib's malloc got in and asks for _sbrk: the link succeeds, so tools/check-no-heap
+/* Only when newlib's malloc got in and asks for _sbrk: the link succeeds, so tools/check-no-heap.py
  * can name who pulled the heap in (and fail the build); at run time every heap request fails. */
 PROVIDE(_sbrk = sftc_sbrk_trap);
 

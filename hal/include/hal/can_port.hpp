@@ -1,6 +1,7 @@
 #pragma once
 // The CAN port the firmware app sees. Both calls are non-blocking so the app's fixed-rate loop owns
-// all waiting (poll() on read_fd() on a host, the tick on a target); no exceptions, no heap.
+// all waiting (the tick on a target; a host waits on hal/linux's PollableCanPort); no exceptions,
+// no heap.
 #include <cstddef>
 #include <cstdint>
 
@@ -54,8 +55,6 @@ class CanPort {
   virtual ErrorCode receive(CanFrame& frame) = 0;
   virtual BusState state() const = 0;
   virtual const CanCounters& counters() const = 0;
-  /// A descriptor that becomes readable when receive() has something, or -1 (in-memory bus).
-  virtual int read_fd() const = 0;
 };
 
 }  // namespace sftc::hal

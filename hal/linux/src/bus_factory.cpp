@@ -27,14 +27,14 @@ bool is_interface_name(std::string_view text) {
 }
 
 // Forwards to an endpoint the in-memory bus owns, so every kind comes back as a unique_ptr.
-class BorrowedPort final : public CanPort {
+class BorrowedPort final : public PollableCanPort {
  public:
   explicit BorrowedPort(CanPort& port) : port_(port) {}
   ErrorCode send(const CanFrame& frame) override { return port_.send(frame); }
   ErrorCode receive(CanFrame& frame) override { return port_.receive(frame); }
   BusState state() const override { return port_.state(); }
   const CanCounters& counters() const override { return port_.counters(); }
-  int read_fd() const override { return port_.read_fd(); }
+  int read_fd() const override { return -1; }
 
  private:
   CanPort& port_;
@@ -73,7 +73,7 @@ std::optional<BusArgument> parse_bus_argument(std::string_view text, std::string
   return std::nullopt;
 }
 
-std::unique_ptr<CanPort> open_bus_port(const BusArgument& bus, const BusPortOptions& options,
+std::unique_ptr<PollableCanPort> open_bus_port(const BusArgument& bus, const BusPortOptions& options,
                                        std::string& error) {
   switch (bus.kind) {
     case BusKind::kSocketCan: {

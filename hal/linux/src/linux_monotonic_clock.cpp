@@ -1,11 +1,11 @@
 #include "hal/linux/linux_monotonic_clock.hpp"
 
-#include "monotonic_ns.hpp"
+#include "hal/linux/realtime.hpp"
 
 namespace sftc::hal {
 
 std::uint64_t LinuxMonotonicClock::now_us() const {
-  return detail::clock_ns(CLOCK_MONOTONIC) / 1000ULL;
+  return rt::monotonic_ns() / 1000ULL;
 }
 
 }  // namespace sftc::hal

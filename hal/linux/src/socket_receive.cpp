@@ -5,7 +5,7 @@
 
 #include <cstring>
 
-#include "monotonic_ns.hpp"
+#include "hal/linux/realtime.hpp"
 
 namespace sftc::hal::detail {
 
@@ -22,8 +22,8 @@ namespace {
 std::uint64_t realtime_to_monotonic_us(const timeval& stamp) {
   const std::uint64_t stamp_ns = static_cast<std::uint64_t>(stamp.tv_sec) * 1000000000ULL +
                                  static_cast<std::uint64_t>(stamp.tv_usec) * 1000ULL;
-  const std::uint64_t real_now = clock_ns(CLOCK_REALTIME);
-  const std::uint64_t mono_now = clock_ns(CLOCK_MONOTONIC);
+  const std::uint64_t real_now = rt::clock_ns(CLOCK_REALTIME);
+  const std::uint64_t mono_now = rt::clock_ns(CLOCK_MONOTONIC);
   const std::uint64_t age_ns = real_now > stamp_ns ? real_now - stamp_ns : 0;
   return (mono_now > age_ns ? mono_now - age_ns : 0) / 1000ULL;
 }
@@ -55,7 +55,7 @@ ssize_t receive_with_metadata(int fd, void* buffer, std::size_t capacity, Receiv
       meta.has_drop_count = true;
     }
   }
-  if (!stamped) meta.timestamp_us = clock_ns(CLOCK_MONOTONIC) / 1000ULL;
+  if (!stamped) meta.timestamp_us = rt::clock_ns(CLOCK_MONOTONIC) / 1000ULL;
   return size;
 }
 

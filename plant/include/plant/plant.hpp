@@ -4,7 +4,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 
-#include "firmware/vehicle_params.hpp"
+#include "vehicle/vehicle_params.hpp"
 #include "plant/road.hpp"
 
 namespace sftc::plant {

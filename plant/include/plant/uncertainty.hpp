@@ -3,7 +3,7 @@
 // s = 20 %, tyre stiffness 1 %. The controller keeps the nominal values.
 #include <cstdint>
 
-#include "firmware/vehicle_params.hpp"
+#include "vehicle/vehicle_params.hpp"
 
 namespace sftc::plant {
 

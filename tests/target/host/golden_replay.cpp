@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "app/ecu_app.hpp"
-#include "firmware/gain_sets.hpp"
+#include "control/gain_sets.hpp"
 #include "golden_format.hpp"
 #include "golden_frames.hpp"
 
@@ -30,7 +30,6 @@ class CapturePort final : public hal::CanPort {
   hal::ErrorCode receive(hal::CanFrame& /*frame*/) override { return hal::ErrorCode::kEmpty; }
   hal::BusState state() const override { return hal::BusState::kErrorActive; }
   const hal::CanCounters& counters() const override { return counters_; }
-  int read_fd() const override { return -1; }
   hal::CanFrame valve{};
 
  private:
@@ -80,9 +79,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   const fw::ControllerParams params =
-      fw::default_params_for_spool(fw::ControllerKind::kApidSmc, 1.0 / 30.0);
+      fw::default_params_for_spool(fw::ControllerKind::kApidSmc, kDefaultSpoolTau_s);
   fw::Controller controller(params);
-  app::EcuApp ecu(params, fw::SupervisorConfig{});
+  app::EcuApp ecu(params, app::SupervisorConfig{});
+  app::LockstepEcu lockstep(ecu, h.period_us);
   CapturePort port;
   std::vector<golden::Record> records;
   std::uint8_t bytes[golden::kRecordBytes];
@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
     golden::read_record(bytes, r);
     const fw::ControlOutput& o = controller.step(golden::sample_of(r), r.t_us);
     golden::store_outputs(o, r);
-    golden::ecu_cycle(ecu, r, k, h.period_us, port);
+    golden::ecu_cycle(lockstep, r, k, port);
     r.valve_cmd.fill(0);
     std::copy_n(port.valve.data.begin(), port.valve.len, r.valve_cmd.begin());
     records.push_back(r);

@@ -9,12 +9,12 @@
 #include <iostream>
 
 #include "app/ecu_app.hpp"
-#include "firmware/gain_sets.hpp"
+#include "control/gain_sets.hpp"
 #include "golden_format.hpp"
 #include "golden_frames.hpp"
-#include "sil/scenario.hpp"
-#include "sil/sensor_link.hpp"
-#include "sil/simulation.hpp"
+#include "experiment/scenario.hpp"
+#include "experiment/sensor_link.hpp"
+#include "experiment/simulation.hpp"
 
 using namespace sftc;
 
@@ -33,7 +33,6 @@ class CapturePort final : public hal::CanPort {
   hal::ErrorCode receive(hal::CanFrame& /*frame*/) override { return hal::ErrorCode::kEmpty; }
   hal::BusState state() const override { return hal::BusState::kErrorActive; }
   const hal::CanCounters& counters() const override { return counters_; }
-  int read_fd() const override { return -1; }
 
   hal::CanFrame valve{};
   std::uint32_t valve_frames = 0;
@@ -71,11 +70,12 @@ int main(int argc, char** argv) {
   sil::RunConfig cfg;
   cfg.scenario = *scenario;
   // The same parameters the target images build (firmware/gain_sets.hpp, τ = 1/30 s APID-SMC).
-  cfg.controller = fw::default_params_for_spool(fw::ControllerKind::kApidSmc, 1.0 / 30.0);
+  cfg.controller = fw::default_params_for_spool(fw::ControllerKind::kApidSmc, kDefaultSpoolTau_s);
   cfg.seed = seed;
 
   fw::Controller controller(cfg.controller);
-  app::EcuApp ecu(cfg.controller, fw::SupervisorConfig{});
+  app::EcuApp ecu(cfg.controller, app::SupervisorConfig{});
+  app::LockstepEcu lockstep(ecu, app::period_us_of(cfg.controller));
   CapturePort port;
   std::vector<golden::Record> records;
   std::uint32_t step = 0;
@@ -92,7 +92,7 @@ int main(int argc, char** argv) {
         const fw::ControlOutput& o = controller.step(golden::sample_of(r), t_us);
         golden::store_outputs(o, r);
         // The ECU app on the same input, as frames (what the target's loopback test sends).
-        golden::ecu_cycle(ecu, r, step, 1000U, port);
+        golden::ecu_cycle(lockstep, r, step, port);
         std::copy_n(port.valve.data.begin(), port.valve.len, r.valve_cmd.begin());
         records.push_back(r);
         ++step;

@@ -5,8 +5,8 @@
 // the port are passed in), so the same loop runs on Linux and on the MCU.
 #include <cstdint>
 
-#include "firmware/controller.hpp"
-#include "firmware/link_supervisor.hpp"
+#include "app/link_supervisor.hpp"
+#include "control/controller.hpp"
 #include "hal/can_frame.hpp"
 #include "hal/can_port.hpp"
 #include "protocol/e2e.hpp"
@@ -27,14 +27,14 @@ struct EcuCounters {
 
 class EcuApp {
  public:
-  EcuApp(const fw::ControllerParams& controller, const fw::SupervisorConfig& supervisor);
+  EcuApp(const fw::ControllerParams& controller, const app::SupervisorConfig& supervisor);
 
   /// Feed one received frame. Returns true when it is a good SYNC frame; `step` is then its step.
   bool on_frame(const hal::CanFrame& frame, std::uint32_t& step);
   /// One control cycle for `step` at `now_us`: sends VALVE_CMD (alive counter = step mod 16).
   void run_cycle(std::uint32_t step, std::uint64_t now_us, hal::CanPort& port);
 
-  fw::EcuMode mode() const { return supervisor_.mode(); }
+  protocol::EcuMode mode() const { return supervisor_.mode(); }
   const EcuCounters& counters() const { return counters_; }
 
  private:
@@ -42,12 +42,11 @@ class EcuApp {
   void send_status(hal::CanPort& port);
 
   fw::Controller controller_;
-  fw::LinkSupervisor<1> supervisor_;
+  app::LinkSupervisor<1> supervisor_;
   protocol::E2eChecker sensor_check_;
   protocol::E2eChecker sync_check_;
-  fw::SensorSample sample_{};
-  bool sensor_fresh_ = false;
-  std::uint16_t fault_bits_ = 0;  ///< kFault* seen since the last status frame
+  AgedValue<fw::SensorSample> sensors_;  ///< the last good SENSORS frame and its age
+  std::uint16_t fault_bits_ = 0;         ///< kFault* seen since the last status frame
   std::uint8_t status_alive_ = 0;
   std::uint32_t status_every_ = 10;  ///< control cycles per ECU_STATUS frame
   std::uint32_t cycles_ = 0;

@@ -6,8 +6,9 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "firmware/link_supervisor.hpp"
+#include "protocol/ecu_mode.hpp"
 #include "protocol/suspension_dbc.hpp"
+#include "vehicle/vehicle_params.hpp"
 
 namespace sftc::protocol {
 
@@ -19,9 +20,10 @@ enum class CodecStatus : std::uint8_t {
                 ///< raw field holds a value outside the valid range)
 };
 
-constexpr std::size_t kCorners = 4;
+using ::sftc::kCorners;  // the one corner count (vehicle/vehicle_params.hpp)
 
-/// STS_FaultFlags bits (DBC comment). Bits 0..2 are the firmware core's StatusFlag values.
+/// STS_FaultFlags bits (DBC comment). Bits 0..2 are the control core's StatusFlag values (the app
+/// static_asserts it, app/ecu_app.cpp).
 constexpr std::uint16_t kFaultInputRejected = 1U << 0U;
 constexpr std::uint16_t kFaultSpoolSaturated = 1U << 1U;
 constexpr std::uint16_t kFaultCornerWeak = 1U << 2U;
@@ -51,7 +53,7 @@ struct ValveCommandFrame {
 };
 
 struct EcuStatusFrame {
-  fw::EcuMode mode = fw::EcuMode::kInit;
+  EcuMode mode = EcuMode::kInit;
   std::uint16_t fault_flags = 0;                ///< kFault* bits
   std::array<float, kCorners> effectiveness{};  ///< ρ̂ per corner [-], 0..1
   std::uint16_t rejected_frames = 0;            ///< received frames rejected since start

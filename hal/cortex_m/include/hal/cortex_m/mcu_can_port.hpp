@@ -20,7 +20,6 @@ class McuCanPort final : public CanPort {
   ErrorCode receive(CanFrame& frame) override;
   BusState state() const override { return driver_.state(); }
   const CanCounters& counters() const override { return counters_; }
-  int read_fd() const override { return -1; }
 
   /// Moves every frame the driver holds into the RX queue (call from the CAN RX interrupt).
   void on_rx_interrupt();

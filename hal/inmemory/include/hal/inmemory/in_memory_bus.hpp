@@ -35,7 +35,6 @@ class InMemoryBus {
     ErrorCode receive(CanFrame& frame) override;
     BusState state() const override { return bus_->state_; }
     const CanCounters& counters() const override { return counters_; }
-    int read_fd() const override { return -1; }
 
    private:
     friend class InMemoryBus;

@@ -9,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-#include "hal/can_port.hpp"
+#include "hal/linux/pollable_can_port.hpp"
 
 namespace sftc::hal {
 
@@ -32,7 +32,7 @@ struct BusPortOptions {
 };
 
 /// Opens a port on the bus; nullptr and the reason in error on failure.
-std::unique_ptr<CanPort> open_bus_port(const BusArgument& bus, const BusPortOptions& options,
+std::unique_ptr<PollableCanPort> open_bus_port(const BusArgument& bus, const BusPortOptions& options,
                                        std::string& error);
 
 }  // namespace sftc::hal

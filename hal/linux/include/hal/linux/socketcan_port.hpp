@@ -7,11 +7,11 @@
 #include <cstdint>
 #include <string>
 
-#include "hal/can_port.hpp"
+#include "hal/linux/pollable_can_port.hpp"
 
 namespace sftc::hal {
 
-class SocketCanPort final : public CanPort {
+class SocketCanPort final : public PollableCanPort {
  public:
   struct Config {
     std::string interface_name;

@@ -11,11 +11,11 @@
 #include <cstdint>
 #include <string>
 
-#include "hal/can_port.hpp"
+#include "hal/linux/pollable_can_port.hpp"
 
 namespace sftc::hal {
 
-class UdpCanPort final : public CanPort {
+class UdpCanPort final : public PollableCanPort {
  public:
   static constexpr std::uint16_t kDefaultEndpointCount = 4;
   static constexpr std::uint16_t kMaxEndpointCount = 16;

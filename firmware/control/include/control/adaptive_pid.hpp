@@ -1,0 +1,33 @@
+#pragma once
+// Adaptive PID per electrohydraulic actuator (paper Section III-B, eqs. (26)-(43), adaptation
+// (40)), in the positive-gain form of model.md §4.2: e = P_d − P, ū = θᵀφ with φ = [e, ∫e, ė], S =
+// ė + λe, θ̇ = +Γ S φ; spool command from ū by eq. (42) (see invert_valve).
+#include "control/controller_params.hpp"
+#include "control/corner_loop.hpp"
+#include "control/real.hpp"
+
+namespace sftc::fw {
+
+class AdaptivePid {
+ public:
+  AdaptivePid() = default;
+  AdaptivePid(const ApidGains& gains, const Guards& guards, const ValveModel& valve);
+
+  void reset();
+  /// One period. `adapt` = false freezes the gains (e.g. DEGRADED mode).
+  SpoolCommand step(const CornerSignals& in, Real dt_s, bool adapt);
+
+  /// Current gains θ = [k_p 1/s, k_I 1/s², k_d].
+  const Vec3& gains() const { return theta_; }
+  Real integral_mpas() const { return integral_; }
+
+ private:
+  ApidGains gains_{};
+  Guards guards_{};
+  ValveModel valve_{};
+  Vec3 theta0_ = Vec3::Zero();
+  Vec3 theta_ = Vec3::Zero();
+  Real integral_ = 0;
+};
+
+}  // namespace sftc::fw

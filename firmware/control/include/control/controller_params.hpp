@@ -1,0 +1,114 @@
+#pragma once
+// Every gain, limit and switch of the firmware core, in one place, with units.
+// Defaults: the 1 kHz float set for τ = 1/30 s (model.md §9b "B2"), see README "Controller tuning".
+#include <cstdint>
+
+#include "control/real.hpp"
+#include "vehicle/vehicle_params.hpp"
+
+namespace sftc::fw {
+
+enum class ControllerKind : std::uint8_t { kPassive, kSmc, kApidSmc };
+
+/// How the corner loops obtain Ṗ_d and Ṗ (model.md §4.3 and §9b).
+enum class DerivativeSource : std::uint8_t {
+  kLevant,              ///< second-order sliding-mode differentiator (44)-(45)
+  kBackwardDifference,  ///< (x_k − x_{k−1})/T
+};
+
+struct ChassisSmcGains {
+  Vec3 lambda_per_s{to_real(7.48), to_real(3.01), to_real(10.75)};  ///< Λ for (z, θ, φ)
+  Vec3 eta{to_real(3.80), to_real(3.80), to_real(3.80)};  ///< switching gain [m/s², rad/s²]
+  Vec3 epsilon{to_real(0.237), to_real(0.237), to_real(0.237)};  ///< boundary layer [m/s, rad/s]
+};
+
+struct ApidGains {
+  Real kp0_per_s = to_real(13210.0);   ///< initial proportional gain, e in MPa, ū in MPa/s
+  Real ki0_per_s2 = to_real(3.466e4);  ///< initial integral gain
+  Real kd0 = to_real(13.78);           ///< initial derivative gain (dimensionless)
+  Real lambda_per_s = to_real(11.42);  ///< APID sliding surface S = ė + λ e
+  Vec3 adapt_rate{to_real(0.945), to_real(6.64e4), to_real(1.9e-4)};  ///< Γ = diag(γp, γI, γd)
+  Real gain_floor = to_real(0.5);            ///< projection box lower bound, × initial gain
+  Real gain_ceiling = to_real(2.08);         ///< projection box upper bound, × initial gain
+  Real integral_limit_mpas = to_real(0.05);  ///< |∫e| bound [MPa·s]
+  /// Flow-function floor: f_f = √max(P_s − sgn(ū)P, floor·P_s) (eq. 42 with a floor).
+  Real flow_floor = to_real(0.04);
+};
+
+/// Baseline pressure loop of the "SMC of [18]" comparison: first-order sliding mode on the
+/// pressure error with Ṗ_d feed-forward, spool lag not modelled (README "Baseline").
+struct PressureSmcGains {
+  Real switching_mpa_per_s = to_real(30000.0);  ///< K of ū = Ṗ_d + K·sat(e/Φ)
+  Real boundary_mpa = to_real(3.0);             ///< Φ (linear gain K/Φ = 1e4 1/s inside)
+  Real flow_floor = to_real(0.04);
+};
+
+struct DifferentiatorGains {
+  Real lipschitz = to_real(5e4);  ///< L, bound on |d³x/dt³| in MPa/s³
+  Real k0 = to_real(2.0);         ///< λ0 = k0·L^{1/3}
+  Real k1 = to_real(1.5);         ///< λ1 = k1·L^{1/2}
+  Real k2 = to_real(1.1);         ///< α1 = k2·L
+};
+
+/// Guards a real ECU needs and the paper does not mention; each is a documented deviation.
+struct Guards {
+  bool clamp_pressure_ref = true;  ///< |P_d| ≤ pressure_ref_fraction·P_s
+  Real pressure_ref_fraction = to_real(0.8);
+  /// Within the clamp, fill pitch and roll first (up to tilt_share of the limit), then heave, then
+  /// the rest, instead of clipping each corner (which turns a heave demand into tilt).
+  bool prioritize_tilt = true;
+  Real tilt_share = to_real(1.0);
+  bool saturate_spool = true;  ///< |u| ≤ spool_limit_m
+  Real spool_limit_m = to_real(0.010);
+  bool anti_windup = true;        ///< conditional integration + |∫e| bound
+  bool project_gains = true;      ///< adaptive gains kept in a box around their initial values
+  bool reject_non_finite = true;  ///< NaN/Inf input → hold spools closed, reset loop states
+};
+
+/// Beyond the paper (README "Fault handling"). Tuned on the dead-corner and synchronous-fault
+/// scenarios (README "Controller tuning").
+struct FaultHandling {
+  bool estimate_effectiveness = true;  ///< ρ̂ from the low-passed tracking residual
+  Real residual_filter_s = to_real(0.3);
+  Real residual_healthy_mpa = to_real(2.0);  ///< ē at or below this → ρ̂ = 1
+  Real residual_dead_mpa = to_real(2.5);     ///< ē at or above this → ρ̂ = 0
+  /// ρ̂ falls with the residual filter but recovers at most this fast [1/s] (no mode chatter).
+  Real recovery_rate_per_s = to_real(8.0);
+  bool reallocate = true;  ///< W⁺_Q = Q Wᵀ(W Q Wᵀ)⁻¹, Q = diag(max(ρ̂, q_min))
+  Real q_min = to_real(0.05);
+  bool follow_dead_corner = true;  ///< body reference that lets the body follow a dead corner
+  /// Unit of body motion per axis (z m, θ rad, φ rad) in the follow reference: a small unit makes
+  /// that axis expensive, so heave is kept nearly level and pitch and roll follow the corner.
+  Vec3 follow_scale{to_real(0.004812), to_real(0.005881), to_real(0.00533)};
+  Real follow_stiffness = to_real(0.956);  ///< κ, weight of "weak corner on the road" vs level body
+  Real follow_filter_s = to_real(0.1);     ///< first-order low-pass on the follow reference
+  /// Blend the chassis SMC from its nominal gains to `smc_fault` by 1 − min ρ̂: a stiffer body loop
+  /// against a locked corner, the smooth one (no 1 kHz roll limit cycle) when healthy.
+  bool schedule_smc_gains = true;
+};
+
+struct ControllerParams {
+  ControllerKind kind = ControllerKind::kApidSmc;
+  Real period_s =
+      to_real(1e-3);  ///< control period T (1 kHz default; 1e-4 for the paper's setting)
+  VehicleParams vehicle = kNominalVehicle;  ///< the controller's (nominal) model
+  ChassisSmcGains smc{};
+  /// First-order low-pass time constant on the chassis SMC's time-delay estimate of the passive
+  /// body accelerations [s]; it differentiates the measured rates, so it carries their noise / T.
+  Real passive_filter_s = to_real(0.0);
+  /// > 0: estimate the passive accelerations with a second-order disturbance observer of this
+  /// bandwidth [Hz] on the measured rates instead (no differentiation of the noisy rates).
+  Real passive_observer_hz = to_real(0.0);
+  /// The chassis SMC gains with a weak corner (blended in by faults.schedule_smc_gains).
+  ChassisSmcGains smc_fault{{to_real(8.215), to_real(3.01), to_real(16.9)},
+                            {to_real(3.6), to_real(5.114), to_real(4.408)},
+                            {to_real(0.245), to_real(0.237), to_real(0.237)}};
+  ApidGains apid{};
+  PressureSmcGains pressure_smc{};
+  DifferentiatorGains differentiator{};
+  DerivativeSource derivative_source = DerivativeSource::kBackwardDifference;
+  Guards guards{};
+  FaultHandling faults{};
+};
+
+}  // namespace sftc::fw

@@ -1,0 +1,36 @@
+#pragma once
+// The tuned gain sets (README "Controller tuning"). ControllerParams{} holds the τ = 1/30 s set;
+// the fast-spool set below is for τ = 3 ms at the same 1 kHz rate.
+#include "control/controller_params.hpp"
+
+namespace sftc::fw {
+
+/// Spool time constants at or below this [s] use the fast-spool set.
+inline constexpr double kFastSpoolTauMax_s = 0.01;
+
+/// τ = 3 ms at 1 kHz: fixed PID (adaptation only ratchets k_p and k_d up to their ceiling here and
+/// always hurt), a stiffer body loop, no ρ̂ (its residual thresholds are tuned for τ = 1/30 s and
+/// flag healthy corners on uncertain vehicles at this rate). Meets the nominal goal at 1 kHz but is
+/// not robust to ±20 % parameters there; at 2 kHz a separate set is
+/// (sil/scenarios/fast-spool-2khz.toml).
+inline ControllerParams fast_spool_params(ControllerParams p) {
+  p.apid.kp0_per_s = to_real(2896.0);
+  p.apid.ki0_per_s2 = to_real(4.911e4);
+  p.apid.kd0 = to_real(1.269);
+  p.apid.adapt_rate = Vec3::Zero();
+  p.smc.lambda_per_s = Vec3(to_real(10.3), to_real(3.249), to_real(23.68));
+  p.smc.eta = Vec3(to_real(5.771), to_real(5.002), to_real(6.369));
+  p.smc.epsilon = Vec3(to_real(0.3138), to_real(0.2129), to_real(0.07614));
+  p.faults.estimate_effectiveness = false;
+  return p;
+}
+
+/// The defaults for a spool time constant: the τ = 1/30 s set, or the fast-spool set.
+inline ControllerParams default_params_for_spool(ControllerKind kind, double spool_tau_s) {
+  ControllerParams p;
+  p.kind = kind;
+  p.vehicle.spool_tau_s = spool_tau_s;
+  return spool_tau_s <= kFastSpoolTauMax_s ? fast_spool_params(p) : p;
+}
+
+}  // namespace sftc::fw

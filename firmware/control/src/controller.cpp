@@ -1,0 +1,130 @@
+#include "control/controller.hpp"
+
+#include <algorithm>
+
+#include "control/allocation.hpp"
+
+namespace sftc::fw {
+namespace {
+
+bool all_finite(const SensorSample& y) {
+  return y.pressure_pa.allFinite() && y.pose.allFinite() && y.rate.allFinite();
+}
+
+}  // namespace
+
+Controller::Controller(const ControllerParams& params)
+    : params_(params),
+      w_(allocation_matrix(params.vehicle)),
+      w_plus_all_healthy_(weighted_right_inverse(w_, Vec4::Ones()) /
+                          to_real(params.vehicle.piston_area_m2)),
+      smc_(params.smc, params.smc_fault, params.vehicle, params.passive_filter_s,
+           params.passive_observer_hz),
+      effectiveness_(params.faults),
+      dead_corner_ref_(params.faults, params.vehicle) {
+  const ValveModel valve{to_real(params.vehicle.supply_pressure_pa) / kPaPerMPa,
+                         to_real(params.vehicle.gamma_flow),
+                         params.guards.saturate_spool ? params.guards.spool_limit_m : Real(0)};
+  for (std::size_t i = 0; i < kCorners; ++i) {
+    apid_[i] = AdaptivePid(params.apid, params.guards, valve);
+    pressure_smc_[i] = PressureSmc(params.pressure_smc, valve);
+    ref_rate_[i] = RateEstimator(params.derivative_source, params.differentiator);
+    meas_rate_[i] = RateEstimator(params.derivative_source, params.differentiator);
+  }
+}
+
+void Controller::reset() {
+  smc_.reset();
+  effectiveness_.reset();
+  dead_corner_ref_.reset();
+  for (std::size_t i = 0; i < kCorners; ++i) {
+    apid_[i].reset();
+    ref_rate_[i].reset();
+    meas_rate_[i].reset();
+  }
+  out_ = ControlOutput{};
+}
+
+BodyReference Controller::body_reference(const SensorSample& y) {
+  if (!params_.faults.follow_dead_corner) return BodyReference{};  // level body (model.md §4.1)
+  return dead_corner_ref_.update(y.pose, y.pressure_pa, out_.effectiveness, params_.period_s);
+}
+
+Vec4 Controller::pressure_reference_pa(const Vec3& forces, const Vec4& pressure_pa) {
+  const Real area = to_real(params_.vehicle.piston_area_m2);
+  Vec4 q = Vec4::Ones();
+  Vec3 demand = forces;
+  if (params_.faults.reallocate) {
+    // A weak corner's force is whatever its locked strut transmits: count it as given and share the
+    // rest among the corners in proportion to their effectiveness.
+    const Vec4 weakness = Vec4::Ones() - out_.effectiveness;
+    demand -= w_ * (area * weakness.cwiseProduct(pressure_pa));
+    q = out_.effectiveness.cwiseMax(params_.faults.q_min);
+  }
+  // The 3x3 inverse only when some corner is weak; healthy, W⁺ is a constant.
+  const Mat43 w_plus = (q.array() == Real(1)).all() ? w_plus_all_healthy_
+                                                    : Mat43(weighted_right_inverse(w_, q) / area);
+  if (!params_.guards.clamp_pressure_ref) return w_plus * demand;
+  const Real limit =
+      params_.guards.pressure_ref_fraction * to_real(params_.vehicle.supply_pressure_pa);
+  if (!params_.guards.prioritize_tilt) return (w_plus * demand).cwiseMax(-limit).cwiseMin(limit);
+  // The staged fill can overshoot the limit by an ulp of rounding; the clamp is a promise.
+  return prioritized_allocation(w_plus, demand, limit, params_.guards.tilt_share)
+      .cwiseMax(-limit)
+      .cwiseMin(limit);
+}
+
+const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_us, bool adapt) {
+  out_.time_us = now_us;
+  out_.flags = 0;
+  if (params_.kind == ControllerKind::kPassive) {
+    out_.spool_cmd_m.setZero();
+    return out_;
+  }
+  if (params_.guards.reject_non_finite && !all_finite(y)) {
+    // A corrupt sample cannot be trusted for one period or for the loop memories built from it.
+    reset();
+    out_.time_us = now_us;
+    out_.flags = kInputRejected;
+    return out_;
+  }
+  const Real dt = params_.period_s;
+  const BodyReference ref = body_reference(y);
+  const Real fault_blend =
+      params_.faults.schedule_smc_gains ? Real(1) - out_.effectiveness.minCoeff() : Real(0);
+  const Vec3 forces =
+      smc_.step(BodyMeasurement{y.pose, y.rate}, y.pressure_pa, ref, dt, fault_blend);
+  out_.body_ref = ref.pose;
+  out_.pressure_ref_pa = pressure_reference_pa(forces, y.pressure_pa);
+
+  const Vec4 ref_mpa = out_.pressure_ref_pa / kPaPerMPa;
+  const Vec4 meas_mpa = y.pressure_pa / kPaPerMPa;
+  for (std::size_t i = 0; i < kCorners; ++i) {
+    const auto c = static_cast<Eigen::Index>(i);
+    CornerSignals s;
+    s.ref_mpa = ref_mpa[c];
+    s.meas_mpa = meas_mpa[c];
+    s.ref_rate_mpas = ref_rate_[i].update(s.ref_mpa, dt);
+    s.meas_rate_mpas = meas_rate_[i].update(s.meas_mpa, dt);
+    const SpoolCommand cmd = params_.kind == ControllerKind::kApidSmc ? apid_[i].step(s, dt, adapt)
+                                                                      : pressure_smc_[i].step(s);
+    out_.spool_cmd_m[c] = cmd.spool_m;
+    if (cmd.saturated) out_.flags |= kSpoolSaturated;
+  }
+  if (params_.faults.estimate_effectiveness) {
+    out_.effectiveness = effectiveness_.update(ref_mpa - meas_mpa, dt);
+  }
+  if (params_.guards.reject_non_finite &&
+      !(out_.spool_cmd_m.allFinite() && out_.pressure_ref_pa.allFinite())) {
+    // A finite but extreme sample (e.g. ±FLT_MAX from a corrupt frame) can still overflow inside
+    // the laws; never command from it, and drop the memories it reached.
+    reset();
+    out_.time_us = now_us;
+    out_.flags = kInputRejected;
+    return out_;
+  }
+  if (out_.effectiveness.minCoeff() < Real(0.5)) out_.flags |= kCornerWeak;
+  return out_;
+}
+
+}  // namespace sftc::fw

@@ -1,0 +1,233 @@
+#include "bus/bus_harness.hpp"
+
+#include <poll.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "hal/linux/bus_factory.hpp"
+#include "canlog/candump_log.hpp"
+#include "bus/realtime_loops.hpp"
+#include "protocol/suspension_dbc.hpp"
+
+namespace sftc::sil {
+namespace {
+
+volatile std::sig_atomic_t g_interrupted = 0;
+void on_interrupt(int /*signal*/) { g_interrupted = 1; }
+
+constexpr std::uint16_t kFallbackUdpPort = 47000;
+constexpr useconds_t kRecorderBatch_us = 1000;
+constexpr int kRecorderBuffer_bytes = 32 << 20;
+
+std::string sibling(const std::string& name) {
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return (ec ? std::filesystem::path(".") : self.parent_path()) / name;
+}
+
+/// The child's pid, or -1 (fork failed, said on stderr): never a pid to kill or wait for.
+pid_t spawn(const std::string& exe, const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid < 0) std::perror(("fork for " + exe).c_str());
+  if (pid != 0) return pid;
+  std::vector<char*> argv;
+  argv.push_back(const_cast<char*>(exe.c_str()));
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  execv(exe.c_str(), argv.data());
+  std::perror(("exec " + exe).c_str());
+  _exit(127);
+}
+
+/// The bus behind the fault-injecting proxy: the next udp range, or the next vcan (created as
+/// root when missing). Empty and `error` when there is none.
+std::string ecu_side_bus(const std::string& bus, std::string& error) {
+  if (bus.rfind("udp:", 0) == 0) {
+    const int port = std::stoi(bus.substr(4)) + 4;
+    if (port > 65535 - 3) {  // the range PORT+4 .. PORT+7 must fit
+      error = "no udp range above " + bus + " for the ECU's side";
+      return {};
+    }
+    return "udp:" + std::to_string(port);
+  }
+  const auto digits = bus.find_last_not_of("0123456789");
+  if (digits == std::string::npos || digits + 1 == bus.size()) {
+    error = "the ECU's side of " + bus + " must be the next interface (e.g. vcan0 -> vcan1); " + bus +
+            " has no number";
+    return {};
+  }
+  const std::string next = bus.substr(0, digits + 1) + std::to_string(std::stoi(bus.substr(digits + 1)) + 1);
+  if (geteuid() == 0 && next.rfind("vcan", 0) == 0) {
+    const std::string cmd = "ip link add dev " + next + " type vcan 2>/dev/null; ip link set up " + next + " 2>/dev/null";
+    if (std::system(cmd.c_str()) != 0) {
+      error = "cannot create " + next;
+      return {};
+    }
+  }
+  return next;
+}
+
+/// SocketCAN when the kernel has it (creating a vcan interface as root if missing), else the
+/// loopback transport; says which in one line.
+std::unique_ptr<hal::PollableCanPort> open_recorder(std::string& bus_text, std::string& error) {
+  auto bus = hal::parse_bus_argument(bus_text, error);
+  if (!bus) return nullptr;
+  auto port = hal::open_bus_port(*bus, {}, error);
+  if (port || bus->kind != hal::BusKind::kSocketCan) return port;
+  if (geteuid() == 0 && bus->interface_name.rfind("vcan", 0) == 0) {
+    const std::string& n = bus->interface_name;
+    const std::string cmd = "ip link add dev " + n + " type vcan 2>/dev/null; ip link set up " + n + " 2>/dev/null";
+    if (std::system(cmd.c_str()) == 0) port = hal::open_bus_port(*bus, {}, error);
+    if (port) return port;
+  }
+  std::cerr << "sftc-sil: " << bus_text << " unavailable (" << error << "); using the loopback transport udp:"
+            << kFallbackUdpPort << "\n";
+  bus_text = "udp:" + std::to_string(kFallbackUdpPort);
+  bus = hal::parse_bus_argument(bus_text, error);
+  return bus ? hal::open_bus_port(*bus, {}, error) : nullptr;
+}
+
+}  // namespace
+
+int run_over_bus(const BusRunRequest& request, RunResult& result) {
+  std::string bus = request.bus, error;
+  auto recorder = open_recorder(bus, error);
+  if (!recorder) {
+    std::cerr << "error: --bus " << request.bus << ": " << error << "\n";
+    return 2;
+  }
+  // The recorder must not lose a frame while the lockstep pair keeps both cores busy: a deep
+  // receive buffer (FORCE works as root past rmem_max; otherwise the kernel caps it).
+  const int rcvbuf = kRecorderBuffer_bytes;
+  if (setsockopt(recorder->read_fd(), SOL_SOCKET, SO_RCVBUFFORCE, &rcvbuf, sizeof rcvbuf) != 0) {
+    setsockopt(recorder->read_fd(), SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
+  }
+  std::filesystem::create_directories(request.out_dir);
+  std::ofstream log(request.out_dir + "/bus.log");
+  const std::string iface = bus.rfind("udp:", 0) == 0 ? "udp" + bus.substr(4) : bus;
+
+  std::vector<std::string> common{"--bus", bus};
+  common.insert(common.end(), request.child_args.begin(), request.child_args.end());
+  if (request.realtime) common.insert(common.end(), {"--mode", "realtime", "--out", request.out_dir});
+  auto plant_args = common;
+  if (!request.realtime) plant_args.insert(plant_args.end(), {"--out", request.out_dir});
+  pid_t proxy = -1;
+  if (!request.inject.empty()) {
+    const std::string ecu_bus = ecu_side_bus(bus, error);
+    if (ecu_bus.empty()) {
+      std::cerr << "error: --inject: " << error << "\n";
+      return 2;
+    }
+    std::vector<std::string> proxy_args{"--plant-bus", bus, "--ecu-bus", ecu_bus};
+    for (const auto& r : request.inject) proxy_args.insert(proxy_args.end(), {"--inject", r});
+    proxy = spawn(sibling("sftc-can-proxy"), proxy_args);
+    common[1] = ecu_bus;
+    // Commands the proxy drops must not stall the lockstep plant for the default second.
+    plant_args.insert(plant_args.end(), {"--command-timeout", "50"});
+  }
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
+  const pid_t ecu = spawn(sibling("sftc-ecu"), common);
+  if (ecu < 0 || (!request.inject.empty() && proxy < 0)) {
+    if (proxy > 0) kill(proxy, SIGTERM), waitpid(proxy, nullptr, 0);
+    if (ecu > 0) kill(ecu, SIGTERM), waitpid(ecu, nullptr, 0);
+    return 1;
+  }
+  usleep(200000);  // let the ECU bind its endpoint before the plant's first SYNC
+  const pid_t plant = spawn(sibling("sftc-plant"), plant_args);
+  if (plant < 0) {
+    kill(ecu, SIGTERM), waitpid(ecu, nullptr, 0);
+    if (proxy > 0) kill(proxy, SIGTERM), waitpid(proxy, nullptr, 0);
+    return 1;
+  }
+
+  int plant_status = 0;
+  bool plant_done = false, ecu_failed = false, ecu_done = false, proxy_failed = false;
+  int proxy_status = 0;
+  // Sensor frame to command frame, as an observer on the bus sees them (kernel receive times).
+  TimingStats latency_us;
+  std::uint64_t last_sensors_us = 0;
+  const auto drain = [&] {
+    hal::CanFrame f;
+    while (recorder->receive(f) == hal::ErrorCode::kOk) {
+      log << format_candump_line(f.timestamp_us, iface, f) << '\n';
+      if (f.id == protocol::dbc::kSensors.can_id) last_sensors_us = f.timestamp_us;
+      if (f.id == protocol::dbc::kValveCommand.can_id && last_sensors_us != 0) {
+        // The first command after a sensor frame answers it; one without a new frame is stale.
+        latency_us.add(static_cast<double>(f.timestamp_us) - static_cast<double>(last_sensors_us));
+        last_sensors_us = 0;
+      }
+    }
+  };
+  while (!plant_done && g_interrupted == 0) {
+    // Drain in batches: waking per frame would steal the cores the lockstep pair spins on. At
+    // 20x real time 1 ms of wall time is ~80 datagrams, well inside the socket's receive buffer;
+    // a loss would still be counted and reported below.
+    usleep(kRecorderBatch_us);
+    drain();
+    int status = 0;
+    if (waitpid(plant, &plant_status, WNOHANG) == plant) plant_done = true;
+    if (!ecu_done && waitpid(ecu, &status, WNOHANG) == ecu) {
+      // Exit 0 is the ECU's idle stop (the plant may still be writing its trace, slowly in a VM).
+      ecu_done = true;
+      if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        ecu_failed = true;
+        break;
+      }
+    }
+    // The proxy lives as long as the run: if it goes, the plant runs uncontrolled.
+    if (proxy > 0 && waitpid(proxy, &proxy_status, WNOHANG) == proxy) {
+      proxy_failed = true;
+      proxy = -1;
+      break;
+    }
+  }
+  drain();
+  if (!plant_done) kill(plant, SIGTERM), waitpid(plant, &plant_status, 0);
+  if (!ecu_done) kill(ecu, SIGTERM), waitpid(ecu, nullptr, 0);
+  if (proxy > 0) {
+    kill(proxy, SIGTERM);
+    waitpid(proxy, &proxy_status, 0);
+    // It exits 1 when a frame could not be forwarded: a loss nobody injected.
+    proxy_failed = !WIFEXITED(proxy_status) || WEXITSTATUS(proxy_status) != 0;
+  }
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (g_interrupted != 0 || ecu_failed || proxy_failed || !WIFEXITED(plant_status) ||
+      WEXITSTATUS(plant_status) > 1) {
+    std::cerr << "error: "
+              << (g_interrupted  ? "interrupted"
+                  : ecu_failed   ? "sftc-ecu stopped early"
+                  : proxy_failed ? "sftc-can-proxy stopped early or lost frames"
+                                 : "sftc-plant failed")
+              << "; children stopped\n";
+    return 1;
+  }
+  if (recorder->counters().rx_dropped > 0) {
+    std::cerr << "error: " << recorder->counters().rx_dropped
+              << " frames were lost before reaching bus.log (receive buffer overflow)\n";
+    return 1;
+  }
+  if (request.realtime) {
+    std::cerr << "sftc-sil: sensor frame -> command frame latency " << latency_us.summary() << "\n";
+    std::ofstream j(request.out_dir + "/bus_latency.json");
+    j << "{\"sensor_to_command_us\": " << latency_us.json() << "}\n";
+  }
+  std::ifstream trace(request.out_dir + "/trace.csv");
+  const std::string what = read_trace_csv(trace, request.out_dir + "/trace.csv", result.trace);
+  if (!what.empty()) {
+    std::cerr << "error: " << what << "\n";
+    return 1;
+  }
+  result.finite = WEXITSTATUS(plant_status) == 0;
+  return 0;
+}
+
+}  // namespace sftc::sil

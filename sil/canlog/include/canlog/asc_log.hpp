@@ -1,0 +1,45 @@
+#pragma once
+// Vector ASC logs as python-can's ASCWriter writes them (can/io/asc.py, python-can 4.1):
+//   date Mon Jan 01 12:00:00.000 PM 2024
+//   base hex  timestamps absolute
+//   internal events logged
+//   Begin Triggerblock Mon Jan 01 12:00:00.000 PM 2024
+//      0.000000 Start of measurement
+//      0.000250 1  100x            Rx   d 8 00 11 22 33 44 55 66 77
+//      0.000300 1  123             Tx   r 4
+//      0.000400 1  ErrorFrame
+//      0.001000 CANFD   1 Rx        100                                   1 0 9 12 00 .. 0B
+//               0    0     3000        0        0        0        0        0
+//   End TriggerBlock
+// (the CANFD line is one line: channel, direction, id, [symbolic name], BRS, ESI, DLC (hex),
+// data length (decimal), the bytes, then message duration, message length, flags (hex), CRC and
+// four bit-timing words). Ids end in 'x' when extended; "base dec" makes ids, DLCs and bytes
+// decimal. The channel number becomes LoggedFrame::iface ("1"). Accepted without a frame:
+// the header lines, Begin/End TriggerBlock, "Start of measurement", blank lines and "//"
+// comments; any other line is an error naming file, line and reason.
+#include <iosfwd>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "canlog/candump_log.hpp"
+
+namespace sftc::sil {
+
+/// What the lines before a frame line said.
+struct AscState {
+  int base = 16;  ///< "base hex" (default) or "base dec"
+};
+
+/// One line. Returns an empty string on success, else the reason; `is_frame` says whether `out`
+/// now holds a frame (false for header, trigger-block, event and comment lines).
+std::string parse_asc_line(std::string_view line, AscState& state, LoggedFrame& out, bool& is_frame);
+
+/// Read a whole ASC file; errors as "FILE:LINE: what", reading stops there.
+bool read_asc_log(std::istream& in, const std::string& file_name, std::vector<LoggedFrame>& out,
+                  std::string& error);
+/// The same over text already in memory.
+bool read_asc_text(std::string_view text, const std::string& file_name, std::vector<LoggedFrame>& out,
+                   std::string& error);
+
+}  // namespace sftc::sil

@@ -1,0 +1,42 @@
+#pragma once
+// The sftc-sil subcommands, behind the command line (main.cpp). Each returns the exit status:
+// 0 ok, 1 a run went non-finite, 2 usage or input error (message on stderr), 3 plots required
+// but failed (campaign --require-plots).
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "experiment/run_options.hpp"
+
+namespace sftc::sil {
+
+int run_command(const RunOptions& options);
+/// resolve_experiment for a command: prints the error and returns 2 on bad input, else 0.
+int resolve_experiment_or_report(const RunOptions& options, Experiment& experiment);
+
+struct PlantCliOptions {
+  std::optional<std::string> valves;  ///< none: u = 0
+  bool road = true;
+  double duration_s = 1.0;
+  double tau_s = kDefaultTau;
+  double step_s = 1e-4;
+  std::string out_dir = "out/plant";
+};
+int plant_command(const PlantCliOptions& options);
+
+struct CampaignOptions {
+  std::string out_dir = "out/campaign";
+  std::optional<int> seeds;  ///< seeds per uncertain scenario; default 50 synchronous-faults, 10 others
+  unsigned jobs = 0;         ///< 0: hardware concurrency
+  double tau_s = kDefaultTau;
+  double period_s = kDefaultPeriod;
+  /// Subsets (empty = all). nominal and passive always run: they are every run's references.
+  std::vector<std::string> scenarios, controllers;
+  bool quick = false;  ///< 3 seeds
+  bool plots = true;
+  bool require_plots = false;
+};
+int campaign_command(const CampaignOptions& options);
+
+}  // namespace sftc::sil

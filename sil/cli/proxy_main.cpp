@@ -1,0 +1,98 @@
+// sftc-can-proxy: forwards every frame between the plant's bus and the ECU's bus, injecting the
+// faults it is given (sil/include/sil/fault_injection.hpp). Works on any pair of buses the --bus
+// argument names (udp:PORT ranges or SocketCAN interfaces), so one set of degradation tests
+// serves both transports.
+#include <poll.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <csignal>
+#include <iostream>
+
+#include "hal/linux/bus_factory.hpp"
+#include "bus/fault_injection.hpp"
+
+using namespace sftc;
+
+namespace {
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int /*signal*/) { g_stop = 1; }
+constexpr int kIdleTimeout_ms = 10000;
+constexpr auto kSpin = std::chrono::microseconds(500);
+
+std::unique_ptr<hal::PollableCanPort> open(const std::string& text, const char* option) {
+  std::string error;
+  const auto bus = hal::parse_bus_argument(text, error);
+  if (!bus || bus->kind == hal::BusKind::kInProcess) {
+    std::cerr << "sftc-can-proxy: " << option << " " << text << ": " << (bus ? "inproc has no other process" : error)
+              << "\n";
+    return nullptr;
+  }
+  auto port = hal::open_bus_port(*bus, {}, error);
+  if (!port) std::cerr << "sftc-can-proxy: " << option << " " << text << ": " << error << "\n";
+  return port;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"sftc-can-proxy: forwards frames between the plant's bus and the ECU's, injecting faults"};
+  std::string plant_bus, ecu_bus;
+  std::vector<std::string> rules_text;
+  app.add_option("--plant-bus", plant_bus, "the plant's side: udp:PORT or a SocketCAN interface")->required();
+  app.add_option("--ecu-bus", ecu_bus, "the ECU's side: udp:PORT or a SocketCAN interface")->required();
+  app.add_option("--inject", rules_text,
+                 "KIND:MESSAGE@FIRST[-LAST], repeatable; KIND drop|crc|repeat|jump|range|delay, MESSAGE "
+                 "sensors|sync|command|status, FIRST/LAST per-message frame indices (LAST may be end)");
+  app.footer("Exit status: 0 stopped by SIGINT/SIGTERM or idle (10 s), 1 some frame could not be forwarded, "
+             "2 usage or bus error.");
+  CLI11_PARSE(app, argc, argv);
+  std::vector<sil::FaultRule> rules;
+  for (const auto& t : rules_text) {
+    std::string error;
+    const auto r = sil::parse_fault_rule(t, error);
+    if (!r) {
+      std::cerr << "sftc-can-proxy: --inject " << error << "\n";
+      return 2;
+    }
+    rules.push_back(*r);
+  }
+  auto plant = open(plant_bus, "--plant-bus");
+  auto ecu = open(ecu_bus, "--ecu-bus");
+  if (!plant || !ecu) return 2;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  sil::FaultInjector injector(std::move(rules));
+  std::vector<hal::CanFrame> out;
+  std::uint64_t forwarded = 0, send_failures = 0;
+  const auto pump = [&](hal::CanPort& from, hal::CanPort& to) {
+    bool any = false;
+    hal::CanFrame f;
+    while (from.receive(f) == hal::ErrorCode::kOk) {
+      any = true;
+      out.clear();
+      injector.process(f, out);
+      for (const auto& o : out) {
+        if (to.send(o) == hal::ErrorCode::kOk) ++forwarded;
+        else ++send_failures;
+      }
+    }
+    return any;
+  };
+  pollfd fds[2] = {{plant->read_fd(), POLLIN, 0}, {ecu->read_fd(), POLLIN, 0}};
+  auto idle_since = std::chrono::steady_clock::now();
+  while (g_stop == 0) {
+    const bool moved = pump(*plant, *ecu) | pump(*ecu, *plant);
+    const auto now = std::chrono::steady_clock::now();
+    if (moved) {
+      idle_since = now;
+      continue;
+    }
+    if (now - idle_since < kSpin) continue;  // lockstep answers come within microseconds
+    if (poll(fds, 2, kIdleTimeout_ms) == 0) break;
+    idle_since = std::chrono::steady_clock::now();
+  }
+  std::cerr << "sftc-can-proxy: " << forwarded << " frames forwarded, " << injector.injected() << " faults injected, "
+            << send_failures << " send failures\n";
+  return send_failures == 0 ? 0 : 1;
+}

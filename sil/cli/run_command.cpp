@@ -1,0 +1,97 @@
+// sftc-sil run: one scenario with one controller, plus the passive (and, with faults, the nominal)
+// reference runs its metrics need.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <future>
+#include <iostream>
+#include <stdexcept>
+
+#include "commands.hpp"
+#include "bus/bus_harness.hpp"
+#include "bus/plant_link.hpp"
+#include "experiment/controller_config.hpp"
+#include "experiment/controller_variant.hpp"
+#include "experiment/experiment.hpp"
+#include "report/run_output.hpp"
+#include "experiment/scenario_file.hpp"
+
+namespace sftc::sil {
+namespace {
+
+/// The experiment options both bus processes get, so they build the same experiment.
+std::vector<std::string> child_args(const RunOptions& o, const Experiment& e) {
+  std::vector<std::string> a{"--scenario", o.scenario, "--controller", e.controller, "--seed",
+                             std::to_string(e.seed), "--duration", std::to_string(e.scenario.duration_s)};
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", o.tau_s);
+  a.insert(a.end(), {"--tau", buf});
+  std::snprintf(buf, sizeof buf, "%.17g", o.period_s);
+  a.insert(a.end(), {"--period", buf});
+  for (const auto& s : o.sets) a.insert(a.end(), {"--set", s});
+  if (o.sensors) a.insert(a.end(), {"--sensors", *o.sensors});
+  return a;
+}
+
+}  // namespace
+
+int resolve_experiment_or_report(const RunOptions& o, Experiment& e) {
+  try {
+    e = resolve_experiment(o);
+  } catch (const std::exception& err) {  // UsageError, ScenarioFileError
+    std::cerr << "error: " << err.what() << "\n";
+    return 2;
+  }
+  return 0;
+}
+
+int run_command(const RunOptions& o) {
+  Experiment e;
+  if (const int rc = resolve_experiment_or_report(o, e); rc != 0) return rc;
+
+  const std::string out_dir = o.out_dir ? *o.out_dir : "out/run/" + e.scenario.name + "-" + e.controller;
+  RunResult run, passive, nominal;
+  const bool faults = e.scenario.faults.any_fault();
+  try {
+    auto passive_f = std::async(std::launch::async, [&] { return run_in_process(passive_config(e)); });
+    auto nominal_f = std::async(faults ? std::launch::async : std::launch::deferred,
+                                [&] { return faults ? run_in_process(nominal_config(e)) : RunResult{}; });
+    if (o.mode == "realtime" && (!o.bus || *o.bus == "inproc")) {
+      throw std::invalid_argument("--mode realtime needs two processes on a bus: --bus udp:PORT or a SocketCAN interface");
+    }
+    if (!o.inject.empty() && (!o.bus || *o.bus == "inproc")) {
+      throw std::invalid_argument("--inject needs the processes on a bus: --bus udp:PORT or a SocketCAN interface");
+    }
+    if (o.bus && *o.bus == "inproc") {
+      std::filesystem::create_directories(out_dir);
+      std::ofstream log(out_dir + "/bus.log");
+      run = run_lockstep_in_process(run_config(e), &log);
+    } else if (o.bus) {
+      BusRunRequest request{*o.bus, child_args(o, e), out_dir, o.mode == "realtime", o.inject};
+      if (const int rc = run_over_bus(request, run); rc != 0) return rc;
+    } else {
+      run = run_in_process(run_config(e));
+    }
+    passive = passive_f.get();
+    nominal = nominal_f.get();
+  } catch (const std::invalid_argument& err) {  // e.g. a period that is no multiple of the plant step
+    std::cerr << "error: " << err.what() << "\n";
+    return 2;
+  }
+
+  const RunRecord record = make_record(e, run, compute_metrics(passive.trace), faults ? &nominal : nullptr);
+  const std::string& dir = out_dir;
+  try {
+    write_run_files(dir, record, &run.trace);
+  } catch (const std::exception& err) {
+    std::cerr << "error: " << err.what() << "\n";
+    return 2;
+  }
+  print_summary(std::cout, record);
+  std::cout << "wrote " << dir << "/trace.csv, " << dir << "/metrics.json\n";
+  if (!passive.finite) std::cerr << "warning: the passive reference run is non-finite\n";
+  if (faults && !nominal.finite) std::cerr << "warning: the nominal reference run is non-finite\n";
+  return record.finite ? 0 : 1;
+}
+
+}  // namespace sftc::sil

@@ -1,0 +1,65 @@
+#pragma once
+// One experiment of the runner and the campaign: a scenario, a controller set-up and a seed, with
+// the reference runs its metrics need (README "Metrics"):
+//   passive  the passive car on the same scenario and seed (RMS ratios, the recovery band);
+//   nominal  the same controller on the fault-free, nominal-parameter version of the scenario
+//            (y_nominal of the recovery time); only for scenarios with faults.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "control/controller_params.hpp"
+#include "experiment/metrics.hpp"
+#include "experiment/scenario.hpp"
+#include "experiment/simulation.hpp"
+
+namespace sftc::sil {
+
+/// key=value overrides for set_controller_param, applied in order.
+using ParamOverrides = std::vector<std::pair<std::string, std::string>>;
+
+struct Experiment {
+  Scenario scenario{};
+  std::string controller = "apid-smc";  ///< a controller_variant name
+  fw::ControllerParams params{};        ///< what the controller runs with (see make_controller_params)
+  std::uint64_t seed = 1;               ///< used only if scenario.uncertain
+  double tau_s = 1.0 / 30.0;            ///< nominal spool time constant (plant nominal and controller)
+  double period_s = 1e-3;               ///< control period, as requested (params.period_s is a Real)
+};
+
+/// Variant defaults at `tau_s`, the control period, then `overrides` in order ("period" among them
+/// also updates `period_s`). Throws std::invalid_argument naming the key and the expected form.
+fw::ControllerParams make_controller_params(const std::string& variant, double tau_s, double& period_s,
+                                            const ParamOverrides& overrides);
+/// Build a complete experiment (same rules as make_controller_params).
+Experiment make_experiment(const Scenario& scenario, const std::string& variant, std::uint64_t seed,
+                           double tau_s, double period_s, const ParamOverrides& overrides);
+
+/// The fault-free, nominal-parameter version of a scenario: same road, plant options and duration.
+Scenario nominal_reference(const Scenario& scenario);
+
+RunConfig run_config(const Experiment& e);
+RunConfig passive_config(const Experiment& e);  ///< same scenario and seed, passive controller
+RunConfig nominal_config(const Experiment& e);  ///< same controller on nominal_reference(scenario)
+
+/// Everything metrics.json and the summary report about one run.
+struct RunRecord {
+  std::string scenario;
+  std::string controller;
+  std::optional<std::uint64_t> seed;  ///< empty for deterministic scenarios
+  double tau_s = 0, period_s = 0, duration_s = 0;
+  bool finite = true;
+  Metrics metrics{};
+  Metrics passive{};
+  std::optional<Recovery> recovery;  ///< only for scenarios with faults
+  fw::ControllerParams params{};
+};
+
+/// Fold a run and its references into a record. `nominal` is needed only if the scenario has faults;
+/// a non-finite run or reference (traces of unequal length) gives "never recovered".
+RunRecord make_record(const Experiment& e, const RunResult& run, const Metrics& passive,
+                      const RunResult* nominal);
+
+}  // namespace sftc::sil

@@ -1,0 +1,45 @@
+#pragma once
+// What a run is asked for on a command line (scenario, controller, seed, τ, period, overrides,
+// bus), and the experiment it resolves to.
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "experiment/experiment.hpp"
+#include "vehicle/vehicle_params.hpp"
+
+namespace sftc::sil {
+
+inline constexpr double kDefaultTau = kDefaultSpoolTau_s;
+inline constexpr double kDefaultPeriod = 1e-3;
+
+struct RunOptions {
+  std::string scenario;                   ///< built-in name or TOML file
+  std::optional<std::string> controller;  ///< else the scenario file's
+  std::optional<std::uint64_t> seed;      ///< else the file's, else 1
+  std::optional<double> duration_s;
+  double tau_s = kDefaultTau;
+  double period_s = kDefaultPeriod;
+  std::optional<std::string> out_dir;  ///< default out/run/<scenario>-<controller>
+  std::vector<std::string> sets;       ///< key=value
+  std::string mode = "lockstep";       ///< or "realtime" (bus processes on the wall clock)
+  std::optional<std::string> sensors;  ///< "off" or "datasheet": replaces the scenario's [sensors]
+  std::vector<std::string> inject;     ///< fault rules for sftc-can-proxy between plant and ECU
+  std::optional<std::string> bus;      ///< none: the direct in-process run; "inproc": lockstep over
+                                       ///< the in-memory CAN bus through the codec
+};
+
+/// Bad input in what a user asked for (an option, a scenario, a parameter).
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The experiment a run's options describe (scenario, controller, seed, overrides). Throws
+/// UsageError or ScenarioFileError on bad input. Shared by sftc-sil run, sftc-plant, sftc-ecu and
+/// sftc-replay.
+Experiment resolve_experiment(const RunOptions& options);
+
+}  // namespace sftc::sil

@@ -1,0 +1,127 @@
+#include "report/run_output.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <ostream>
+#include <stdexcept>
+#include <tuple>
+#include <type_traits>
+
+#include "experiment/controller_config.hpp"
+
+namespace sftc::sil {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json metrics_block(const Metrics& m) {
+  Json j = Json::object();
+  for (const MetricAxis& a : metric_axes()) {
+    j[a.name] = {{"rms", (m.*a.member).rms}, {"peak", (m.*a.member).peak}};
+  }
+  return j;
+}
+
+/// A Real parameter as the shortest decimal that reads back to the same Real (7.48f → 7.48).
+double as_decimal(double v) {
+  if (!std::is_same_v<fw::Real, float>) return v;
+  char buf[32];
+  for (int digits = 6; digits <= 9; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (static_cast<double>(std::strtof(buf, nullptr)) == v) return std::strtod(buf, nullptr);
+  }
+  return v;
+}
+
+Json optional_number(const std::optional<double>& v) { return v ? Json(*v) : Json(nullptr); }
+
+double ratio(double value, double passive) { return value / passive; }
+
+}  // namespace
+
+Json metrics_json(const RunRecord& r) {
+  Json j;
+  j["scenario"] = r.scenario;
+  j["controller"] = r.controller;
+  j["seed"] = r.seed ? Json(*r.seed) : Json(nullptr);
+  j["tau_s"] = r.tau_s;
+  j["period_s"] = r.period_s;
+  j["duration_s"] = r.duration_s;
+  j["finite"] = r.finite;
+  j["metrics"] = metrics_block(r.metrics);
+  j["passive"] = metrics_block(r.passive);
+  Json ratios = Json::object();
+  for (const MetricAxis& a : metric_axes()) {
+    ratios[a.name] = ratio((r.metrics.*a.member).rms, (r.passive.*a.member).rms);
+  }
+  j["ratio_to_passive"] = ratios;
+  if (r.recovery) {
+    j["recovery_s"] = {{"heave", optional_number(r.recovery->heave)},
+                       {"pitch", optional_number(r.recovery->pitch)},
+                       {"roll", optional_number(r.recovery->roll)}};
+  } else {
+    j["recovery_s"] = nullptr;
+  }
+  Json params = Json::object();
+  for (const ControllerParamValue& p : controller_param_values(r.params)) {
+    params[p.key] = p.is_flag ? Json(p.value != 0.0) : Json(as_decimal(p.value));
+  }
+  j["controller_params"] = params;
+  return j;
+}
+
+void write_run_files(const std::string& dir, const RunRecord& record, const Trace* trace) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error(dir + ": cannot create the output folder: " + ec.message());
+  const auto write = [](const std::string& path, auto&& body) {
+    std::ofstream out(path);
+    if (!out) throw std::runtime_error(path + ": cannot open for writing");
+    body(out);
+    out.flush();
+    if (!out) throw std::runtime_error(path + ": write failed");
+  };
+  if (trace != nullptr) {
+    write((fs::path(dir) / "trace.csv").string(), [&](std::ostream& o) { write_trace_csv(o, *trace); });
+  }
+  write((fs::path(dir) / "metrics.json").string(),
+        [&](std::ostream& o) { o << metrics_json(record).dump(2) << '\n'; });
+}
+
+void print_summary(std::ostream& out, const RunRecord& r) {
+  char line[160];
+  std::snprintf(line, sizeof line, "scenario %s, controller %s, seed %s, tau %.6g s, period %.6g s, %.6g s: %s\n",
+                r.scenario.c_str(), r.controller.c_str(),
+                r.seed ? std::to_string(*r.seed).c_str() : "- (deterministic)", r.tau_s, r.period_s,
+                r.duration_s, r.finite ? "finite" : "NON-FINITE (diverged; metrics up to the divergence)");
+  out << line;
+  std::snprintf(line, sizeof line, "%-26s %12s %12s %8s\n", "metric", "value", "passive", "ratio");
+  out << line;
+  for (const MetricAxis& a : metric_axes()) {
+    const AxisMetric& m = r.metrics.*a.member;
+    const AxisMetric& p = r.passive.*a.member;
+    for (const auto& [what, v, pv] : {std::tuple{"rms", m.rms, p.rms}, std::tuple{"peak", m.peak, p.peak}}) {
+      const std::string label = std::string(a.name) + " " + what + " [" + a.unit + "]";
+      const double q = ratio(v, pv);
+      std::snprintf(line, sizeof line, std::abs(q) < 1e3 ? "%-26s %12.4e %12.4e %8.3f\n" : "%-26s %12.4e %12.4e %8.2e\n",
+                    label.c_str(), v, pv, q);
+      out << line;
+    }
+  }
+  if (r.recovery) {
+    const auto fmt = [](const std::optional<double>& v) {
+      char b[32];
+      if (!v) return std::string("never");
+      std::snprintf(b, sizeof b, "%.3f s", *v);
+      return std::string(b);
+    };
+    out << "recovery (|y - y_nominal| <= 10 % of passive peak to the end): heave " << fmt(r.recovery->heave)
+        << ", pitch " << fmt(r.recovery->pitch) << ", roll " << fmt(r.recovery->roll) << '\n';
+  }
+}
+
+}  // namespace sftc::sil
