@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
   p->add_option("--step", plant.step_s, "RK4 step [s] (default 1e-4)");
   p->add_option("--out", plant.out_dir, "output folder (default out/plant)");
   p->footer("Writes DIR/trace.csv: columns t,x1,...,x22, one row per 1 ms (the state after round(t/h) steps), "
-            "%.17g.\nSame conventions as tests/reference/plant_reference.py.\n" + std::string(kExitCodes));
+            "%.17g.\nSame conventions as tests/plant/reference/plant_reference.py.\n" + std::string(kExitCodes));
 
   CampaignOptions campaign;
   int seeds = 0;

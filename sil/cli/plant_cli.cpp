@@ -1,5 +1,5 @@
 // sftc-sil plant: the plant alone, open loop, from a valve-command CSV, so that it can be checked
-// against another implementation (tests/reference/plant_reference.py has the same conventions).
+// against another implementation (tests/plant/reference/plant_reference.py has the same conventions).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>

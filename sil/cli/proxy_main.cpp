@@ -1,5 +1,5 @@
 // sftc-can-proxy: forwards every frame between the plant's bus and the ECU's bus, injecting the
-// faults it is given (sil/include/sil/fault_injection.hpp). Works on any pair of buses the --bus
+// faults it is given (bus/fault_injection.hpp). Works on any pair of buses the --bus
 // argument names (udp:PORT ranges or SocketCAN interfaces), so one set of degradation tests
 // serves both transports.
 #include <poll.h>

@@ -37,7 +37,7 @@ TEST_CASE("APID-SMC at tau = 1/30 s cuts nominal displacement by 80 % and accele
 
 TEST_CASE("APID-SMC at tau = 3 ms cuts nominal displacement by 80 % and acceleration by 50 %",
           "[closed-loop]") {
-  // Property: the same goal with the fast spool and its gain set (firmware/gain_sets.hpp).
+  // Property: the same goal with the fast spool and its gain set (control/gain_sets.hpp).
   require_nominal_goals(0.003);
 }
 

@@ -1,4 +1,4 @@
-// libFuzzer: the ASC reader (sil/asc_log.hpp), line by line with its header state, and the
+// libFuzzer: the ASC reader (canlog/asc_log.hpp), line by line with its header state, and the
 // format detection of read_can_text; every frame it accepts must convert to candump and back.
 #include <cstddef>
 #include <cstdint>

@@ -1,4 +1,4 @@
-// libFuzzer: the candump -L line parser (sil/candump_log.hpp) on arbitrary bytes; whatever it
+// libFuzzer: the candump -L line parser (canlog/candump_log.hpp) on arbitrary bytes; whatever it
 // accepts must survive format -> parse unchanged. The whole input also goes through the log reader.
 #include <cstddef>
 #include <cstdint>

@@ -1,4 +1,4 @@
-// libFuzzer: the run-time DBC reader (sil/dbc.hpp) on arbitrary text, and decoding a fixed payload
+// libFuzzer: the run-time DBC reader (canlog/dbc.hpp) on arbitrary text, and decoding a fixed payload
 // through every signal it accepts (Intel, Motorola, signed, float).
 #include <array>
 #include <cstddef>

@@ -91,7 +91,7 @@ if(SFTC_TARGET MATCHES "^cortex-m")
 endif()
 
 if(SFTC_TARGET STREQUAL "aarch64-linux")
-  # Every firmware unit test (tests/firmware, tests/protocol), cross-built and run by ctest under
+  # Every firmware unit test (tests/firmware/{control,protocol,app}), cross-built and run by ctest under
   # qemu-aarch64 (CMAKE_CROSSCOMPILING_EMULATOR). Catch2 and nlohmann-json are header-only host
   # packages; their headers are copied into the build so that no -I/usr/include (the host's libc
   # headers) reaches the cross compiler.

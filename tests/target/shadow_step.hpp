@@ -1,6 +1,6 @@
 #pragma once
 // The per-part cost breakdown: Controller::step() rebuilt from the firmware's public parts (same
-// order, same inputs), so each part can be timed on its own without instrumenting firmware/src.
+// order, same inputs), so each part can be timed on its own without instrumenting firmware/control/src.
 // The harness checks every period that the shadow's outputs equal the real step()'s bit for bit;
 // if controller.cpp changes and they drift apart, the breakdown is reported as approximate.
 #include <cstdint>
@@ -78,8 +78,8 @@ void ShadowStep::step(const fw::SensorSample& y, Timer&& time, PartCosts& cost) 
       const auto c = static_cast<Eigen::Index>(i);
       s[i].ref_mpa = ref_mpa[c];
       s[i].meas_mpa = meas_mpa[c];
-      s[i].ref_rate_mpas = ref_rate_[i].update(s[i].ref_mpa, dt);
-      s[i].meas_rate_mpas = meas_rate_[i].update(s[i].meas_mpa, dt);
+      s[i].ref_rate_mpa_per_s = ref_rate_[i].update(s[i].ref_mpa, dt);
+      s[i].meas_rate_mpa_per_s = meas_rate_[i].update(s[i].meas_mpa, dt);
     }
   });
   cost.apid = time([&] {

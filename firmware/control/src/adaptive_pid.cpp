@@ -19,7 +19,7 @@ void AdaptivePid::reset() {
 
 SpoolCommand AdaptivePid::step(const CornerSignals& in, Real dt_s, bool adapt) {
   const Real e = in.ref_mpa - in.meas_mpa;
-  const Real e_dot = in.ref_rate_mpas - in.meas_rate_mpas;
+  const Real e_dot = in.ref_rate_mpa_per_s - in.meas_rate_mpa_per_s;
   const Vec3 phi(e, integral_, e_dot);
   const Real u_bar = theta_.dot(phi);
   const SpoolCommand cmd = invert_valve(u_bar, in.meas_mpa, gains_.flow_floor, valve_);
@@ -28,7 +28,7 @@ SpoolCommand AdaptivePid::step(const CornerSignals& in, Real dt_s, bool adapt) {
   const bool winding_up = cmd.saturated && (e * cmd.spool_m > Real(0));
   if (!(guards_.anti_windup && winding_up)) integral_ += e * dt_s;
   if (guards_.anti_windup) {
-    integral_ = std::clamp(integral_, -gains_.integral_limit_mpas, gains_.integral_limit_mpas);
+    integral_ = std::clamp(integral_, -gains_.integral_limit_mpa_s, gains_.integral_limit_mpa_s);
   }
 
   if (adapt && !(guards_.anti_windup && cmd.saturated)) {

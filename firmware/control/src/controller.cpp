@@ -104,8 +104,8 @@ const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_u
     CornerSignals s;
     s.ref_mpa = ref_mpa[c];
     s.meas_mpa = meas_mpa[c];
-    s.ref_rate_mpas = ref_rate_[i].update(s.ref_mpa, dt);
-    s.meas_rate_mpas = meas_rate_[i].update(s.meas_mpa, dt);
+    s.ref_rate_mpa_per_s = ref_rate_[i].update(s.ref_mpa, dt);
+    s.meas_rate_mpa_per_s = meas_rate_[i].update(s.meas_mpa, dt);
     const SpoolCommand cmd = params_.kind == ControllerKind::kApidSmc ? apid_[i].step(s, dt, adapt)
                                                                       : pressure_smc_[i].step(s);
     out_.spool_cmd_m[c] = cmd.spool_m;

@@ -1,4 +1,4 @@
-// The ECU's degradation state machine (firmware/link_supervisor.hpp).
+// The ECU's degradation state machine (app/link_supervisor.hpp).
 #include <catch2/catch.hpp>
 
 #include "app/link_supervisor.hpp"

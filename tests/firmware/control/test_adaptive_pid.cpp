@@ -1,4 +1,4 @@
-// Adaptive PID per corner (paper (26)-(43), adaptation (40); firmware/adaptive_pid.hpp), in the
+// Adaptive PID per corner (paper (26)-(43), adaptation (40); control/adaptive_pid.hpp), in the
 // positive-gain form e = P_d − P, θ̇ = +Γ S φ, with the anti-windup and projection guards.
 #include <catch2/catch.hpp>
 
@@ -31,12 +31,12 @@ ValveModel nominal_valve(Real spool_limit_m) {
                     Real(kNominalVehicle.gamma_flow), spool_limit_m};
 }
 
-CornerSignals constant_error(Real error_mpa, Real error_rate_mpas = 0) {
+CornerSignals constant_error(Real error_mpa, Real error_rate_mpa_per_s = 0) {
   CornerSignals s;
   s.ref_mpa = error_mpa;
   s.meas_mpa = 0;
-  s.ref_rate_mpas = error_rate_mpas;
-  s.meas_rate_mpas = 0;
+  s.ref_rate_mpa_per_s = error_rate_mpa_per_s;
+  s.meas_rate_mpa_per_s = 0;
   return s;
 }
 
@@ -50,7 +50,7 @@ ApidGains b2_gains() {
   g.adapt_rate = Vec3(Real(0.945), Real(6.64e4), Real(1.9e-4));
   g.gain_floor = Real(0.5);
   g.gain_ceiling = Real(2.08);
-  g.integral_limit_mpas = Real(0.05);
+  g.integral_limit_mpa_s = Real(0.05);
   g.flow_floor = Real(0.04);
   return g;
 }
@@ -75,7 +75,7 @@ TEST_CASE("Adaptive PID turns a positive pressure error into a positive spool co
 TEST_CASE("Adaptive PID integral is clamped at its limit under anti-windup", "[apid]") {
   AdaptivePid pid(b2_gains(), Guards{}, nominal_valve(0));  // no spool limit: never saturated
   for (int k = 0; k < kLongRun; ++k) pid.step(constant_error(kModerateError_mpa), kPeriod_s, false);
-  CHECK(pid.integral_mpas() == b2_gains().integral_limit_mpas);
+  CHECK(pid.integral_mpa_s() == b2_gains().integral_limit_mpa_s);
 }
 
 // Property: conditional integration — while the command is saturated in the direction of e, the
@@ -88,20 +88,20 @@ TEST_CASE("Adaptive PID stops integrating while saturated in the direction of th
     cmd = pid.step(constant_error(kHugeError_mpa), kPeriod_s, false);
   CHECK(cmd.saturated);
   CHECK(cmd.spool_m == kSpoolLimit_m);
-  CHECK(pid.integral_mpas() == Real(0));
+  CHECK(pid.integral_mpa_s() == Real(0));
 }
 
 // Property: saturation against the error (the D term drives u opposite to e) does not freeze the
 // integral: it is not winding up.
 TEST_CASE("Adaptive PID keeps integrating while saturated against the error", "[apid]") {
   constexpr Real kSmallError_mpa = Real(0.01);
-  constexpr Real kFallingError_mpas = Real(-1e5);  // k_d·ė ≈ −1.4e6 MPa/s: saturates negative
+  constexpr Real kFallingError_mpa_per_s = Real(-1e5);  // k_d·ė ≈ −1.4e6 MPa/s: saturates negative
   AdaptivePid pid(b2_gains(), Guards{}, nominal_valve(kSpoolLimit_m));
   const SpoolCommand cmd =
-      pid.step(constant_error(kSmallError_mpa, kFallingError_mpas), kPeriod_s, false);
+      pid.step(constant_error(kSmallError_mpa, kFallingError_mpa_per_s), kPeriod_s, false);
   CHECK(cmd.saturated);
   CHECK(cmd.spool_m == -kSpoolLimit_m);
-  CHECK(pid.integral_mpas() == Approx(kSmallError_mpa * kPeriod_s));
+  CHECK(pid.integral_mpa_s() == Approx(kSmallError_mpa * kPeriod_s));
 }
 
 // Property: with anti-windup off the integral grows without bound under a constant error.
@@ -110,17 +110,17 @@ TEST_CASE("Adaptive PID integral is unbounded with anti-windup off", "[apid]") {
   guards.anti_windup = false;
   AdaptivePid pid(b2_gains(), guards, nominal_valve(0));
   for (int k = 0; k < kLongRun; ++k) pid.step(constant_error(kModerateError_mpa), kPeriod_s, false);
-  CHECK(pid.integral_mpas() > b2_gains().integral_limit_mpas);
+  CHECK(pid.integral_mpa_s() > b2_gains().integral_limit_mpa_s);
 }
 
 // Property: projection keeps every adapted gain in [floor·θ0, ceiling·θ0] under a long constant
 // error; here S < 0 drives k_p to its floor while S·ė > 0 drives k_d to its ceiling.
 TEST_CASE("Adaptive PID gains stay in the projection box under a long constant error", "[apid]") {
-  constexpr Real kFallingError_mpas = Real(-50.0);  // S = ė + λe < 0 with e = 1 MPa
+  constexpr Real kFallingError_mpa_per_s = Real(-50.0);  // S = ė + λe < 0 with e = 1 MPa
   const ApidGains g = fast_adaptation_gains();
   AdaptivePid pid(g, Guards{}, nominal_valve(0));
   for (int k = 0; k < kLongRun; ++k) {
-    pid.step(constant_error(kModerateError_mpa, kFallingError_mpas), kPeriod_s, true);
+    pid.step(constant_error(kModerateError_mpa, kFallingError_mpa_per_s), kPeriod_s, true);
   }
   const Vec3 theta0(g.kp0_per_s, g.ki0_per_s2, g.kd0);
   const Vec3& theta = pid.gains();
@@ -153,5 +153,5 @@ TEST_CASE("Adaptive PID reset restores the initial gains and a zero integral", "
   for (int k = 0; k < kLongRun; ++k) pid.step(constant_error(kModerateError_mpa), kPeriod_s, true);
   pid.reset();
   CHECK(pid.gains() == Vec3(g.kp0_per_s, g.ki0_per_s2, g.kd0));
-  CHECK(pid.integral_mpas() == Real(0));
+  CHECK(pid.integral_mpa_s() == Real(0));
 }

@@ -1,4 +1,4 @@
-// Pressure allocation W, W⁺ (paper eqs. (22)-(23); firmware/allocation.hpp).
+// Pressure allocation W, W⁺ (paper eqs. (22)-(23); control/allocation.hpp).
 #include <catch2/catch.hpp>
 
 #include "control/allocation.hpp"

@@ -1,5 +1,5 @@
 // Chassis sliding-mode controller with boundary layer (paper eq. (21)) and the time-delay estimate
-// of the passive body terms (firmware/chassis_smc.hpp).
+// of the passive body terms (control/chassis_smc.hpp).
 #include <catch2/catch.hpp>
 
 #include "control/chassis_smc.hpp"

@@ -1,4 +1,4 @@
-// The ECU guards of the firmware core (firmware/controller.hpp, controller_params.hpp "Guards"):
+// The ECU guards of the firmware core (control/controller.hpp, controller_params.hpp "Guards"):
 // non-finite input rejection, pressure-reference clamp, spool saturation, and the passive mode.
 #include <catch2/catch.hpp>
 #include <cmath>

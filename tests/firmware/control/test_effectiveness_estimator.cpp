@@ -1,5 +1,5 @@
 // Actuator effectiveness estimate ρ̂ from the low-passed tracking residual
-// (firmware/effectiveness_estimator.hpp, model.md §9b).
+// (control/effectiveness_estimator.hpp, model.md §9b).
 #include <catch2/catch.hpp>
 
 #include "control/effectiveness_estimator.hpp"

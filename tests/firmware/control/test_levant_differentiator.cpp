@@ -1,4 +1,4 @@
-// Levant's second-order sliding-mode differentiator (firmware/levant_differentiator.hpp).
+// Levant's second-order sliding-mode differentiator (control/levant_differentiator.hpp).
 //
 // Accuracy order (Levant 2003, Livne & Levant 2014): with sampling step T, a signal whose third
 // derivative is bounded by L, and a sample rounding error ε, after finite-time convergence

@@ -1,5 +1,5 @@
 // Baseline pressure loop of the "SMC of [18]": ū = Ṗ_d + K·sat(e/Φ), inverted through the valve
-// (firmware/pressure_smc.hpp).
+// (control/pressure_smc.hpp).
 #include <catch2/catch.hpp>
 
 #include "control/pressure_smc.hpp"
@@ -22,11 +22,11 @@ ValveModel nominal_valve() {
                     Real(kNominalVehicle.gamma_flow), kSpoolLimit_m};
 }
 
-CornerSignals signals(Real ref_mpa, Real meas_mpa, Real ref_rate_mpas) {
+CornerSignals signals(Real ref_mpa, Real meas_mpa, Real ref_rate_mpa_per_s) {
   CornerSignals s;
   s.ref_mpa = ref_mpa;
   s.meas_mpa = meas_mpa;
-  s.ref_rate_mpas = ref_rate_mpas;
+  s.ref_rate_mpa_per_s = ref_rate_mpa_per_s;
   return s;
 }
 
@@ -57,10 +57,10 @@ TEST_CASE("Pressure SMC applies the full switching gain outside the boundary lay
 
 // Property: the reference rate is fed forward: with zero error the command realises ū = Ṗ_d.
 TEST_CASE("Pressure SMC feeds the reference rate forward", "[pressure_smc]") {
-  constexpr Real kRefRate_mpas = Real(50);
+  constexpr Real kRefRate_mpa_per_s = Real(50);
   const PressureSmcGains g;
   const PressureSmc smc(g, nominal_valve());
   const Real p = Real(1);
-  CHECK(smc.step(signals(p, p, kRefRate_mpas)).spool_m ==
-        sftc::fw::invert_valve(kRefRate_mpas, p, g.flow_floor, nominal_valve()).spool_m);
+  CHECK(smc.step(signals(p, p, kRefRate_mpa_per_s)).spool_m ==
+        sftc::fw::invert_valve(kRefRate_mpa_per_s, p, g.flow_floor, nominal_valve()).spool_m);
 }

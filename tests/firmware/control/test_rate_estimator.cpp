@@ -1,4 +1,4 @@
-// The derivative a corner loop uses (firmware/rate_estimator.hpp): backward difference or Levant.
+// The derivative a corner loop uses (control/rate_estimator.hpp): backward difference or Levant.
 #include <catch2/catch.hpp>
 
 #include "control/rate_estimator.hpp"

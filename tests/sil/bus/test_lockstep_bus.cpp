@@ -1,4 +1,4 @@
-// Lockstep SIL over the in-memory CAN bus (sil/plant_link.hpp): every signal through the DBC codec.
+// Lockstep SIL over the in-memory CAN bus (bus/plant_link.hpp): every signal through the DBC codec.
 #include <catch2/catch.hpp>
 
 #include <sstream>

@@ -1,4 +1,4 @@
-// The plant's lockstep side (sil/plant_link.hpp) when the ECU stops answering: the last command is
+// The plant's lockstep side (bus/plant_link.hpp) when the ECU stops answering: the last command is
 // held for hold_cycles missing periods, then the spools close; late commands are not applied.
 #include <catch2/catch.hpp>
 

@@ -1,4 +1,4 @@
-// The ASC reader (sil/asc_log.hpp) on the lines python-can's ASCWriter writes, and the exact
+// The ASC reader (canlog/asc_log.hpp) on the lines python-can's ASCWriter writes, and the exact
 // reason for every malformed line. tests/sil/replay/python_can_interop.py reads real ASCWriter files.
 #include <catch2/catch.hpp>
 

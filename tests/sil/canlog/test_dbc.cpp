@@ -1,4 +1,4 @@
-// The run-time DBC reader (sil/dbc.hpp) against tests/protocol/dbc_reader.py (JSON made at build
+// The run-time DBC reader (canlog/dbc.hpp) against tests/firmware/protocol/dbc_reader.py (JSON made at build
 // time from the same files), its decoding against the firmware codec, and its errors.
 #include <catch2/catch.hpp>
 

@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
   scenario->duration_s = seconds;
   sil::RunConfig cfg;
   cfg.scenario = *scenario;
-  // The same parameters the target images build (firmware/gain_sets.hpp, τ = 1/30 s APID-SMC).
+  // The same parameters the target images build (control/gain_sets.hpp, τ = 1/30 s APID-SMC).
   cfg.controller = fw::default_params_for_spool(fw::ControllerKind::kApidSmc, kDefaultSpoolTau_s);
   cfg.seed = seed;
 

@@ -19,7 +19,7 @@ class AdaptivePid {
 
   /// Current gains θ = [k_p 1/s, k_I 1/s², k_d].
   const Vec3& gains() const { return theta_; }
-  Real integral_mpas() const { return integral_; }
+  Real integral_mpa_s() const { return integral_; }
 
  private:
   ApidGains gains_{};

@@ -7,9 +7,9 @@ namespace sftc::fw {
 /// Pressures in MPa, rates in MPa/s.
 struct CornerSignals {
   Real ref_mpa = 0;         ///< P_d
-  Real ref_rate_mpas = 0;   ///< Ṗ_d
+  Real ref_rate_mpa_per_s = 0;   ///< Ṗ_d
   Real meas_mpa = 0;        ///< P
-  Real meas_rate_mpas = 0;  ///< Ṗ
+  Real meas_rate_mpa_per_s = 0;  ///< Ṗ
 };
 
 struct SpoolCommand {
@@ -26,7 +26,7 @@ struct ValveModel {
 
 /// Spool command that makes the valve deliver ū [MPa/s] at pressure P: u = ū/(γ·f_f) with
 /// f_f = √max(P_s − sgn(ū)P, floor·P_s) [Pa^½] (paper eq. (42), floored to stay invertible).
-SpoolCommand invert_valve(Real rate_mpas, Real pressure_mpa, Real flow_floor,
+SpoolCommand invert_valve(Real rate_mpa_per_s, Real pressure_mpa, Real flow_floor,
                           const ValveModel& valve);
 
 }  // namespace sftc::fw

@@ -13,7 +13,7 @@ struct BusRunRequest {
   std::vector<std::string> child_args;  ///< experiment options both children get
   std::string out_dir;
   bool realtime = false;  ///< both children on the wall clock (--mode realtime)
-  /// Fault rules for sftc-can-proxy (sil/fault_injection.hpp); when given, the ECU sits on a
+  /// Fault rules for sftc-can-proxy (bus/fault_injection.hpp); when given, the ECU sits on a
   /// second bus (udp:PORT+4, or the next vcan) behind the proxy, and bus.log is the plant's side.
   std::vector<std::string> inject;
 };

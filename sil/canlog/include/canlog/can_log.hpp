@@ -1,6 +1,6 @@
 #pragma once
-// A CAN log file of either format: candump -L (sil/candump_log.hpp) or Vector ASC
-// (sil/asc_log.hpp). The format is taken from the content: a file whose first line that is not
+// A CAN log file of either format: candump -L (canlog/candump_log.hpp) or Vector ASC
+// (canlog/asc_log.hpp). The format is taken from the content: a file whose first line that is not
 // blank is "(..." or a '#' comment is candump, one starting with an ASC header keyword
 // (date, base, //, Begin Triggerblock, internal events logged) or a timestamp is ASC.
 #include <iosfwd>

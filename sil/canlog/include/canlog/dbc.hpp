@@ -5,7 +5,7 @@
 // DBC statement (VERSION, NS_, BS_, BU_, CM_, BA_DEF_, BA_, ...) is read and ignored, since it
 // does not change a decoded value. Multiplexed signals are rejected with an error: their values
 // depend on another signal, which this decoder does not do. Checked against
-// tests/protocol/dbc_reader.py by tests/replay.
+// tests/firmware/protocol/dbc_reader.py by tests/replay.
 #include <cstddef>
 #include <cstdint>
 #include <iosfwd>

@@ -1,6 +1,6 @@
 #pragma once
 // sftc-replay decode: a log's frames as physical signal values through a DBC (parsed at run time,
-// sil/dbc.hpp), like `cantools decode`, as CSV:
+// canlog/dbc.hpp), like `cantools decode`, as CSV:
 //   wide (default)  t,<one column per DBC signal, DBC order>: one row per decoded frame, cells of
 //                   signals the frame does not carry left empty
 //   long            t,id,message,signal,value: one row per signal of each decoded frame
