@@ -2,6 +2,11 @@
 add_library(sftc_plant
   src/plant.cpp
   src/road.cpp
+  src/road_track.cpp
+  src/road_iso8608.cpp
+  src/road_events.cpp
+  src/road_profile_csv.cpp
+  src/fft.cpp
   src/fault_schedule.cpp
   src/uncertainty.cpp
   src/sensors.cpp)

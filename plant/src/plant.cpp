@@ -7,10 +7,40 @@ namespace {
 double sgn(double v) {
   return static_cast<double>((v > 0.0) - (v < 0.0));
 }
+
+double bump_stop_force_n(const BumpStopOptions& stop, double deflection_m) {
+  const double excess = std::abs(deflection_m) - stop.travel_limit_m;
+  return excess > 0.0 ? std::copysign(stop.stiffness_n_per_m * excess, deflection_m) : 0.0;
+}
 }  // namespace
 
 Plant::Plant(const VehicleParams& vehicle, const RoadOptions& road, const PlantOptions& options)
-    : vehicle_(vehicle), road_(road), options_(options) {}
+    : vehicle_(vehicle), road_(road), options_(options) {
+  // The body's weight splits between the axles by the lever arms (front b/(a+b)) and between the
+  // sides likewise (right d/(c+d)); model.md's states are deviations from this equilibrium.
+  const VehicleParams& p = vehicle_;
+  const double front = p.cg_to_rear_m / (p.cg_to_front_m + p.cg_to_rear_m);
+  const double right = p.cg_to_left_m / (p.cg_to_right_m + p.cg_to_left_m);
+  for (int i = 0; i < 4; ++i) {
+    const auto c = static_cast<std::size_t>(i);
+    const double axle = i < 2 ? front : 1.0 - front;
+    const double side = i % 2 == 0 ? right : 1.0 - right;
+    static_load_n_[i] = (p.body_mass_kg * axle * side + p.unsprung_mass_kg[c]) * kGravity_mps2;
+  }
+}
+
+double Plant::strut_deflection_m(const State& x, int corner) const {
+  const auto c = static_cast<std::size_t>(corner);
+  const double zs = x[ix::kHeave] + vehicle_.lever_x_m(c) * std::sin(x[ix::kPitch]) +
+                    vehicle_.lever_y_m(c) * std::sin(x[ix::kRoll]);
+  return zs - x[ix::wheel_height(corner)];
+}
+
+double Plant::valve_flow_term(double pressure, double xv) const {
+  const double drop = vehicle_.supply_pressure_pa - sgn(xv) * pressure;
+  return options_.reverse_flow ? sgn(drop) * std::sqrt(std::abs(drop))
+                               : std::sqrt(std::max(drop, 0.0));
+}
 
 State Plant::derivative(const State& x, const Eigen::Vector4d& u, const Eigen::Vector4d& zr) const {
   const VehicleParams& p = vehicle_;
@@ -31,17 +61,26 @@ State Plant::derivative(const State& x, const Eigen::Vector4d& u, const Eigen::V
     const double zs = x[ix::kHeave] + lx * sin_pitch + ly * sin_roll;
     const double vs =
         x[ix::kHeaveRate] + lx * cos_pitch * x[ix::kPitchRate] + ly * cos_roll * x[ix::kRollRate];
-    const double suspension = p.spring_n_per_m[c] * (zs - zu) + p.damper_ns_per_m[c] * (vs - vu);
-    const double actuator = p.piston_area_m2 * pressure;
+    double suspension = p.spring_n_per_m[c] * (zs - zu) + p.damper_ns_per_m[c] * (vs - vu);
+    if (options_.bump_stop.enabled) suspension += bump_stop_force_n(options_.bump_stop, zs - zu);
+    // Dynamic tyre force, k_u·(z_u − z_r); with lift-off it cannot exceed the static load.
+    double tyre = p.tyre_n_per_m[c] * (zu - zr[i]);
+    if (options_.tyre_lift_off) tyre = std::min(tyre, static_load_n_[i]);
     dx[ix::wheel_height(i)] = vu;
-    dx[ix::wheel_velocity(i)] =
-        (suspension - actuator - p.tyre_n_per_m[c] * (zu - zr[i])) / p.unsprung_mass_kg[c];
-    const double drop = p.supply_pressure_pa - sgn(xv) * pressure;
-    const double flow = options_.reverse_flow ? sgn(drop) * std::sqrt(std::abs(drop))
-                                              : std::sqrt(std::max(drop, 0.0));
+    if (options_.actuators_removed) {
+      dx[ix::wheel_velocity(i)] = (suspension - tyre) / p.unsprung_mass_kg[c];
+      dx[ix::pressure(i)] = 0.0;
+      dx[ix::spool(i)] = 0.0;
+      force_sum -= suspension;
+      pitch_moment -= lx * suspension;
+      roll_moment -= ly * suspension;
+      continue;
+    }
+    const double actuator = p.piston_area_m2 * pressure;
+    dx[ix::wheel_velocity(i)] = (suspension - actuator - tyre) / p.unsprung_mass_kg[c];
     dx[ix::pressure(i)] = -p.beta_per_s * pressure -
                           p.alpha_n_per_m5 * p.piston_area_m2 * (vs - vu) +
-                          p.gamma_flow * flow * xv;
+                          p.gamma_flow * valve_flow_term(pressure, xv) * xv;
     dx[ix::spool(i)] = (u[i] - xv) / p.spool_tau_s;
     const double body_force = actuator - suspension;
     force_sum += body_force;
@@ -73,6 +112,38 @@ void Plant::step(const Eigen::Vector4d& u) {
   cached_road_step_ = steps_ + 1;
   last_u_ = u;
   ++steps_;
+  if (options_.bump_stop.enabled) count_bump_stop_contacts();
+}
+
+void Plant::count_bump_stop_contacts() {
+  for (int i = 0; i < 4; ++i) {
+    const auto c = static_cast<std::size_t>(i);
+    const bool touching = std::abs(strut_deflection_m(x_, i)) > options_.bump_stop.travel_limit_m;
+    if (touching && !in_contact_[c]) ++contacts_[c];
+    in_contact_[c] = touching;
+  }
+}
+
+CornerSignals Plant::corner_signals() const {
+  const VehicleParams& p = vehicle_;
+  const Eigen::Vector4d zr = road_.heights(time_s());
+  CornerSignals s;
+  for (int i = 0; i < 4; ++i) {
+    const auto c = static_cast<std::size_t>(i);
+    const double zu = x_[ix::wheel_height(i)];
+    double tyre = static_load_n_[i] + p.tyre_n_per_m[c] * (zr[i] - zu);
+    if (options_.tyre_lift_off) tyre = std::max(tyre, 0.0);
+    s.tyre_force_n[i] = tyre;
+    s.deflection_m[i] = strut_deflection_m(x_, i);
+    const double pressure = x_[ix::pressure(i)];
+    const double xv = x_[ix::spool(i)];
+    const bool removed = options_.actuators_removed;
+    s.actuator_force_n[i] = removed ? 0.0 : p.piston_area_m2 * pressure;
+    s.valve_flow_m3ps[i] =
+        removed ? 0.0 : p.gamma_flow / p.alpha_n_per_m5 * valve_flow_term(pressure, xv) * xv;
+  }
+  s.static_tyre_load_n = static_load_n_;
+  return s;
 }
 
 Outputs Plant::outputs() const {

@@ -1,8 +1,35 @@
 #include "plant/road.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace sftc::plant {
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+bool applies(RoadTracks tracks, bool left) {
+  return tracks == RoadTracks::kBoth || (tracks == RoadTracks::kLeft) == left;
+}
+}  // namespace
+
+Road::Road(const RoadOptions& options) : options_(options) {
+  const bool by_distance = options_.type != RoadType::kPaper || !options_.events.empty();
+  if (by_distance && !(options_.speed_mps > 0.0 && std::isfinite(options_.speed_mps))) {
+    throw std::invalid_argument("road: speed must be > 0 m/s");
+  }
+  if (!(options_.rear_delay_s >= 0.0) || !(options_.fade_in_m >= 0.0)) {
+    throw std::invalid_argument("road: rear delay and fade-in must be >= 0");
+  }
+  for (const RoadEvent& e : options_.events) validate_road_event(e);
+  if (options_.type == RoadType::kIso8608) {
+    table_ = std::make_shared<const TrackTable>(generate_iso8608(options_.iso8608));
+  } else if (options_.type == RoadType::kProfile) {
+    if (!options_.profile || options_.profile->size() < 2) {
+      throw std::invalid_argument("road: a profile road needs a loaded profile");
+    }
+    table_ = options_.profile;
+  }
+}
 
 double Road::front_right(double t_s) const {
   if (t_s < 0.0) return 0.0;
@@ -18,10 +45,34 @@ double Road::front_left(double t_s) const {
          0.02 * std::sin(0.2 * w * t_s);
 }
 
+double Road::track_m(bool left, double x_m) const {
+  if (x_m < 0.0) return 0.0;
+  double h = 0.0;
+  if (table_) {
+    h = table_->height(left ? table_->left_m : table_->right_m, x_m);
+    if (x_m < options_.fade_in_m) h *= 0.5 * (1.0 - std::cos(kPi * x_m / options_.fade_in_m));
+  }
+  for (const RoadEvent& e : options_.events) {
+    if (applies(e.tracks, left)) h += road_event_height_m(e, x_m);
+  }
+  return h;
+}
+
 Eigen::Vector4d Road::heights(double t_s) const {
   if (!options_.enabled) return Eigen::Vector4d::Zero();
   const double t_rear = t_s - options_.rear_delay_s;
-  return {front_right(t_s), front_left(t_s), front_right(t_rear), front_left(t_rear)};
+  if (options_.type == RoadType::kPaper) {
+    Eigen::Vector4d h{front_right(t_s), front_left(t_s), front_right(t_rear), front_left(t_rear)};
+    if (options_.events.empty()) return h;
+    const double x_front = options_.speed_mps * t_s;
+    const double x_rear = options_.speed_mps * t_rear;
+    return h + Eigen::Vector4d{track_m(false, x_front), track_m(true, x_front),
+                               track_m(false, x_rear), track_m(true, x_rear)};
+  }
+  const double x_front = options_.speed_mps * t_s;
+  const double x_rear = options_.speed_mps * t_rear;
+  return {track_m(false, x_front), track_m(true, x_front), track_m(false, x_rear),
+          track_m(true, x_rear)};
 }
 
 }  // namespace sftc::plant

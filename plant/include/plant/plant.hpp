@@ -2,6 +2,7 @@
 // The 22-state full-car model with four electrohydraulic actuators (model.md §3), double precision,
 // classical RK4 on t_n = n·h. Heights from static equilibrium, x(0) = 0.
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 
 #include "firmware/vehicle_params.hpp"
@@ -33,9 +34,40 @@ constexpr int kHeave = 16, kHeaveRate = 17, kPitch = 18, kPitchRate = 19, kRoll 
               kRollRate = 21;
 }  // namespace ix
 
+/// A rubber bump stop at each end of the strut's stroke: beyond |z_s − z_u| > travel_limit_m the
+/// strut adds stiffness_n_per_m·(|z_s − z_u| − travel_limit_m), piecewise linear. The defaults are
+/// [CHOSEN]: ±80 mm of travel from the static position (the short end of the 80-100 mm of real
+/// struts, ride-evaluation.md) and 5e5 N/m, ~14× k_s: stiff enough to stop the body within ~2 cm at
+/// the mass of a corner (375 kg at 1 m/s: 2.7 cm), soft enough for the 0.1 ms RK4 step (the
+/// wheel mode rises from ~10 Hz to ~18 Hz on the stop; the locked strut is 10× stiffer).
+struct BumpStopOptions {
+  bool enabled = false;
+  double travel_limit_m = 0.08;
+  double stiffness_n_per_m = 5e5;
+};
+
+/// Standard gravity: the static tyre loads.
+inline constexpr double kGravity_mps2 = 9.80665;
+
 struct PlantOptions {
   double step_s = 1e-4;      ///< RK4 step h
   bool reverse_flow = true;  ///< literal law; false = sqrt(max(P_s − sgn(x_v)P, 0)) as in S5
+  /// The conventional car: actuators removed, springs and dampers only. The actuator force is zero
+  /// whatever the valve command, pressure and spool stay frozen at their initial values.
+  bool actuators_removed = false;
+  BumpStopOptions bump_stop{};
+  /// The tyre cannot pull on the road: the total tyre force F_static + k_u·(z_r − z_u) is clipped
+  /// at 0 (the wheel flies, loaded by its static share only). Off: the paper's linear tyre.
+  bool tyre_lift_off = false;
+};
+
+/// Per-corner quantities of the current state (fr, fl, rr, rl), for the ride criteria.
+struct CornerSignals {
+  Eigen::Vector4d tyre_force_n;  ///< total, F_static + k_u·(z_r − z_u) (≥ 0 with lift-off)
+  Eigen::Vector4d static_tyre_load_n;  ///< F_static
+  Eigen::Vector4d deflection_m;        ///< z_s − z_u (+ extension), from static
+  Eigen::Vector4d valve_flow_m3ps;     ///< Q = (γ/α)·x_v·f(P) (zero with actuators removed)
+  Eigen::Vector4d actuator_force_n;    ///< A_p·P (zero with actuators removed)
 };
 
 class Plant {
@@ -55,12 +87,22 @@ class Plant {
   Outputs outputs() const;
   /// Body accelerations [z̈, θ̈, φ̈] at the current state, time and last applied input.
   Eigen::Vector3d body_acceleration() const;
+  /// Tyre forces, strut deflections, flows at the current state and time.
+  CornerSignals corner_signals() const;
+  /// Static tyre load per corner: the body's share by lever arms plus the wheel, times g.
+  const Eigen::Vector4d& static_tyre_load_n() const { return static_load_n_; }
+  /// Entries into bump-stop contact per corner since construction (zero when the stop is off).
+  const std::array<std::int64_t, 4>& bump_stop_contacts() const { return contacts_; }
 
   const VehicleParams& vehicle() const { return vehicle_; }
   const Road& road() const { return road_; }
   const PlantOptions& options() const { return options_; }
 
  private:
+  double strut_deflection_m(const State& x, int corner) const;
+  double valve_flow_term(double pressure_pa, double spool_m) const;
+  void count_bump_stop_contacts();
+
   VehicleParams vehicle_;
   Road road_;
   PlantOptions options_;
@@ -69,6 +111,9 @@ class Plant {
   std::int64_t steps_ = 0;
   Eigen::Vector4d cached_road_ = Eigen::Vector4d::Zero();
   std::int64_t cached_road_step_ = -1;  ///< step index whose start time cached_road_ belongs to
+  Eigen::Vector4d static_load_n_ = Eigen::Vector4d::Zero();
+  std::array<std::int64_t, 4> contacts_{};
+  std::array<bool, 4> in_contact_{};
 };
 
 }  // namespace sftc::plant
