@@ -18,7 +18,8 @@ add_library(sftc_sil_core
   src/run_output.cpp
   src/plant_link.cpp
   src/realtime.cpp
-  src/fault_injection.cpp)
+  src/fault_injection.cpp
+  src/ride_criteria.cpp)
 target_include_directories(sftc_sil_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sftc_sil_core PUBLIC sftc_can_log sftc_plant sftc_firmware sftc_ecu_app sftc_hal_inmemory nlohmann_json::nlohmann_json
   tomlplusplus::tomlplusplus PRIVATE sftc_warnings)

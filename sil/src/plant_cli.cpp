@@ -121,7 +121,7 @@ int plant_command(const PlantCliOptions& o) {
   vehicle.spool_tau_s = o.tau_s;
   plant::RoadOptions road;
   road.enabled = o.road;
-  road.rear_delay_s = vehicle.rear_road_delay_s();
+  road.set_kinematics(road.speed_mps, vehicle.cg_to_front_m + vehicle.cg_to_rear_m);
   plant::PlantOptions options;
   options.step_s = o.step_s;
   plant::Plant plant(vehicle, road, options);

@@ -180,7 +180,9 @@ RunResult run_plant_realtime(const RunConfig& config, hal::CanPort& port,
   RunResult result;
   result.true_vehicle = true_vehicle(sc, config.seed, config.controller.vehicle.spool_tau_s);
   plant::RoadOptions road = sc.road;
-  road.rear_delay_s = result.true_vehicle.rear_road_delay_s();
+  // The road's speed is the one source of the time base and of the rear delay.
+  road.set_kinematics(road.speed_mps,
+                      result.true_vehicle.cg_to_front_m + result.true_vehicle.cg_to_rear_m);
   plant::Plant plant(result.true_vehicle, road, sc.plant);
   plant::SensorModel sensors(sc.sensors, config.seed, static_cast<double>(config.controller.period_s));
   const bool sensed = sc.sensors.enabled();
