@@ -38,6 +38,10 @@ catch_discover_tests(sftc_zero_allocation_test)
 add_executable(sftc_plant_tests
   plant/test_plant_physics.cpp
   plant/test_road.cpp
+  plant/test_road_iso8608.cpp
+  plant/test_road_events.cpp
+  plant/test_road_profile_csv.cpp
+  plant/test_plant_options.cpp
   plant/test_fault_schedule.cpp
   plant/test_uncertainty.cpp
   plant/test_sensors.cpp)
@@ -45,7 +49,8 @@ target_link_libraries(sftc_plant_tests PRIVATE sftc_plant sftc_catch_main sftc_w
 catch_discover_tests(sftc_plant_tests)
 
 add_executable(sftc_sil_tests sil/test_metrics.cpp sil/test_candump_log.cpp sil/test_lockstep_bus.cpp
-  sil/test_plant_link_degradation.cpp sil/test_scenario_sensors.cpp sil/test_fault_injection.cpp)
+  sil/test_plant_link_degradation.cpp sil/test_scenario_sensors.cpp sil/test_fault_injection.cpp
+  sil/test_ride_criteria.cpp)
 target_link_libraries(sftc_sil_tests PRIVATE sftc_sil_core sftc_catch_main sftc_warnings)
 catch_discover_tests(sftc_sil_tests)
 

@@ -29,7 +29,7 @@ struct Biquad {
 /// ISO 2631-1:1997 Wk, Hh·Hl·Ht·Hs (f1 0.4 Hz, f2 100 Hz, Q1 1/√2; f3 = f4 12.5 Hz, Q4 0.63;
 /// f5 2.37 Hz, f6 3.35 Hz, Q5 = Q6 0.91), each analog section mapped by the bilinear transform with
 /// its own corner/centre frequencies prewarped, so every corner lands at the right frequency at any
-/// sample rate above ~4·f2 (at 1 kHz the table values hold to < 1.5 %).
+/// sample rate above ~4·f2 (at 1 kHz the table values hold to 0.7 %, at 10 kHz to 0.1 %).
 class WkFilter {
  public:
   explicit WkFilter(double sample_period_s);
