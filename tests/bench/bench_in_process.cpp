@@ -1,5 +1,7 @@
 // Benchmark (reported, not asserted): wall time of a 10 s in-process run, plant + firmware core on
 // one core, median of repeated runs, and the real-time factor. Usage: sftc_bench_in_process [REPS]
+// [roads]; `roads` times the nominal scenario on the paper's road against an ISO 8608 class C road
+// (same binary, 22 m/s) and prints the ratio (issue 10's goal: at most 1.2).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -12,8 +14,41 @@
 
 using namespace sftc;
 
+namespace {
+
+double median_wall_s(const sil::RunConfig& cfg, int reps) {
+  std::vector<double> wall;
+  for (int i = 0; i < reps; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto result = sil::run_in_process(cfg);
+    const auto t1 = std::chrono::steady_clock::now();
+    if (!result.finite) std::printf("warning: run diverged\n");
+    wall.push_back(std::chrono::duration<double>(t1 - t0).count());
+  }
+  std::sort(wall.begin(), wall.end());
+  return wall[wall.size() / 2];
+}
+
+int bench_roads(int reps) {
+  std::printf("%-12s %12s %12s %8s\n", "controller", "paper_s", "iso_c_s", "ratio");
+  for (const std::string controller : {"passive", "apid-smc"}) {
+    sil::RunConfig cfg;
+    cfg.scenario = *sil::builtin_scenario("nominal");
+    cfg.controller = *sil::controller_variant(controller, 1.0 / 30.0);
+    sil::RunConfig iso = cfg;
+    iso.scenario.road.type = plant::RoadType::kIso8608;
+    const double paper_s = median_wall_s(cfg, reps);
+    const double iso_s = median_wall_s(iso, reps);
+    std::printf("%-12s %12.4f %12.4f %8.3f\n", controller.c_str(), paper_s, iso_s, iso_s / paper_s);
+  }
+  return 0;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   const int reps = argc > 1 ? std::max(1, std::atoi(argv[1])) : 9;
+  if (argc > 2 && std::string(argv[2]) == "roads") return bench_roads(reps);
   std::printf("%-20s %-12s %10s %10s %12s\n", "scenario", "controller", "median_s", "min_s",
               "x_real_time");
   for (const std::string controller : {"passive", "smc", "apid-smc"}) {
@@ -26,13 +61,14 @@ int main(int argc, char** argv) {
         const auto t0 = std::chrono::steady_clock::now();
         const auto result = sil::run_in_process(cfg);
         const auto t1 = std::chrono::steady_clock::now();
-        if (!result.finite) std::printf("warning: %s/%s diverged\n", scenario.c_str(), controller.c_str());
+        if (!result.finite)
+          std::printf("warning: %s/%s diverged\n", scenario.c_str(), controller.c_str());
         wall.push_back(std::chrono::duration<double>(t1 - t0).count());
       }
       std::sort(wall.begin(), wall.end());
       const double median = wall[wall.size() / 2];
-      std::printf("%-20s %-12s %10.4f %10.4f %12.1f\n", scenario.c_str(), controller.c_str(), median,
-                  wall.front(), cfg.scenario.duration_s / median);
+      std::printf("%-20s %-12s %10.4f %10.4f %12.1f\n", scenario.c_str(), controller.c_str(),
+                  median, wall.front(), cfg.scenario.duration_s / median);
     }
   }
   return 0;

@@ -15,13 +15,17 @@ using sftc::plant::RoadOptions;
 using sftc::plant::RoadType;
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kSample_m = 1.0 / 64.0;  // on the table grid (1/256 m): exact table values
-constexpr double kPeriod_m = 2048.0;
-constexpr std::size_t kPeriodSamples = 2048 * 64;  // one period
-constexpr std::size_t kSegment = 32768;            // Welch: 512 m Hann segments, 50 % overlap
-// Welch with a Hann window on an n^-2 spectrum: leakage and the few bins of the lowest octave
-// bound the agreement; 10 % per octave band is what a correct generator meets with margin.
-constexpr double kOctaveTolerance = 0.10;
+constexpr double kGrid_m = 1.0 / 64.0;  // the table's grid: exact table values, one period
+constexpr std::size_t kPeriodSamples = 4096 * 64;
+// The PSD is estimated off the grid (0.02 m), so it includes the linear interpolation's loss.
+constexpr double kSample_m = 0.02;
+constexpr std::size_t kPsdSamples = 204800;  // 4096 m
+constexpr double kPeriod_m = 4096.0;
+constexpr std::size_t kSegment = 32768;  // Welch: 655 m Hann segments, 50 % overlap
+// Welch with a Hann window on an n^-2 spectrum (measured: within 3.2 % from 0.044 cycle/m up, +9.7
+// % in the lowest octave, which the 4× denser octave below leaks into).
+constexpr double kOctaveTolerance = 0.05;
+constexpr double kLowestOctaveTolerance = 0.15;
 
 RoadOptions iso_road(std::uint64_t seed) {
   RoadOptions r;
@@ -33,10 +37,9 @@ RoadOptions iso_road(std::uint64_t seed) {
   return r;
 }
 
-std::vector<double> right_track(const Road& road) {
-  std::vector<double> h(kPeriodSamples);
-  for (std::size_t k = 0; k < h.size(); ++k)
-    h[k] = road.right_m(static_cast<double>(k) * kSample_m);
+std::vector<double> right_track(const Road& road, double step_m, std::size_t samples) {
+  std::vector<double> h(samples);
+  for (std::size_t k = 0; k < h.size(); ++k) h[k] = road.right_m(static_cast<double>(k) * step_m);
   return h;
 }
 
@@ -67,13 +70,14 @@ std::vector<double> welch_psd(const std::vector<double>& h) {
 }  // namespace
 
 // Property: the Welch PSD of the generated track, integrated over each octave band from 0.022 to
-// 2.83 cycle/m, matches ∫Gd(n) dn over that band within 10 %.
+// 2.83 cycle/m, matches ∫Gd(n) dn over that band within 5 % (15 % for 0.022-0.044).
 TEST_CASE("ISO 8608 road PSD matches Gd(n) over octave bands of the band", "[road][iso8608]") {
   const Road road(iso_road(7));
-  const std::vector<double> psd = welch_psd(right_track(road));
+  const std::vector<double> psd = welch_psd(right_track(road, kSample_m, kPsdSamples));
   const double dn = 1.0 / (kSegment * kSample_m);
   const Iso8608Options& o = road.options().iso8608;
-  for (double lo = 2.0 * o.band_low_cpm; lo * 2.0 <= o.band_high_cpm * 1.0001; lo *= 2.0) {
+  const double lowest = 2.0 * o.band_low_cpm;
+  for (double lo = lowest; lo * 2.0 <= o.band_high_cpm * 1.0001; lo *= 2.0) {
     const double hi = 2.0 * lo;
     double estimated = 0.0;
     for (std::size_t k = 1; k < psd.size(); ++k) {
@@ -84,7 +88,8 @@ TEST_CASE("ISO 8608 road PSD matches Gd(n) over octave bands of the band", "[roa
     band.band_low_cpm = lo;
     band.band_high_cpm = hi;
     INFO("octave " << lo << "-" << hi << " cycle/m");
-    CHECK(estimated == Approx(sftc::plant::iso8608_variance_m2(band)).epsilon(kOctaveTolerance));
+    const double tolerance = lo < 2.0 * lowest ? kLowestOctaveTolerance : kOctaveTolerance;
+    CHECK(estimated == Approx(sftc::plant::iso8608_variance_m2(band)).epsilon(tolerance));
   }
 }
 
@@ -92,7 +97,7 @@ TEST_CASE("ISO 8608 road PSD matches Gd(n) over octave bands of the band", "[roa
 // 1/n_hi)) for w = 2 (bins hold ∫Gd over their cells exactly; 1e-9 is rounding).
 TEST_CASE("ISO 8608 road rms over a period is the closed-form integral of Gd", "[road][iso8608]") {
   const Road road(iso_road(3));
-  const std::vector<double> h = right_track(road);
+  const std::vector<double> h = right_track(road, kGrid_m, kPeriodSamples);
   double sq = 0.0;
   for (double v : h) sq += v * v;
   const Iso8608Options& o = road.options().iso8608;
@@ -130,7 +135,7 @@ TEST_CASE("ISO 8608 coherent tracks are correlated at long wavelengths", "[road]
   const Road road(opts);
   double lr = 0.0, ll = 0.0, rr = 0.0;
   for (std::size_t k = 0; k < kPeriodSamples; ++k) {
-    const double x = static_cast<double>(k) * kSample_m;
+    const double x = static_cast<double>(k) * kGrid_m;
     lr += road.left_m(x) * road.right_m(x);
     ll += road.left_m(x) * road.left_m(x);
     rr += road.right_m(x) * road.right_m(x);

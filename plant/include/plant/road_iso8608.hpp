@@ -32,8 +32,10 @@ struct Iso8608Options {
   std::uint64_t seed = 1;
   TrackCoherence tracks = TrackCoherence::kIndependent;
   double coherence_cutoff_cpm = 1.0 / 3.0;  ///< n_c of the coherent model
-  double spacing_m = 1.0 / 256.0;           ///< table grid Δx (≈ 3.9 mm)
-  double period_m = 512.0;                  ///< the road repeats after this distance (rounded up)
+  /// Table grid Δx (15.6 mm): linear interpolation between samples attenuates the PSD by at most
+  /// 1.3 % at 2.83 cycle/m ((sin πnΔx / πnΔx)⁴) and costs a 32768-point FFT for 512 m (~5 ms).
+  double spacing_m = 1.0 / 64.0;
+  double period_m = 512.0;  ///< the road repeats after this distance (rounded up)
 };
 
 inline constexpr double kIso8608ReferenceCpm = 0.1;  ///< n0
