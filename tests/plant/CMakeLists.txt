@@ -3,6 +3,10 @@
 add_executable(sftc_plant_tests
   test_plant_physics.cpp
   test_road.cpp
+  test_road_iso8608.cpp
+  test_road_events.cpp
+  test_road_profile_csv.cpp
+  test_plant_options.cpp
   test_fault_schedule.cpp
   test_uncertainty.cpp
   test_sensors.cpp)

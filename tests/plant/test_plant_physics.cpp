@@ -30,7 +30,7 @@ RoadOptions no_road() {
 
 RoadOptions paper_road(const VehicleParams& v) {
   RoadOptions r;
-  r.rear_delay_s = v.rear_road_delay_s();
+  r.set_kinematics(r.speed_mps, v.wheelbase_m());
   return r;
 }
 

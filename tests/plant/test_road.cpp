@@ -17,7 +17,7 @@ constexpr double kHeightTolerance_m = 1e-15;
 
 RoadOptions paper_road() {
   RoadOptions r;
-  r.rear_delay_s = kNominalVehicle.rear_road_delay_s();
+  r.set_kinematics(r.speed_mps, kNominalVehicle.wheelbase_m());
   return r;
 }
 
@@ -56,7 +56,7 @@ TEST_CASE("Road rear heights are the front heights delayed by the wheelbase over
           "[road]") {
   constexpr double kT_s = 1.37;
   const Road road(paper_road());
-  const double delay = kNominalVehicle.rear_road_delay_s();
+  const double delay = road.options().rear_delay_s;
   const Eigen::Vector4d now = road.heights(kT_s);
   const Eigen::Vector4d earlier = road.heights(kT_s - delay);
   CHECK(now[2] == earlier[0]);
@@ -67,7 +67,7 @@ TEST_CASE("Road rear heights are the front heights delayed by the wheelbase over
 // Property: the road is zero before t = 0 at the front and before τ_c at the rear.
 TEST_CASE("Road is zero before the start and at the rear before the delay", "[road]") {
   const Road road(paper_road());
-  const double delay = kNominalVehicle.rear_road_delay_s();
+  const double delay = road.options().rear_delay_s;
   CHECK(road.heights(-0.5) == Eigen::Vector4d::Zero());
   const Eigen::Vector4d early = road.heights(0.5 * delay);
   CHECK(early[0] != 0.0);

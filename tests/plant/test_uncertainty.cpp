@@ -94,12 +94,6 @@ TEST_CASE("Uncertainty keeps every parameter within 20 percent and the tyre with
   for (const double reached : largest) CHECK(reached >= kReachedFraction);
 }
 
-// Property: the forward speed (which sets the rear road delay) is not perturbed.
-TEST_CASE("Uncertainty does not perturb the forward speed", "[uncertainty]") {
-  const VehicleParams d = sftc::plant::draw_uncertain(kNominalVehicle, 7);
-  CHECK(d.speed_mps == kNominalVehicle.speed_mps);
-}
-
 // Property: the documented SplitMix64 sequence (U = 2·(bits>>11)·2⁻⁵³ − 1, draw order M, …, k_u
 // of fr is the 11th draw, τ the 29th) is reproduced exactly — values computed independently in
 // Python from the header's description.

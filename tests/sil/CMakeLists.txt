@@ -27,7 +27,8 @@ catch_discover_tests(sftc_canlog_tests)
 
 add_executable(sftc_experiment_tests
   experiment/test_metrics.cpp
-  experiment/test_scenario_sensors.cpp)
+  experiment/test_scenario_sensors.cpp
+  experiment/test_ride_criteria.cpp)
 target_link_libraries(sftc_experiment_tests PRIVATE sftc_experiment sftc_catch_main sftc_warnings)
 catch_discover_tests(sftc_experiment_tests)
 

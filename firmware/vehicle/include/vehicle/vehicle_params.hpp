@@ -36,7 +36,6 @@ struct VehicleParams {
   double beta_per_s;                   ///< β, leakage
   double gamma_flow;                   ///< γ [N/(m^{5/2} kg^{1/2})], valve flow gain
   double spool_tau_s;                  ///< τ, spool-valve time constant
-  double speed_mps;                    ///< v_c, forward speed that sets the rear-wheel road delay
 
   /// Pitch lever arm of each corner: +a front, −b rear (model.md §2).
   constexpr double lever_x_m(std::size_t i) const { return i < 2 ? cg_to_front_m : -cg_to_rear_m; }
@@ -44,8 +43,9 @@ struct VehicleParams {
   constexpr double lever_y_m(std::size_t i) const {
     return (i % 2 == 0) ? -cg_to_right_m : cg_to_left_m;
   }
-  /// Rear wheels see the front road delayed by the wheelbase over the speed, τ_c = (a+b)/v_c.
-  constexpr double rear_road_delay_s() const { return (cg_to_front_m + cg_to_rear_m) / speed_mps; }
+  /// a + b. The rear wheels see the front road delayed by the wheelbase over the forward speed,
+  /// which is the road's (plant::RoadOptions::speed_mps), not the vehicle's.
+  constexpr double wheelbase_m() const { return cg_to_front_m + cg_to_rear_m; }
 };
 
 /// model.md §6 (sources S1, S2, S4, S5). c = d = 1.5 m follows S1 (flagged there as a wide track).
@@ -65,7 +65,6 @@ inline constexpr VehicleParams kNominalVehicle{1500.0,
                                                4.515e13,
                                                1.0,
                                                1.545e9,
-                                               kDefaultSpoolTau_s,
-                                               22.0};
+                                               kDefaultSpoolTau_s};
 
 }  // namespace sftc
