@@ -19,9 +19,22 @@ constexpr char kHex[] = "0123456789ABCDEF";
 std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
 
 /// The FRAME token: id, kind, payload.
-std::string parse_frame(std::string_view text, hal::CanFrame& f) {
+std::string parse_frame(std::string_view text, hal::CanFrame& f, std::uint8_t& raw_dlc) {
   const std::size_t hash = text.find('#');
   if (hash == std::string_view::npos) return "frame " + quoted(text) + " has no '#'";
+  if (text.compare(hash, 3, "###") == 0) {
+    return "CAN XL frame " + quoted(text) + " is not supported (classic CAN and CAN FD only)";
+  }
+  // "_D" after 8 bytes: the raw DLC 9..F of a classic frame (can-utils' len8_dlc form).
+  const auto parse_raw_dlc = [&](std::string_view rest, std::size_t len) -> std::string {
+    const int d = rest.size() == 2 ? hex_value(rest[1]) : -1;
+    if (d < 9) return "raw DLC " + quoted(rest) + " must be one hex digit 9..F";
+    if (len != hal::kMaxClassicLen || f.fd) {
+      return "raw DLC " + quoted(rest) + " needs 8 data bytes, the frame has " + std::to_string(len);
+    }
+    raw_dlc = static_cast<std::uint8_t>(d);
+    return {};
+  };
   const std::string_view id_text = text.substr(0, hash);
   if (id_text.size() != 3 && id_text.size() != 8) {
     return "id " + quoted(id_text) + " must be 3 (standard) or 8 (extended) hex digits";
@@ -59,13 +72,15 @@ std::string parse_frame(std::string_view text, hal::CanFrame& f) {
   } else if (pos < text.size() && (text[pos] == 'R' || text[pos] == 'r')) {
     if (f.error) return "an error frame cannot be a remote frame";
     f.rtr = true;
-    const std::string_view rest = text.substr(pos + 1);
+    std::string_view rest = text.substr(pos + 1);
     if (rest.empty()) return {};
-    if (rest.size() != 1 || rest[0] < '0' || rest[0] > '8') {
-      return "remote frame length " + quoted(rest) + " must be one digit 0..8";
+    const std::size_t underscore = rest.find('_');
+    const std::string_view length = rest.substr(0, underscore);
+    if (length.size() != 1 || length[0] < '0' || length[0] > '8') {
+      return "remote frame length " + quoted(length) + " must be one digit 0..8";
     }
-    f.len = static_cast<std::uint8_t>(rest[0] - '0');
-    return {};
+    f.len = static_cast<std::uint8_t>(length[0] - '0');
+    return underscore == std::string_view::npos ? std::string() : parse_raw_dlc(rest.substr(underscore), f.len);
   }
   const std::string_view data = text.substr(pos);
   std::size_t len = 0;
@@ -75,7 +90,8 @@ std::string parse_frame(std::string_view text, hal::CanFrame& f) {
       continue;
     }
     if (data[i] == '_') {
-      return "raw DLC " + quoted(data.substr(i)) + " (len8_dlc) is not supported";
+      if (std::string what = parse_raw_dlc(data.substr(i), len); !what.empty()) return what;
+      break;
     }
     if (i + 1 >= data.size() || data[i + 1] == '.' || data[i + 1] == '_') {
       return "data " + quoted(data) + " has an odd number of hex digits";
@@ -148,6 +164,10 @@ std::string format_candump_line(const LoggedFrame& f) {
   line += f.iface;
   line += ' ';
   line += format_candump_frame(f.frame);
+  if (f.raw_dlc > hal::kMaxClassicLen && !f.frame.fd && f.frame.len == hal::kMaxClassicLen) {
+    line += '_';
+    line += kHex[f.raw_dlc & 0x0FU];
+  }
   if (f.direction == Direction::kRx) line += " R";
   if (f.direction == Direction::kTx) line += " T";
   return line;
@@ -173,7 +193,7 @@ std::string parse_candump_line(std::string_view line, LoggedFrame& out) {
   const auto tokens = detail::split_tokens(rest);
   if (tokens.size() < 2) return "expected 'IFACE ID#DATA' after the timestamp";
   out.iface = std::string(tokens[0]);
-  if (std::string what = parse_frame(tokens[1], out.frame); !what.empty()) return what;
+  if (std::string what = parse_frame(tokens[1], out.frame, out.raw_dlc); !what.empty()) return what;
   if (tokens.size() >= 3) {
     if (tokens.size() > 3 || (tokens[2] != "R" && tokens[2] != "T")) {
       return "unexpected " + quoted(tokens[2]) + " after the frame (only the direction R or T may follow)";
@@ -185,13 +205,21 @@ std::string parse_candump_line(std::string_view line, LoggedFrame& out) {
 }
 
 bool read_candump_text(std::string_view text, const std::string& file_name, std::vector<LoggedFrame>& out,
-                       std::string& error) {
+                       std::string& error, LogStats* stats) {
+
   out.reserve(out.size() + detail::count_lines(text));
   std::size_t number = 0;
   for (std::size_t pos = 0; pos < text.size();) {
     const std::string_view line = detail::next_line(text, pos);
     ++number;
     if (is_candump_comment_or_blank(line)) continue;
+    if (std::uint64_t dropped = 0; is_candump_dropcount(line, dropped)) {
+      if (stats != nullptr) {
+        ++stats->dropcount_lines;
+        stats->dropped_frames += dropped;
+      }
+      continue;
+    }
     LoggedFrame& f = out.emplace_back();
     const std::string what = parse_candump_line(line, f);
     if (!what.empty()) {
@@ -211,6 +239,22 @@ bool read_candump_log(std::istream& in, const std::string& file_name, std::vecto
     return false;
   }
   return read_candump_text(text, file_name, out, error);
+}
+
+bool is_candump_dropcount(std::string_view line, std::uint64_t& dropped) {
+  // candump -d: "DROPCOUNT: dropped %u CAN frame%s on '%s' socket (total drops %u)"
+  constexpr std::string_view kTag = "DROPCOUNT:";
+  constexpr std::string_view kDropped = "dropped ";
+  std::string_view t = detail::trim(line);
+  if (t.substr(0, kTag.size()) != kTag) return false;
+  t = detail::trim(t.substr(kTag.size()));
+  if (t.substr(0, kDropped.size()) == kDropped) {
+    t.remove_prefix(kDropped.size());
+    std::uint64_t n = 0;
+    const std::size_t end = std::min(t.find(' '), t.size());
+    if (detail::parse_unsigned(t.substr(0, end), 10, 10, n)) dropped += n;
+  }
+  return true;
 }
 
 void write_candump_log(std::ostream& out, const std::vector<LoggedFrame>& frames) {

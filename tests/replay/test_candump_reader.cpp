@@ -136,7 +136,6 @@ TEST_CASE("candump: malformed lines get their exact reason", "[replay][candump]"
   CHECK(reason("(1.000000) vcan0 123#001") == "data '001' has an odd number of hex digits");
   CHECK(reason("(1.000000) vcan0 123#0.011") == "data '0.011' has an odd number of hex digits");
   CHECK(reason("(1.000000) vcan0 123#00GG") == "data '00GG' is not hex");
-  CHECK(reason("(1.000000) vcan0 123#1122334455667788_9") == "raw DLC '_9' (len8_dlc) is not supported");
   CHECK(reason("(1.000000) vcan0 123#001122334455667788") ==
         "payload of 9 bytes is not a valid classic CAN length");
   CHECK(reason("(1.000000) vcan0 123##1" + std::string(26, '0')) == "payload of 13 bytes is not a valid CAN FD length");
@@ -207,4 +206,42 @@ TEST_CASE("candump: writer output round-trips through the reader", "[replay][can
     CHECK(b.data == a.data);
     CHECK(b.timestamp_us == a.timestamp_us);
   }
+}
+
+// Property: candump -d's DROPCOUNT lines are skipped like canplayer does, and counted with the
+// frames they say were dropped.
+TEST_CASE("candump: DROPCOUNT lines are counted, not refused", "[replay][candump]") {
+  const std::string log =
+      "(1.000000) vcan0 123#00\n"
+      "DROPCOUNT: dropped 3 CAN frames on 'vcan0' socket (total drops 3)\n"
+      "DROPCOUNT: dropped 1 CAN frame on 'vcan0' socket (total drops 4)\n"
+      "(2.000000) vcan0 123#01\n";
+  std::vector<LoggedFrame> frames;
+  std::string error;
+  sftc::sil::LogStats stats;
+  REQUIRE(sftc::sil::read_candump_text(log, "d.log", frames, error, &stats));
+  CHECK(frames.size() == 2);
+  CHECK(stats.dropcount_lines == 2);
+  CHECK(stats.dropped_frames == 4);
+}
+
+// Property: a raw DLC 9..F after 8 data bytes (len8_dlc) is read and written back unchanged.
+TEST_CASE("candump: raw DLC forms round-trip", "[replay][candump]") {
+  const auto f = parsed("(1.000000) vcan0 123#1122334455667788_9");
+  CHECK(f.frame.len == 8);
+  CHECK(f.raw_dlc == 9);
+  CHECK(sftc::sil::format_candump_line(f) == "(0000000001.000000) vcan0 123#1122334455667788_9");
+  const auto r = parsed("(1.000000) vcan0 123#R8_F");
+  CHECK(r.frame.rtr);
+  CHECK(r.frame.len == 8);
+  CHECK(r.raw_dlc == 15);
+  CHECK(sftc::sil::format_candump_line(r) == "(0000000001.000000) vcan0 123#R8_F");
+  CHECK(reason("(1.000000) vcan0 123#11223344_9") == "raw DLC '_9' needs 8 data bytes, the frame has 4");
+  CHECK(reason("(1.000000) vcan0 123#1122334455667788_8") == "raw DLC '_8' must be one hex digit 9..F");
+}
+
+// Property: a CAN XL frame (ID###...) is refused with a message that names CAN XL.
+TEST_CASE("candump: CAN XL frames get a clear message", "[replay][candump]") {
+  CHECK(reason("(1.000000) vcan0 123###80000000000000#11") ==
+        "CAN XL frame '123###80000000000000#11' is not supported (classic CAN and CAN FD only)");
 }

@@ -8,9 +8,11 @@
 //             ID#R, ID#Rn   classic remote frame, n = requested length 0..8
 //             ID##FDATA     CAN FD, F = flags nibble: 1 BRS, 2 ESI, 4 FDF (newer kernels)
 //             DATA          hex byte pairs, optionally separated by '.'
+//             ID#DATA_D, ID#R8_D  8 bytes with a raw DLC D = 9..F (len8_dlc, kept in raw_dlc)
 //   R|T       direction (received / transmitted), written by newer can-utils and python-can
-// Lines whose first non-blank character is '#' are comments; blank lines are skipped. Every
-// other line is a frame or an error: nothing else is skipped.
+// Lines whose first non-blank character is '#' are comments; blank lines are skipped; candump -d's
+// "DROPCOUNT: dropped N CAN frames ..." lines are skipped (as canplayer does) and counted in
+// LogStats. CAN XL frames (ID###...) are refused by name. Every other line is a frame or an error.
 #include <cstdint>
 #include <iosfwd>
 #include <string>
@@ -30,7 +32,16 @@ struct LoggedFrame {
   std::string iface;               ///< candump interface name; ASC: the channel number
   Direction direction = Direction::kNone;
   hal::CanFrame frame{};           ///< frame.timestamp_us = time_ns / 1000
+  std::uint8_t raw_dlc = 0;        ///< classic 8-byte frame's raw DLC 9..15 (len8_dlc), else 0
   std::uint64_t time_us() const { return time_ns / 1000U; }
+};
+
+/// What a reader passed over without a frame (reported, never an error).
+struct LogStats {
+  std::size_t dropcount_lines = 0;   ///< candump -d "DROPCOUNT:" lines
+  std::uint64_t dropped_frames = 0;  ///< the frames those lines say the recorder lost
+  std::size_t skipped_events = 0;    ///< ASC/TRC event lines (Status, Statistic, ...) without a frame
+  std::size_t unknown_objects = 0;   ///< BLF objects of a type this reader does not turn into frames
 };
 
 /// CAN_ERR_FLAG of SocketCAN: in an 8-digit candump id it marks an error frame.
@@ -59,7 +70,10 @@ bool read_candump_log(std::istream& in, const std::string& file_name, std::vecto
 
 /// The same over text already in memory.
 bool read_candump_text(std::string_view text, const std::string& file_name, std::vector<LoggedFrame>& out,
-                       std::string& error);
+                       std::string& error, LogStats* stats = nullptr);
+
+/// True for a "DROPCOUNT: dropped N CAN frame(s) ..." line; adds N to dropped.
+bool is_candump_dropcount(std::string_view line, std::uint64_t& dropped);
 
 /// Writes one line per frame.
 void write_candump_log(std::ostream& out, const std::vector<LoggedFrame>& frames);
