@@ -137,20 +137,45 @@ std::string parse_fd(const Tokens& t, int base, LoggedFrame& out) {
   if (!detail::parse_unsigned(t[i + 2], base, 2, dlc) || dlc > 15U) return "DLC " + quoted(t[i + 2]) + " is not 0..15";
   if (!detail::parse_unsigned(t[i + 3], 10, 2, length)) return "data length " + quoted(t[i + 3]) + " is not a number";
   const std::uint8_t dlc_len = hal::dlc_to_len(static_cast<std::uint8_t>(dlc));
-  if (length != dlc_len) {
+  const auto mismatch = [&] {
     return "DLC " + std::string(t[i + 2]) + " means " + std::to_string(dlc_len) + " bytes, the data length says " +
            std::string(t[i + 3]);
-  }
+  };
+  // 0 bytes may be a remote frame and 8 bytes with DLC 9..F a classic raw DLC: the flags decide.
+  const bool maybe_remote = length == 0, maybe_raw_dlc = length == hal::kMaxClassicLen && dlc > length;
+  if (length != dlc_len && !maybe_remote && !maybe_raw_dlc) return mismatch();
   if (std::string what = parse_bytes(t, i + 4, length, base, f); !what.empty()) return what;
-  const std::size_t trailer = t.size() - (i + 4 + length);
+  const std::size_t first_trailer = i + 4 + length;
+  const std::size_t trailer = t.size() - first_trailer;
   if (trailer > kMaxTrailer) {
     return std::to_string(trailer) + " words after the " + std::to_string(length) +
            " data bytes, at most 8 expected (duration, length, flags, CRC, bit timings)";
   }
-  for (std::size_t k = i + 4 + length; k < t.size(); ++k) {
+  for (std::size_t k = first_trailer; k < t.size(); ++k) {
     std::uint64_t v = 0;
     if (!detail::parse_unsigned(t[k], 16, 16, v)) return "trailer word " + quoted(t[k]) + " is not a number";
   }
+  // The flags word (third after the data), when written, decides the frame kind: CANoe and
+  // can-utils' log2asc -f write classic frames as CANFD lines without the FD bit.
+  constexpr std::uint64_t kFlagRtr = 0x10U, kFlagFdf = 0x1000U, kFlagBrs = 0x2000U, kFlagEsi = 0x4000U;
+  if (trailer >= 3) {
+    std::uint64_t flags = 0;
+    detail::parse_unsigned(t[first_trailer + 2], 16, 16, flags);
+    f.fd = (flags & kFlagFdf) != 0U;
+    f.brs = f.fd && (flags & kFlagBrs) != 0U;
+    f.esi = f.fd && (flags & kFlagEsi) != 0U;
+    f.rtr = !f.fd && (flags & kFlagRtr) != 0U;
+  }
+  if (f.rtr && length == 0) {
+    if (dlc > hal::kMaxClassicLen) return "remote frame DLC " + quoted(t[i + 2]) + " is above 8";
+    f.len = static_cast<std::uint8_t>(dlc);
+    return {};
+  }
+  if (length != dlc_len && !(maybe_raw_dlc && !f.fd)) return mismatch();
+  if (!f.fd && length > hal::kMaxClassicLen) {
+    return "classic frame (no FD bit 0x1000 in the flags word) of " + std::to_string(length) + " bytes";
+  }
+  if (!f.fd && dlc > hal::kMaxClassicLen) out.raw_dlc = static_cast<std::uint8_t>(dlc);
   return {};
 }
 
@@ -170,6 +195,7 @@ std::string parse_asc_line(std::string_view line, AscState& state, LoggedFrame& 
       return "expected 'base hex|dec [timestamps absolute|relative]'";
     }
     state.base = t[1] == "dec" ? 10 : 16;
+    state.relative = t.size() == 4 && t[3] == "relative";
     return {};
   }
   if (t.size() == 3 && iequals(t[0], "internal") && iequals(t[1], "events") && iequals(t[2], "logged")) return {};
@@ -186,6 +212,8 @@ std::string parse_asc_line(std::string_view line, AscState& state, LoggedFrame& 
     return "expected a header line, a comment or 'TIMESTAMP ...': " + what;
   }
   out.time_digits = digits > 6 ? 9 : 6;
+  if (state.relative) out.time_ns += state.last_ns;  // the gap since the previous line's time
+  state.last_ns = out.time_ns;
   if (t.size() == 4 && t[1] == "Start" && t[2] == "of" && t[3] == "measurement") return {};
   if (t.size() < 2) return "nothing after the timestamp";
   const Tokens rest(t.begin() + 1, t.end());

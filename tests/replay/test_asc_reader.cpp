@@ -157,3 +157,52 @@ TEST_CASE("ASC: reader names file and line", "[replay][asc]") {
   CHECK(error == "bad.asc:4: unexpected 'extra' after 0 data bytes");
   CHECK(f.size() == 1);
 }
+
+namespace {
+std::vector<LoggedFrame> read_asc(const std::string& text) {
+  std::vector<LoggedFrame> f;
+  std::string error;
+  INFO(error);
+  REQUIRE(sftc::sil::read_asc_text(text, "t.asc", f, error));
+  return f;
+}
+}  // namespace
+
+// Property: under "timestamps relative" each timestamp is the gap since the previous line's.
+TEST_CASE("ASC: relative timestamps accumulate", "[replay][asc]") {
+  const auto f = read_asc(
+      "base hex  timestamps relative\n 0.100000 1 100 Rx d 0\n 0.250000 1 100 Rx d 0\n"
+      " 0.000500 CANFD 1 Rx 100 1 0 1 1 AA\n");
+  REQUIRE(f.size() == 3);
+  CHECK(f[0].time_ns == 100000000U);
+  CHECK(f[1].time_ns == 350000000U);
+  CHECK(f[2].time_ns == 350500000U);
+}
+
+// Property: a CANFD line whose flags word lacks the FD bit (0x1000) is a classic frame.
+TEST_CASE("ASC: CANFD line without the FD flag is a classic frame", "[replay][asc]") {
+  const auto f = read_asc(
+      " 1.000000 CANFD 1 Rx 123 0 0 8 8 00 11 22 33 44 55 66 77 0 0 0 0 0 0 0 0\n"
+      " 1.000100 CANFD 1 Rx 124 0 0 4 0 0 0 10 0 0 0 0 0\n");
+  REQUIRE(f.size() == 2);
+  CHECK_FALSE(f[0].frame.fd);
+  CHECK(f[0].frame.len == 8);
+  CHECK(f[0].frame.data[7] == 0x77);
+  CHECK(f[1].frame.rtr);
+  CHECK_FALSE(f[1].frame.fd);
+  CHECK(f[1].frame.len == 4);
+}
+
+// Property: BRS and ESI come from the flags word (0x2000, 0x4000) when the line has one.
+TEST_CASE("ASC: CANFD BRS and ESI are read from the flags word", "[replay][asc]") {
+  const auto f = read_asc(
+      " 1.000000 CANFD 1 Rx 100 0 0 1 1 AA 0 0 3000 0 0 0 0 0\n"
+      " 1.000000 CANFD 1 Rx 100 1 0 1 1 AA 0 0 5000 0 0 0 0 0\n");
+  REQUIRE(f.size() == 2);
+  CHECK(f[0].frame.fd);
+  CHECK(f[0].frame.brs);
+  CHECK_FALSE(f[0].frame.esi);
+  CHECK(f[1].frame.fd);
+  CHECK_FALSE(f[1].frame.brs);
+  CHECK(f[1].frame.esi);
+}
