@@ -10,6 +10,9 @@ namespace sftc::sil {
 namespace {
 
 constexpr std::uint32_t kDbcExtendedFlag = 0x80000000U;
+// Vector's DBC editor keeps signals of no message in this pseudo-message (id 0xC0000000).
+constexpr std::uint64_t kIndependentSignalsId = 0xC0000000ULL;
+constexpr const char* kIndependentSignalsName = "VECTOR__INDEPENDENT_SIG_MSG";
 
 enum class Kind : std::uint8_t { kIdent, kNumber, kString, kPunct, kEnd };
 
@@ -35,6 +38,12 @@ std::vector<Token> tokenize(const std::string& s, std::string& error) {
     }
     if (c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v') {
       ++i;
+      continue;
+    }
+    // A line whose first non-blank characters are "//" is a comment (written by some exporters).
+    if (c == '/' && i + 1 < s.size() && s[i + 1] == '/' &&
+        s.find_first_not_of(" \t\r\f\v", line_start) == i) {
+      while (i < s.size() && s[i] != '\n') ++i;
       continue;
     }
     Token t;
@@ -197,6 +206,14 @@ class Parser {
   void message(const Token& key) {
     DbcMessage m;
     const std::uint64_t raw_id = integer("the message id");
+    m.name = ident("the message name");
+    skipping_ = raw_id == kIndependentSignalsId || m.name == kIndependentSignalsName;
+    if (skipping_) {  // its signals are read and dropped below; nothing refers to it on the bus
+      expect_punct(":");
+      integer("the message length");
+      ident("the sender");
+      return;
+    }
     if (raw_id > 0xFFFFFFFFULL) fail(key, "message id " + std::to_string(raw_id) + " does not fit 32 bits");
     m.extended = (raw_id & kDbcExtendedFlag) != 0U;
     m.id = static_cast<std::uint32_t>(raw_id & ~static_cast<std::uint64_t>(kDbcExtendedFlag));
@@ -204,7 +221,6 @@ class Parser {
       fail(key, "message id " + std::to_string(raw_id) + " is out of range for a" +
                     (m.extended ? "n extended" : " standard") + " id");
     }
-    m.name = ident("the message name");
     expect_punct(":");
     const std::uint64_t length = integer("the message length");
     if (length > 64U) fail(key, "message " + m.name + " is " + std::to_string(length) + " bytes, at most 64 allowed");
@@ -216,8 +232,9 @@ class Parser {
   }
 
   void signal(const Token& key) {
-    if (out_.messages.empty()) fail(key, "SG_ before any BO_");
-    DbcMessage& m = out_.messages.back();
+    if (out_.messages.empty() && !skipping_) fail(key, "SG_ before any BO_");
+    DbcMessage skipped;
+    DbcMessage& m = skipping_ ? skipped : out_.messages.back();
     DbcSignal s;
     s.name = ident("the signal name");
     if (peek().kind == Kind::kIdent) fail(peek(), "multiplexed signal " + s.name + " is not supported");
@@ -255,6 +272,7 @@ class Parser {
     s.length = static_cast<unsigned>(length);
     s.little_endian = order.text == "1";
     s.is_signed = sign.text == "-";
+    if (skipping_) return;
     if (!fits(s, m.length)) {
       fail(key, "signal " + s.name + " (start bit " + std::to_string(start) + ", " + std::to_string(length) +
                     " bits) does not fit the " + std::to_string(m.length) + "-byte message " + m.name);
@@ -277,6 +295,11 @@ class Parser {
   }
 
   DbcSignal* find_signal(const Token& at, std::uint64_t raw_id, const std::string& name) {
+    DbcSignal* s = lookup_signal(raw_id, name);
+    if (s == nullptr) fail(at, "no signal " + name + " in message " + std::to_string(raw_id));
+    return s;
+  }
+  DbcSignal* lookup_signal(std::uint64_t raw_id, const std::string& name) {
     const auto id = static_cast<std::uint32_t>(raw_id & ~static_cast<std::uint64_t>(kDbcExtendedFlag));
     for (auto& m : out_.messages) {
       if (m.id != id || m.extended != ((raw_id & kDbcExtendedFlag) != 0U)) continue;
@@ -284,7 +307,7 @@ class Parser {
         if (s.name == name) return &s;
       }
     }
-    fail(at, "no signal " + name + " in message " + std::to_string(raw_id));
+    return nullptr;
   }
 
   void values(const Token& key) {
@@ -294,7 +317,15 @@ class Parser {
     }
     const std::uint64_t id = integer("the message id");
     const std::string name = ident("the signal name");
-    DbcSignal* s = find_signal(key, id, name);
+    DbcSignal* s = lookup_signal(id, name);
+    if (s == nullptr) {  // as cantools and CANdb++ do: the table is dropped, the DBC is read
+      if (id != kIndependentSignalsId) {
+        out_.warnings.push_back(std::to_string(key.line) + ": VAL_ for no signal " + name + " in message " +
+                                std::to_string(id) + " (ignored)");
+      }
+      skip_to_semicolon(key);
+      return;
+    }
     while (!(peek().kind == Kind::kPunct && peek().text == ";")) {
       if (peek().kind == Kind::kEnd) fail(key, "VAL_ statement has no closing ';'");
       const double v = number("a value");
@@ -309,6 +340,7 @@ class Parser {
     if (peek().kind == Kind::kPunct && peek().text == ":") next();
     const std::uint64_t type = integer("the value type");
     expect_punct(";");
+    if (id == kIndependentSignalsId) return;
     DbcSignal* s = find_signal(key, id, name);
     if (type == 1 && s->length == 32) {
       s->value_type = DbcValueType::kFloat32;
@@ -374,6 +406,7 @@ class Parser {
 
   std::vector<Token> t_;
   std::size_t pos_ = 0;
+  bool skipping_ = false;  ///< inside VECTOR__INDEPENDENT_SIG_MSG
   Dbc& out_;
   std::vector<std::string> frame_format_;  ///< per message: BA_ value, empty if none
   std::vector<std::string> frame_format_names_;
@@ -398,6 +431,7 @@ std::string parse_dbc(std::istream& in, const std::string& file_name, Dbc& out) 
   out = Dbc{};
   Parser parser(std::move(tokens), out);
   const std::string what = parser.run();
+  for (auto& w : out.warnings) w = file_name + ":" + w;
   return what.empty() ? what : file_name + ":" + what;
 }
 

@@ -168,7 +168,48 @@ TEST_CASE("DBC reader errors name file, line and reason", "[replay][dbc]") {
   CHECK(parse_error("CM_ \"never closed;\n") == "t.dbc:1: string opened here is never closed");
   CHECK(parse_error("CM_ \"x\"\n") == "t.dbc:1: 'CM_' statement has no closing ';'");
   CHECK(parse_error("SG_MUL_VAL_ 1 S M 0-0;\n") == "t.dbc:1: extended multiplexing (SG_MUL_VAL_) is not supported");
-  CHECK(parse_error("BO_ 1 M: 8 A\nVAL_ 1 T 0 \"a\";\n") == "t.dbc:2: no signal T in message 1");
   CHECK(parse_error("BO_ 1 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|1] \"\" B\nSIG_VALTYPE_ 1 S : 1;\n") ==
         "t.dbc:3: SIG_VALTYPE_ 1 of S needs a 32-bit signal (1 float, 2 double)");
+}
+
+namespace {
+Dbc parse_ok(const std::string& text) {
+  std::istringstream in(text);
+  Dbc dbc;
+  const std::string what = sftc::sil::parse_dbc(in, "t.dbc", dbc);
+  INFO(what);
+  REQUIRE(what.empty());
+  return dbc;
+}
+}  // namespace
+
+// Property: Vector's VECTOR__INDEPENDENT_SIG_MSG pseudo-message (id 0xC0000000, unassigned
+// signals) is skipped with everything that refers to it; the real messages stay.
+TEST_CASE("DBC: VECTOR__INDEPENDENT_SIG_MSG is skipped", "[replay][dbc]") {
+  const Dbc dbc = parse_ok(
+      "BO_ 1 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|1] \"\" B\n"
+      "BO_ 3221225472 VECTOR__INDEPENDENT_SIG_MSG: 0 Vector__XXX\n"
+      " SG_ Orphan : 0|16@1+ (1,0) [0|0] \"\" Vector__XXX\n"
+      "CM_ SG_ 3221225472 Orphan \"unassigned\";\n"
+      "VAL_ 3221225472 Orphan 0 \"off\" 1 \"on\" ;\n"
+      "SIG_VALTYPE_ 3221225472 Orphan : 0;\n");
+  REQUIRE(dbc.messages.size() == 1);
+  CHECK(dbc.messages[0].name == "M");
+  CHECK(dbc.warnings.empty());
+}
+
+// Property: a VAL_ for a signal its message lacks is a warning naming file and line, not an error.
+TEST_CASE("DBC: a dangling VAL_ warns and the DBC is read", "[replay][dbc]") {
+  const Dbc dbc = parse_ok("BO_ 1 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|1] \"\" B\nVAL_ 1 T 0 \"a\";\n");
+  REQUIRE(dbc.messages.size() == 1);
+  REQUIRE(dbc.warnings.size() == 1);
+  CHECK(dbc.warnings[0] == "t.dbc:3: VAL_ for no signal T in message 1 (ignored)");
+}
+
+// Property: lines starting with // are comments wherever they appear.
+TEST_CASE("DBC: // comment lines are tolerated", "[replay][dbc]") {
+  const Dbc dbc = parse_ok("// exported by a tool\nBO_ 1 M: 8 A\n  // a comment; with a quote \"\n"
+                           " SG_ S : 0|8@1+ (1,0) [0|1] \"\" B\n");
+  REQUIRE(dbc.messages.size() == 1);
+  CHECK(dbc.messages[0].signals.size() == 1);
 }

@@ -42,6 +42,7 @@ struct DbcMessage {
 
 struct Dbc {
   std::vector<DbcMessage> messages;  ///< in file order
+  std::vector<std::string> warnings;  ///< "FILE:LINE: what" for statements ignored (dangling VAL_)
   const DbcMessage* find(std::uint32_t id, bool extended) const;
 };
 
