@@ -142,7 +142,8 @@ std::string parse_fd(const Tokens& t, int base, LoggedFrame& out) {
            std::string(t[i + 3]);
   };
   // 0 bytes may be a remote frame and 8 bytes with DLC 9..F a classic raw DLC: the flags decide.
-  const bool maybe_remote = length == 0, maybe_raw_dlc = length == hal::kMaxClassicLen && dlc > length;
+  const bool maybe_remote = length == 0,
+             maybe_raw_dlc = length == hal::kMaxClassicLen && dlc > length;
   if (length != dlc_len && !maybe_remote && !maybe_raw_dlc) return mismatch();
   if (std::string what = parse_bytes(t, i + 4, length, base, f); !what.empty()) return what;
   const std::size_t first_trailer = i + 4 + length;
@@ -157,7 +158,8 @@ std::string parse_fd(const Tokens& t, int base, LoggedFrame& out) {
   }
   // The flags word (third after the data), when written, decides the frame kind: CANoe and
   // can-utils' log2asc -f write classic frames as CANFD lines without the FD bit.
-  constexpr std::uint64_t kFlagRtr = 0x10U, kFlagFdf = 0x1000U, kFlagBrs = 0x2000U, kFlagEsi = 0x4000U;
+  constexpr std::uint64_t kFlagRtr = 0x10U, kFlagFdf = 0x1000U, kFlagBrs = 0x2000U,
+                          kFlagEsi = 0x4000U;
   if (trailer >= 3) {
     std::uint64_t flags = 0;
     detail::parse_unsigned(t[first_trailer + 2], 16, 16, flags);
@@ -173,7 +175,8 @@ std::string parse_fd(const Tokens& t, int base, LoggedFrame& out) {
   }
   if (length != dlc_len && !(maybe_raw_dlc && !f.fd)) return mismatch();
   if (!f.fd && length > hal::kMaxClassicLen) {
-    return "classic frame (no FD bit 0x1000 in the flags word) of " + std::to_string(length) + " bytes";
+    return "classic frame (no FD bit 0x1000 in the flags word) of " + std::to_string(length) +
+           " bytes";
   }
   if (!f.fd && dlc > hal::kMaxClassicLen) out.raw_dlc = static_cast<std::uint8_t>(dlc);
   return {};

@@ -30,7 +30,8 @@ std::string parse_frame(std::string_view text, hal::CanFrame& f, std::uint8_t& r
     const int d = rest.size() == 2 ? hex_value(rest[1]) : -1;
     if (d < 9) return "raw DLC " + quoted(rest) + " must be one hex digit 9..F";
     if (len != hal::kMaxClassicLen || f.fd) {
-      return "raw DLC " + quoted(rest) + " needs 8 data bytes, the frame has " + std::to_string(len);
+      return "raw DLC " + quoted(rest) + " needs 8 data bytes, the frame has " +
+             std::to_string(len);
     }
     raw_dlc = static_cast<std::uint8_t>(d);
     return {};
@@ -80,7 +81,8 @@ std::string parse_frame(std::string_view text, hal::CanFrame& f, std::uint8_t& r
       return "remote frame length " + quoted(length) + " must be one digit 0..8";
     }
     f.len = static_cast<std::uint8_t>(length[0] - '0');
-    return underscore == std::string_view::npos ? std::string() : parse_raw_dlc(rest.substr(underscore), f.len);
+    return underscore == std::string_view::npos ? std::string()
+                                                : parse_raw_dlc(rest.substr(underscore), f.len);
   }
   const std::string_view data = text.substr(pos);
   std::size_t len = 0;
@@ -204,9 +206,8 @@ std::string parse_candump_line(std::string_view line, LoggedFrame& out) {
   return {};
 }
 
-bool read_candump_text(std::string_view text, const std::string& file_name, std::vector<LoggedFrame>& out,
-                       std::string& error, LogStats* stats) {
-
+bool read_candump_text(std::string_view text, const std::string& file_name,
+                       std::vector<LoggedFrame>& out, std::string& error, LogStats* stats) {
   out.reserve(out.size() + detail::count_lines(text));
   std::size_t number = 0;
   for (std::size_t pos = 0; pos < text.size();) {

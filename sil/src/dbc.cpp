@@ -320,8 +320,8 @@ class Parser {
     DbcSignal* s = lookup_signal(id, name);
     if (s == nullptr) {  // as cantools and CANdb++ do: the table is dropped, the DBC is read
       if (id != kIndependentSignalsId) {
-        out_.warnings.push_back(std::to_string(key.line) + ": VAL_ for no signal " + name + " in message " +
-                                std::to_string(id) + " (ignored)");
+        out_.warnings.push_back(std::to_string(key.line) + ": VAL_ for no signal " + name +
+                                " in message " + std::to_string(id) + " (ignored)");
       }
       skip_to_semicolon(key);
       return;

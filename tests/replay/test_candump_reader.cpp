@@ -236,8 +236,10 @@ TEST_CASE("candump: raw DLC forms round-trip", "[replay][candump]") {
   CHECK(r.frame.len == 8);
   CHECK(r.raw_dlc == 15);
   CHECK(sftc::sil::format_candump_line(r) == "(0000000001.000000) vcan0 123#R8_F");
-  CHECK(reason("(1.000000) vcan0 123#11223344_9") == "raw DLC '_9' needs 8 data bytes, the frame has 4");
-  CHECK(reason("(1.000000) vcan0 123#1122334455667788_8") == "raw DLC '_8' must be one hex digit 9..F");
+  CHECK(reason("(1.000000) vcan0 123#11223344_9") ==
+        "raw DLC '_9' needs 8 data bytes, the frame has 4");
+  CHECK(reason("(1.000000) vcan0 123#1122334455667788_8") ==
+        "raw DLC '_8' must be one hex digit 9..F");
 }
 
 // Property: a CAN XL frame (ID###...) is refused with a message that names CAN XL.

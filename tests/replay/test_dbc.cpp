@@ -167,7 +167,8 @@ TEST_CASE("DBC reader errors name file, line and reason", "[replay][dbc]") {
   CHECK(parse_error("FOO_ 1;\n") == "t.dbc:1: unknown DBC keyword 'FOO_'");
   CHECK(parse_error("CM_ \"never closed;\n") == "t.dbc:1: string opened here is never closed");
   CHECK(parse_error("CM_ \"x\"\n") == "t.dbc:1: 'CM_' statement has no closing ';'");
-  CHECK(parse_error("SG_MUL_VAL_ 1 S M 0-0;\n") == "t.dbc:1: extended multiplexing (SG_MUL_VAL_) is not supported");
+  CHECK(parse_error("SG_MUL_VAL_ 1 S M 0-0;\n") ==
+        "t.dbc:1: extended multiplexing (SG_MUL_VAL_) is not supported");
   CHECK(parse_error("BO_ 1 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|1] \"\" B\nSIG_VALTYPE_ 1 S : 1;\n") ==
         "t.dbc:3: SIG_VALTYPE_ 1 of S needs a 32-bit signal (1 float, 2 double)");
 }
@@ -208,8 +209,9 @@ TEST_CASE("DBC: a dangling VAL_ warns and the DBC is read", "[replay][dbc]") {
 
 // Property: lines starting with // are comments wherever they appear.
 TEST_CASE("DBC: // comment lines are tolerated", "[replay][dbc]") {
-  const Dbc dbc = parse_ok("// exported by a tool\nBO_ 1 M: 8 A\n  // a comment; with a quote \"\n"
-                           " SG_ S : 0|8@1+ (1,0) [0|1] \"\" B\n");
+  const Dbc dbc = parse_ok(
+      "// exported by a tool\nBO_ 1 M: 8 A\n  // a comment; with a quote \"\n"
+      " SG_ S : 0|8@1+ (1,0) [0|1] \"\" B\n");
   REQUIRE(dbc.messages.size() == 1);
   CHECK(dbc.messages[0].signals.size() == 1);
 }

@@ -15,10 +15,11 @@
 // data length (decimal), the bytes, then message duration, message length, flags (hex), CRC and
 // four bit-timing words). When the flags word is there it decides the kind: 0x1000 FD (without
 // it a classic frame, as log2asc -f and CANoe write them), 0x2000 BRS, 0x4000 ESI, 0x10 remote.
-// "timestamps relative" makes each time the gap since the previous timed line. Ids end in 'x' when extended; "base dec" makes ids, DLCs and bytes
-// decimal. The channel number becomes LoggedFrame::iface ("1"). Accepted without a frame:
-// the header lines, Begin/End TriggerBlock, "Start of measurement", blank lines and "//"
-// comments; any other line is an error naming file, line and reason.
+// "timestamps relative" makes each time the gap since the previous timed line. Ids end in 'x' when
+// extended; "base dec" makes ids, DLCs and bytes decimal. The channel number becomes
+// LoggedFrame::iface ("1"). Accepted without a frame: the header lines, Begin/End TriggerBlock,
+// "Start of measurement", blank lines and "//" comments; any other line is an error naming file,
+// line and reason.
 #include <iosfwd>
 #include <string>
 #include <string_view>
@@ -30,8 +31,8 @@ namespace sftc::sil {
 
 /// What the lines before a frame line said.
 struct AscState {
-  int base = 16;         ///< "base hex" (default) or "base dec"
-  bool relative = false;  ///< "timestamps relative": each line's time is the gap since the last
+  int base = 16;              ///< "base hex" (default) or "base dec"
+  bool relative = false;      ///< "timestamps relative": each line's time is the gap since the last
   std::uint64_t last_ns = 0;  ///< the previous timed line's absolute time [ns]
 };
 

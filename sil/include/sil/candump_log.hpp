@@ -40,8 +40,8 @@ struct LoggedFrame {
 struct LogStats {
   std::size_t dropcount_lines = 0;   ///< candump -d "DROPCOUNT:" lines
   std::uint64_t dropped_frames = 0;  ///< the frames those lines say the recorder lost
-  std::size_t skipped_events = 0;    ///< ASC/TRC event lines (Status, Statistic, ...) without a frame
-  std::size_t unknown_objects = 0;   ///< BLF objects of a type this reader does not turn into frames
+  std::size_t skipped_events = 0;  ///< ASC/TRC event lines (Status, Statistic, ...) without a frame
+  std::size_t unknown_objects = 0;  ///< BLF objects of a type this reader does not turn into frames
 };
 
 /// CAN_ERR_FLAG of SocketCAN: in an 8-digit candump id it marks an error frame.
@@ -69,8 +69,9 @@ bool read_candump_log(std::istream& in, const std::string& file_name, std::vecto
                       std::string& error);
 
 /// The same over text already in memory.
-bool read_candump_text(std::string_view text, const std::string& file_name, std::vector<LoggedFrame>& out,
-                       std::string& error, LogStats* stats = nullptr);
+bool read_candump_text(std::string_view text, const std::string& file_name,
+                       std::vector<LoggedFrame>& out, std::string& error,
+                       LogStats* stats = nullptr);
 
 /// True for a "DROPCOUNT: dropped N CAN frame(s) ..." line; adds N to dropped.
 bool is_candump_dropcount(std::string_view line, std::uint64_t& dropped);
