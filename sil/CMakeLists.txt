@@ -1,8 +1,13 @@
 # CAN log files (candump -L, Vector ASC) and DBC files: host code about files, on the frame type only
 # (also built alone by tests/fuzz).
-add_library(sftc_can_log src/candump_log.cpp src/asc_log.cpp src/can_log.cpp src/dbc.cpp)
+# The streaming readers (issue 14: BLF, TRC, gzip) are their own files, listed apart.
+find_package(ZLIB REQUIRED)
+set(sftc_can_log_streaming_sources src/byte_input.cpp src/frame_source.cpp src/blf_log.cpp src/trc_log.cpp
+    src/frame_sink.cpp)
+add_library(sftc_can_log src/candump_log.cpp src/asc_log.cpp src/can_log.cpp src/dbc.cpp
+            ${sftc_can_log_streaming_sources})
 target_include_directories(sftc_can_log PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sftc_can_log PUBLIC sftc_hal PRIVATE sftc_warnings)
+target_link_libraries(sftc_can_log PUBLIC sftc_hal PRIVATE ZLIB::ZLIB sftc_warnings)
 
 # The only place that knows about processes and files: scenarios, the in-process run, traces,
 # metrics, the sftc-sil command.

@@ -115,7 +115,7 @@ std::string parse_fd(const Tokens& t, int base, LoggedFrame& out) {
   constexpr std::size_t kMaxTrailer = 8;
   if (t.size() < 4) return "expected 'CANFD CHANNEL Rx|Tx ID ...' after the timestamp";
   if (!all_digits(t[1])) return "CANFD channel " + quoted(t[1]) + " is not a number";
-  out.iface = std::string(t[1]);
+  out.iface.assign(t[1].data(), t[1].size());
   if (std::string what = parse_direction(t[2], out); !what.empty()) return what;
   if (t[3] == "ErrorFrame") {
     if (t.size() > 4) return "unexpected " + quoted(t[4]) + " after ErrorFrame";
@@ -188,7 +188,8 @@ std::string parse_asc_line(std::string_view line, AscState& state, LoggedFrame& 
   is_frame = false;
   const std::string_view s = detail::trim(line);
   if (s.empty() || s.substr(0, 2) == "//") return {};
-  const Tokens t = split_tokens(s);
+  thread_local Tokens t;  // reused: no allocation per line
+  split_tokens(s, t);
   if (iequals(t[0], "date")) return {};
   if (iequals(t[0], "base")) {
     if (t.size() < 2 || (t[1] != "hex" && t[1] != "dec")) {
@@ -219,12 +220,13 @@ std::string parse_asc_line(std::string_view line, AscState& state, LoggedFrame& 
   state.last_ns = out.time_ns;
   if (t.size() == 4 && t[1] == "Start" && t[2] == "of" && t[3] == "measurement") return {};
   if (t.size() < 2) return "nothing after the timestamp";
-  const Tokens rest(t.begin() + 1, t.end());
+  thread_local Tokens rest;
+  rest.assign(t.begin() + 1, t.end());
   std::string what;
   if (rest[0] == "CANFD") {
     what = parse_fd(rest, state.base, out);
   } else if (all_digits(rest[0])) {
-    out.iface = std::string(rest[0]);
+    out.iface.assign(rest[0].data(), rest[0].size());
     what = parse_classic(rest, state.base, out);
   } else {
     return "unsupported ASC event " + quoted(rest[0]);

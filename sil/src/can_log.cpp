@@ -6,6 +6,7 @@
 
 #include "log_text.hpp"
 #include "sil/asc_log.hpp"
+#include "sil/frame_source.hpp"
 
 namespace sftc::sil {
 namespace {
@@ -34,11 +35,23 @@ LogFormat detect_log_format(std::string_view text) {
   return LogFormat::kCandump;  // whose reader names the bad line
 }
 
+namespace {
+
+bool read_all(std::unique_ptr<FrameSource> source, std::vector<LoggedFrame>& out,
+              std::string& error, LogFormat* format) {
+  if (!source) return false;
+  if (format != nullptr) *format = source->format();
+  LoggedFrame f;
+  while (source->next(f)) out.push_back(f);
+  error = source->error();
+  return error.empty();
+}
+
+}  // namespace
+
 bool read_can_text(std::string_view text, const std::string& name, std::vector<LoggedFrame>& out, std::string& error,
                    LogFormat* format) {
-  const LogFormat f = detect_log_format(text);
-  if (format != nullptr) *format = f;
-  return f == LogFormat::kAsc ? read_asc_text(text, name, out, error) : read_candump_text(text, name, out, error);
+  return read_all(memory_frame_source(text, name, error), out, error, format);
 }
 
 bool read_can_log(std::istream& in, const std::string& name, std::vector<LoggedFrame>& out, std::string& error,
@@ -52,13 +65,7 @@ bool read_can_log(std::istream& in, const std::string& name, std::vector<LoggedF
 }
 
 bool read_can_log(const std::string& path, std::vector<LoggedFrame>& out, std::string& error, LogFormat* format) {
-  if (path == "-") return read_can_log(std::cin, "<stdin>", out, error, format);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    error = path + ": cannot open";
-    return false;
-  }
-  return read_can_log(in, path, out, error, format);
+  return read_all(open_frame_source(path, error), out, error, format);
 }
 
 }  // namespace sftc::sil

@@ -86,7 +86,15 @@ std::string parse_frame(std::string_view text, hal::CanFrame& f, std::uint8_t& r
   }
   const std::string_view data = text.substr(pos);
   std::size_t len = 0;
-  for (std::size_t i = 0; i < data.size();) {
+  std::size_t i = 0;
+  // Fast path: plain hex pairs (what candump writes); anything else falls to the loop below.
+  for (; i + 1 < data.size() && len < hal::kMaxFdLen; i += 2) {
+    const int hi = hex_value(data[i]);
+    const int lo = hex_value(data[i + 1]);
+    if ((hi | lo) < 0) break;
+    f.data[len++] = static_cast<std::uint8_t>((hi << 4) | lo);
+  }
+  while (i < data.size()) {
     if (data[i] == '.') {  // can-utils accepts '.' between bytes
       ++i;
       continue;
@@ -185,16 +193,20 @@ std::string parse_candump_line(std::string_view line, LoggedFrame& out) {
   if (t.empty() || t.front() != '(') return "expected '(SEC.FRAC) IFACE ID#DATA', got " + quoted(t);
   const std::size_t close = t.find(')');
   if (close == std::string_view::npos) return "timestamp has no closing ')'";
-  out = LoggedFrame{};
+  // Field by field rather than out = LoggedFrame{}: keeps iface's buffer (parse_frame resets
+  // frame).
+  out.direction = Direction::kNone;
+  out.raw_dlc = 0;
   if (std::string what = detail::parse_decimal_time(t.substr(1, close - 1), 6, out.time_ns, out.time_digits);
       !what.empty()) {
     return what;
   }
   const std::string_view rest = t.substr(close + 1);
   if (rest.empty() || !detail::is_space(rest.front())) return "expected a blank after the timestamp";
-  const auto tokens = detail::split_tokens(rest);
+  thread_local std::vector<std::string_view> tokens;  // reused: no allocation per line
+  detail::split_tokens(rest, tokens);
   if (tokens.size() < 2) return "expected 'IFACE ID#DATA' after the timestamp";
-  out.iface = std::string(tokens[0]);
+  out.iface.assign(tokens[0].data(), tokens[0].size());
   if (std::string what = parse_frame(tokens[1], out.frame, out.raw_dlc); !what.empty()) return what;
   if (tokens.size() >= 3) {
     if (tokens.size() > 3 || (tokens[2] != "R" && tokens[2] != "T")) {

@@ -10,11 +10,22 @@
 
 namespace sftc::sil::detail {
 
+/// Hex digit values, -1 for any other byte (one load instead of three range tests per digit).
+struct HexTable {
+  std::int8_t v[256];
+  constexpr HexTable() : v() {
+    for (int i = 0; i < 256; ++i) v[i] = -1;
+    for (int i = 0; i < 10; ++i) v['0' + i] = static_cast<std::int8_t>(i);
+    for (int i = 0; i < 6; ++i) {
+      v['A' + i] = static_cast<std::int8_t>(10 + i);
+      v['a' + i] = static_cast<std::int8_t>(10 + i);
+    }
+  }
+};
+inline constexpr HexTable kHexTable{};
+
 inline int hex_value(char c) {
-  if (c >= '0' && c <= '9') return c - '0';
-  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-  return -1;
+  return kHexTable.v[static_cast<unsigned char>(c)];
 }
 
 inline bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f'; }
@@ -29,6 +40,19 @@ inline bool parse_unsigned(std::string_view s, int base, std::size_t max_digits,
     value = value * static_cast<std::uint64_t>(base) + static_cast<std::uint64_t>(v);
   }
   return true;
+}
+
+/// Whitespace-separated tokens into `tokens` (cleared first; its capacity is reused, so a reader
+/// that keeps one vector allocates nothing per line).
+inline void split_tokens(std::string_view line, std::vector<std::string_view>& tokens) {
+  tokens.clear();
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && is_space(line[i])) ++i;
+    const std::size_t start = i;
+    while (i < line.size() && !is_space(line[i])) ++i;
+    if (i > start) tokens.push_back(line.substr(start, i - start));
+  }
 }
 
 /// Whitespace-separated tokens.

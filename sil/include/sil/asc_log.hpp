@@ -34,6 +34,7 @@ struct AscState {
   int base = 16;              ///< "base hex" (default) or "base dec"
   bool relative = false;      ///< "timestamps relative": each line's time is the gap since the last
   std::uint64_t last_ns = 0;  ///< the previous timed line's absolute time [ns]
+  std::size_t skipped_events = 0;  ///< event lines read without a frame (Status, Statistic, ...)
 };
 
 /// One line. Returns an empty string on success, else the reason; `is_frame` says whether `out`

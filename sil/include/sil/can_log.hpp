@@ -1,8 +1,9 @@
 #pragma once
-// A CAN log file of either format: candump -L (sil/candump_log.hpp) or Vector ASC
-// (sil/asc_log.hpp). The format is taken from the content: a file whose first line that is not
-// blank is "(..." or a '#' comment is candump, one starting with an ASC header keyword
-// (date, base, //, Begin Triggerblock, internal events logged) or a timestamp is ASC.
+// A CAN log file read whole into memory: candump -L (sil/candump_log.hpp), Vector ASC
+// (sil/asc_log.hpp), BLF or TRC, gzip-compressed or not (through sil/frame_source.hpp, which
+// streams them; prefer it for long logs). The format is taken from the content: a file whose first
+// line that is not blank is "(..." or a '#' comment is candump, one starting with an ASC header
+// keyword (date, base, //, Begin Triggerblock, internal events logged) or a timestamp is ASC.
 #include <iosfwd>
 #include <string>
 #include <string_view>
@@ -12,7 +13,7 @@
 
 namespace sftc::sil {
 
-enum class LogFormat : std::uint8_t { kCandump, kAsc };
+enum class LogFormat : std::uint8_t { kCandump, kAsc, kBlf, kTrc };
 
 /// Reads `path` ("-" = standard input). false and "FILE[:LINE]: what" in error on failure.
 bool read_can_log(const std::string& path, std::vector<LoggedFrame>& out, std::string& error,

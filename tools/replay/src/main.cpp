@@ -3,10 +3,14 @@
 //   play    canplayer-like playback onto a SocketCAN interface or the loopback transport
 //   decode  physical signal values through a DBC, as CSV
 //   convert any supported log to candump -L
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
 
 #include "replay/decode.hpp"
 #include "replay/play.hpp"
@@ -14,6 +18,8 @@
 #include "sil/can_log.hpp"
 #include "sil/commands.hpp"
 #include "sil/experiment.hpp"
+#include "sil/frame_sink.hpp"
+#include "sil/frame_source.hpp"
 
 using namespace sftc;
 
@@ -30,6 +36,44 @@ bool read_log(const std::string& path, std::vector<sil::LoggedFrame>& frames) {
     return false;
   }
   return true;
+}
+
+/// A progress line on stderr for long logs, only when stderr is a terminal.
+class Progress {
+ public:
+  explicit Progress(const sil::FrameSource& source) : source_(source), tty_(isatty(2) != 0) {}
+  void tick() {
+    if (!tty_ || (++frames_ & 0xFFFFU) != 0U) return;
+    std::fprintf(stderr, "\r%s: %zu frames, %.1f MB read", source_.name().c_str(), frames_,
+                 static_cast<double>(source_.offset()) / 1e6);
+    shown_ = true;
+  }
+  void done() {
+    if (shown_) std::fprintf(stderr, "\r\033[K");
+  }
+
+ private:
+  const sil::FrameSource& source_;
+  bool tty_;
+  std::size_t frames_ = 0;
+  bool shown_ = false;
+};
+
+/// What the reader passed over, on stderr (never an error).
+void report_skipped(const sil::FrameSource& source, const char* command) {
+  const sil::LogStats& s = source.stats();
+  if (s.dropcount_lines > 0) {
+    std::cerr << "sftc-replay " << command << ": " << source.name() << ": " << s.dropcount_lines
+              << " DROPCOUNT lines skipped: the recorder lost " << s.dropped_frames << " frames\n";
+  }
+  if (s.skipped_events > 0) {
+    std::cerr << "sftc-replay " << command << ": " << source.name() << ": " << s.skipped_events
+              << " event lines without a frame skipped\n";
+  }
+  if (s.unknown_objects > 0) {
+    std::cerr << "sftc-replay " << command << ": " << source.name() << ": " << s.unknown_objects
+              << " BLF objects of other types skipped\n";
+  }
 }
 
 bool split_key_value(const std::string& kv, std::string& key, std::string& value) {
@@ -141,6 +185,89 @@ int resim_command(ResimCli& c) {
   return r.beyond_tolerance() ? 1 : 0;
 }
 
+int convert_command(const std::string& in_path, const std::string& out_path,
+                    const std::string& format) {
+  std::string error;
+  auto source = sil::open_frame_source(in_path, error);
+  if (!source) {
+    std::cerr << "sftc-replay: " << error << "\n";
+    return 2;
+  }
+  sil::LogFormat to = sil::format_for_path(out_path);
+  if (format == "candump") to = sil::LogFormat::kCandump;
+  if (format == "asc") to = sil::LogFormat::kAsc;
+  if (format == "blf") to = sil::LogFormat::kBlf;
+  auto sink = sil::open_frame_sink(out_path, to, error);
+  if (!sink) {
+    std::cerr << "sftc-replay convert: " << error << "\n";
+    return 2;
+  }
+  Progress progress(*source);
+  sil::LoggedFrame f;
+  while (source->next(f)) {
+    progress.tick();
+    if (!sink->write(f)) {
+      std::cerr << "sftc-replay convert: " << out_path << ": " << sink->error() << "\n";
+      return 2;
+    }
+  }
+  progress.done();
+  if (!source->error().empty()) {
+    std::cerr << "sftc-replay: " << source->error() << "\n";
+    return 2;
+  }
+  if (!sink->finish()) {
+    std::cerr << "sftc-replay convert: " << out_path << ": " << sink->error() << "\n";
+    return 2;
+  }
+  report_skipped(*source, "convert");
+  return 0;
+}
+
+int info_command(const std::string& path) {
+  std::string error;
+  auto source = sil::open_frame_source(path, error);
+  if (!source) {
+    std::cerr << "sftc-replay: " << error << "\n";
+    return 2;
+  }
+  std::size_t frames = 0, classic = 0, fd = 0, remote = 0, errors = 0;
+  std::uint64_t first = 0, last = 0;
+  std::map<std::string, std::size_t> ifaces;
+  sil::LoggedFrame f;
+  Progress progress(*source);
+  while (source->next(f)) {
+    progress.tick();
+    if (frames++ == 0) first = f.time_ns;
+    last = f.time_ns;
+    if (f.frame.error) {
+      ++errors;
+    } else if (f.frame.rtr) {
+      ++remote;
+    } else if (f.frame.fd) {
+      ++fd;
+    } else {
+      ++classic;
+    }
+    if (ifaces.size() < 64 || ifaces.count(f.iface) != 0) ++ifaces[f.iface];
+  }
+  progress.done();
+  if (!source->error().empty()) {
+    std::cerr << "sftc-replay: " << source->error() << "\n";
+    return 2;
+  }
+  std::printf(
+      "%s: %s, %zu frames (%zu classic data, %zu CAN FD, %zu remote, %zu error) over %.6f s\n",
+      path.c_str(), sil::format_name(source->format()), frames, classic, fd, remote, errors,
+      static_cast<double>(last - std::min(first, last)) * 1e-9);
+  std::string list;
+  for (const auto& [name, n] : ifaces)
+    list += (list.empty() ? "" : ", ") + name + " " + std::to_string(n);
+  std::printf("  interfaces/channels: %s\n", list.c_str());
+  report_skipped(*source, "info");
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -195,10 +322,24 @@ int main(int argc, char** argv) {
   d->add_flag("--absolute-time", absolute, "t as in the log instead of seconds since its first frame");
   d->add_flag("--strict", strict, "exit 1 if any frame could not be decoded");
 
-  std::string convert_in, convert_out;
-  auto* cv = app.add_subcommand("convert", "read a log (candump -L or ASC) and write it as candump -L");
+  std::string convert_in, convert_out, convert_format;
+  auto* cv =
+      app.add_subcommand("convert",
+                         "read a log (candump -L, ASC, BLF or TRC, gzip or not) and write it as "
+                         "candump -L, ASC or BLF, keeping timestamps, channels and FD flags");
   cv->add_option("IN", convert_in, "input log (- = stdin)")->required();
-  cv->add_option("OUT", convert_out, "output candump log (- = stdout)")->required();
+  cv->add_option("OUT", convert_out,
+                 "output log (- = stdout); the format from its name: .blf, .asc, else candump")
+      ->required();
+  cv->add_option("--to", convert_format, "output format regardless of the name")
+      ->check(CLI::IsMember({"candump", "asc", "blf"}));
+
+  std::string info_log;
+  auto* in = app.add_subcommand(
+      "info",
+      "read a whole log and say what it holds: format, frames by kind, time span, "
+      "lines or objects skipped");
+  in->add_option("LOG", info_log, "log (- = stdin)")->required();
 
   try {
     app.parse(argc, argv);
@@ -263,17 +404,6 @@ int main(int argc, char** argv) {
     return strict && !skipped.empty() ? 1 : 0;
   }
 
-  std::vector<sil::LoggedFrame> frames;
-  if (!read_log(convert_in, frames)) return 2;
-  if (convert_out == "-") {
-    sil::write_candump_log(std::cout, frames);
-    return std::cout ? 0 : 2;
-  }
-  std::ofstream out(convert_out);
-  sil::write_candump_log(out, frames);
-  if (!out) {
-    std::cerr << "sftc-replay convert: cannot write " << convert_out << "\n";
-    return 2;
-  }
-  return 0;
+  if (*in) return info_command(info_log);
+  return convert_command(convert_in, convert_out, convert_format);
 }

@@ -1,0 +1,61 @@
+#pragma once
+// Buffered input for the streaming log readers (private to sil/src): a file descriptor or bytes in
+// memory, gzip undone on the fly when the data starts with its magic (zlib's inflate, so a .gz of
+// any format reads like the plain file), served as lines or as exact byte runs from one large
+// buffer. No iostreams, no allocation per line.
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace sftc::sil::detail {
+
+/// Raw bytes: read() returns the count, 0 at the end, -1 on error (error() says why).
+class RawInput {
+ public:
+  virtual ~RawInput() = default;
+  virtual long read(char* dst, std::size_t n) = 0;
+  const std::string& error() const { return error_; }
+
+ protected:
+  std::string error_;
+};
+
+std::unique_ptr<RawInput> open_fd_input(int fd, bool owned);
+std::unique_ptr<RawInput> open_memory_input(std::string_view data);
+/// Wraps `raw`: inflates when its first bytes are gzip's magic, else passes through.
+std::unique_ptr<RawInput> open_maybe_gzip(std::unique_ptr<RawInput> raw);
+
+/// One buffer over a RawInput, for text lines or binary records.
+class BufferedInput {
+ public:
+  static constexpr std::size_t kChunk = std::size_t{1} << 20;
+  static constexpr std::size_t kMaxLine = std::size_t{1} << 20;
+
+  explicit BufferedInput(std::unique_ptr<RawInput> in) : in_(std::move(in)), buf_(2 * kChunk) {}
+
+  /// The first bytes of the (decompressed) data, at most n, without consuming them.
+  std::string_view peek(std::size_t n);
+  /// The next line without its '\n' (and '\r'); false at the end or on error (error()).
+  bool next_line(std::string_view& line);
+  /// Exactly n bytes (n <= kChunk); false at a short end (then got() says how many) or error.
+  bool take(std::size_t n, const char*& bytes);
+  /// Bytes consumed so far.
+  std::uint64_t offset() const { return consumed_ + pos_; }
+  std::size_t got() const { return end_ - pos_; }
+  const std::string& error() const { return error_; }
+
+ private:
+  bool fill(std::size_t want);  ///< at least want bytes at pos_ unless the input ends
+
+  std::unique_ptr<RawInput> in_;
+  std::vector<char> buf_;
+  std::size_t pos_ = 0, end_ = 0;
+  std::uint64_t consumed_ = 0;  ///< bytes dropped from the front of buf_ so far
+  bool eof_ = false;
+  std::string error_;
+};
+
+}  // namespace sftc::sil::detail
