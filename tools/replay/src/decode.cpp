@@ -40,8 +40,12 @@ std::string format_value(double v) {
   return std::string(b, res.ptr);
 }
 
-DecodeStats decode_log(const std::vector<sil::LoggedFrame>& log, const sil::Dbc& dbc, const DecodeOptions& options,
-                       std::ostream& csv) {
+namespace {
+
+/// The decoder over any frame supply: next(frame) false at the end. digits 0: the first frame's.
+template <class Next>
+DecodeStats decode_frames(Next&& next, std::uint8_t digits, const sil::Dbc& dbc,
+                          const DecodeOptions& options, std::ostream& csv) {
   DecodeStats stats;
   // Column names: the signal name, MESSAGE.SIGNAL where it is not unique.
   std::map<std::string, int> uses;
@@ -56,11 +60,6 @@ DecodeStats decode_log(const std::vector<sil::LoggedFrame>& log, const sil::Dbc&
       columns.push_back(uses[s.name] > 1 ? dbc.messages[i].name + "." + s.name : s.name);
     }
   }
-  std::uint8_t digits = 6;
-  for (const auto& f : log) {
-    if (f.time_digits == 9) digits = 9;
-  }
-  const std::uint64_t t0 = log.empty() ? 0 : log.front().time_ns;
   if (options.format == CsvFormat::kWide) {
     csv << "t";
     for (const auto& c : columns) csv << ',' << c;
@@ -69,7 +68,15 @@ DecodeStats decode_log(const std::vector<sil::LoggedFrame>& log, const sil::Dbc&
     csv << "t,id,message,signal,value\n";
   }
   std::string row;
-  for (const auto& f : log) {
+  std::uint64_t t0 = 0;
+  bool first = true;
+  sil::LoggedFrame f;
+  while (next(f)) {
+    if (first) {
+      first = false;
+      t0 = f.time_ns;
+      if (digits == 0) digits = f.time_digits == 9 ? 9 : 6;
+    }
     if (f.frame.error || f.frame.rtr) {
       ++stats.error_or_remote;
       continue;
@@ -105,6 +112,28 @@ DecodeStats decode_log(const std::vector<sil::LoggedFrame>& log, const sil::Dbc&
     }
   }
   return stats;
+}
+
+}  // namespace
+
+DecodeStats decode_log(const std::vector<sil::LoggedFrame>& log, const sil::Dbc& dbc,
+                       const DecodeOptions& options, std::ostream& csv) {
+  std::uint8_t digits = 6;
+  for (const auto& f : log) {
+    if (f.time_digits == 9) digits = 9;
+  }
+  std::size_t k = 0;
+  const auto next = [&](sil::LoggedFrame& f) {
+    if (k == log.size()) return false;
+    f = log[k++];
+    return true;
+  };
+  return decode_frames(next, digits, dbc, options, csv);
+}
+
+DecodeStats decode_source(sil::FrameSource& source, const sil::Dbc& dbc,
+                          const DecodeOptions& options, std::ostream& csv) {
+  return decode_frames([&](sil::LoggedFrame& f) { return source.next(f); }, 0, dbc, options, csv);
 }
 
 std::string describe_skipped(const DecodeStats& s) {

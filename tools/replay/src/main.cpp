@@ -146,9 +146,26 @@ int resim_command(ResimCli& c) {
     o.tolerance_abs[key] = std::strtod(value.c_str(), nullptr);
   }
   const auto t_start = std::chrono::steady_clock::now();
-  std::vector<sil::LoggedFrame> frames;
-  if (!read_log(c.log, frames)) return 2;
-  const replay::ResimReport r = replay::resimulate(frames, e.params, o);
+  std::string error;
+  auto source = sil::open_frame_source(c.log, error);
+  if (!source) {
+    std::cerr << "sftc-replay: " << error << "\n";
+    return 2;
+  }
+  replay::Resimulation resim(e.params, o);
+  Progress progress(*source);
+  sil::LoggedFrame frame;
+  while (source->next(frame)) {
+    progress.tick();
+    resim.feed(frame);
+  }
+  progress.done();
+  if (!source->error().empty()) {
+    std::cerr << "sftc-replay: " << source->error() << "\n";
+    return 2;
+  }
+  report_skipped(*source, "resim");
+  const replay::ResimReport r = resim.finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   for (const auto& [name, value] : o.tolerance_abs) {
     bool known = false;
@@ -384,8 +401,13 @@ int main(int argc, char** argv) {
       std::cerr << "sftc-replay decode: " << what << "\n";
       return 2;
     }
-    std::vector<sil::LoggedFrame> frames;
-    if (!read_log(decode_log, frames)) return 2;
+    for (const auto& w : dbc.warnings) std::cerr << "sftc-replay decode: warning: " << w << "\n";
+    std::string error;
+    auto source = sil::open_frame_source(decode_log, error);
+    if (!source) {
+      std::cerr << "sftc-replay: " << error << "\n";
+      return 2;
+    }
     replay::DecodeOptions o;
     o.format = format == "long" ? replay::CsvFormat::kLong : replay::CsvFormat::kWide;
     o.absolute_time = absolute;
@@ -397,7 +419,13 @@ int main(int argc, char** argv) {
         return 2;
       }
     }
-    const auto stats = replay::decode_log(frames, dbc, o, decode_out.empty() ? std::cout : file);
+    const auto stats =
+        replay::decode_source(*source, dbc, o, decode_out.empty() ? std::cout : file);
+    if (!source->error().empty()) {
+      std::cerr << "sftc-replay: " << source->error() << "\n";
+      return 2;
+    }
+    report_skipped(*source, "decode");
     const std::string skipped = replay::describe_skipped(stats);
     std::cerr << "sftc-replay decode: " << stats.decoded << " frames decoded" << (skipped.empty() ? "" : "; not decoded: ")
               << skipped << "\n";

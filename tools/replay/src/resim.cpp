@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -57,38 +58,74 @@ void note_divergence(ResimReport& r, double t, const std::string& what) {
   }
 }
 
-/// Compares the n-th produced with the n-th logged frame of one message.
-void compare(const protocol::FrameDescriptor& d, const std::vector<Stamped>& produced,
-             const std::vector<Stamped>& logged, const ResimOptions& o, ResimReport& r) {
-  const std::size_t first_signal = r.signals.size();
-  for (std::size_t i = 0; i < d.signal_count; ++i) {
-    const auto& s = d.signals[i];
-    if (is_crc(s)) continue;
-    SignalDeviation dev;
-    dev.message = d.name;
-    dev.signal = s.name;
-    dev.unit = s.unit;
-    dev.scale = s.scale;
-    const auto it = o.tolerance_abs.find(s.name);
-    dev.tolerance = it != o.tolerance_abs.end() ? it->second : o.tolerance_lsb * s.scale;
-    r.signals.push_back(dev);
+/// Compares the n-th produced with the n-th logged frame of one message, as both arrive: only the
+/// frames one side is ahead by are held (at most kMaxLag; a side further ahead is a count mismatch
+/// whatever follows, so its surplus is counted, not kept).
+class MessageComparison {
+ public:
+  static constexpr std::size_t kMaxLag = 1U << 16;
+
+  MessageComparison(const protocol::FrameDescriptor& d, const ResimOptions& o, ResimReport& r)
+      : d_(d), o_(o), r_(r), first_signal_(r.signals.size()) {
+    for (std::size_t i = 0; i < d.signal_count; ++i) {
+      const auto& s = d.signals[i];
+      if (is_crc(s)) continue;
+      SignalDeviation dev;
+      dev.message = d.name;
+      dev.signal = s.name;
+      dev.unit = s.unit;
+      dev.scale = s.scale;
+      const auto it = o.tolerance_abs.find(s.name);
+      dev.tolerance = it != o.tolerance_abs.end() ? it->second : o.tolerance_lsb * s.scale;
+      r.signals.push_back(dev);
+    }
   }
-  const std::size_t n = std::min(produced.size(), logged.size());
-  for (std::size_t k = 0; k < n; ++k) {
-    const hal::CanFrame& a = produced[k].frame;
-    const hal::CanFrame& b = logged[k].frame;
-    const double t = logged[k].t_s;
+  void produced(double t, const hal::CanFrame& f) { add(produced_, n_produced_, t, f); }
+  void logged(double t, const hal::CanFrame& f) { add(logged_, n_logged_, t, f); }
+  std::size_t produced_count() const { return n_produced_; }
+  std::size_t logged_count() const { return n_logged_; }
+
+  void finish() {
+    if (n_produced_ == n_logged_) return;
+    const double t = first_unmatched_
+                         ? *first_unmatched_
+                         : (!produced_.empty() ? produced_.front().t_s : logged_.front().t_s);
+    std::string what = std::string(d_.name) + ": " + std::to_string(n_logged_) + " in the log, " +
+                       std::to_string(n_produced_) + " resimulated";
+    if (!r_.count_mismatch.empty()) r_.count_mismatch += "; ";
+    r_.count_mismatch += what;
+    note_divergence(r_, t, std::string(d_.name) + " frame count");
+  }
+
+ private:
+  void add(std::deque<Stamped>& side, std::size_t& count, double t, const hal::CanFrame& f) {
+    ++count;
+    if (side.size() >= kMaxLag) {
+      if (!first_unmatched_) first_unmatched_ = side.front().t_s;
+      return;
+    }
+    side.push_back({t, f});
+    while (!produced_.empty() && !logged_.empty() && !first_unmatched_) {
+      compare(produced_.front().frame, logged_.front().frame, logged_.front().t_s);
+      produced_.pop_front();
+      logged_.pop_front();
+    }
+  }
+
+  void compare(const hal::CanFrame& a, const hal::CanFrame& b, double t) {
+    const protocol::FrameDescriptor& d = d_;
+    ResimReport& r = r_;
     ++r.compared;
     if (same_bytes(a, b)) {
       ++r.identical;
-      continue;
+      return;
     }
     if (b.len != d.length_bytes) {
       ++r.length_mismatch;
       note_divergence(r, t, std::string(d.name) + " length " + std::to_string(b.len) + " in the log");
-      continue;
+      return;
     }
-    std::size_t j = first_signal;
+    std::size_t j = first_signal_;
     for (std::size_t i = 0; i < d.signal_count; ++i) {
       const auto& s = d.signals[i];
       if (is_crc(s)) continue;
@@ -104,20 +141,21 @@ void compare(const protocol::FrameDescriptor& d, const std::vector<Stamped>& pro
         dev.max_abs = abs;
         dev.time_of_max_s = t;
       }
-      const auto it = o.tolerance_abs.find(s.name);
-      const bool beyond = it != o.tolerance_abs.end() ? abs > it->second : raw_diff > o.tolerance_lsb;
+      const auto it = o_.tolerance_abs.find(s.name);
+      const bool beyond =
+          it != o_.tolerance_abs.end() ? abs > it->second : raw_diff > o_.tolerance_lsb;
       if (beyond && !dev.first_beyond_s) dev.first_beyond_s = t;
     }
   }
-  if (produced.size() != logged.size()) {
-    const double t = produced.size() > logged.size() ? produced[n].t_s : logged[n].t_s;
-    std::string what = std::string(d.name) + ": " + std::to_string(logged.size()) + " in the log, " +
-                       std::to_string(produced.size()) + " resimulated";
-    if (!r.count_mismatch.empty()) r.count_mismatch += "; ";
-    r.count_mismatch += what;
-    note_divergence(r, t, std::string(d.name) + " frame count");
-  }
-}
+
+  const protocol::FrameDescriptor& d_;
+  const ResimOptions& o_;
+  ResimReport& r_;
+  std::size_t first_signal_;
+  std::deque<Stamped> produced_, logged_;
+  std::size_t n_produced_ = 0, n_logged_ = 0;
+  std::optional<double> first_unmatched_;
+};
 
 std::string fmt(const char* f, double v) {
   char b[64];
@@ -135,63 +173,89 @@ bool ResimReport::beyond_tolerance() const {
   return false;
 }
 
-ResimReport resimulate(const std::vector<sil::LoggedFrame>& log, const fw::ControllerParams& params,
-                       const ResimOptions& options) {
-  ResimReport r;
-  r.frames_in_log = log.size();
-  if (log.empty()) return r;
-  std::uint64_t t0 = log.front().time_ns;
-  for (const auto& f : log) t0 = std::min(t0, f.time_ns);
-  const auto since_start = [t0](std::uint64_t t) {
-    return (static_cast<double>(t) - static_cast<double>(t0)) * 1e-9;
-  };
-  std::uint64_t t1 = t0;
-  for (const auto& f : log) t1 = std::max(t1, f.time_ns);
-  r.log_span_s = since_start(t1);
-  const auto period_us = static_cast<std::uint64_t>(std::llround(options.period_s * 1e6));
-  const std::uint32_t command_id = protocol::dbc::kValveCommand.can_id;
-  const std::uint32_t status_id = protocol::dbc::kEcuStatus.can_id;
-
-  app::EcuApp ecu(params, fw::SupervisorConfig{});
+struct Resimulation::State {
+  State(const fw::ControllerParams& params, const ResimOptions& o)
+      : options(o),
+        ecu(params, fw::SupervisorConfig{}),
+        cmd(protocol::dbc::kValveCommand, options, report),
+        sts(protocol::dbc::kEcuStatus, options, report) {}
+  ResimOptions options;
+  ResimReport report;
+  app::EcuApp ecu;
   CapturePort port;
-  std::vector<Stamped> produced_cmd, produced_sts, logged_cmd, logged_sts;
-  for (auto* v : {&produced_cmd, &logged_cmd}) v->reserve(log.size() / 3 + 1);
-  for (auto* v : {&produced_sts, &logged_sts}) v->reserve(log.size() / 30 + 1);
+  MessageComparison cmd, sts;
+  std::optional<std::uint64_t> t0;
+  std::uint64_t t1 = 0;
+};
+
+Resimulation::Resimulation(const fw::ControllerParams& params, const ResimOptions& options,
+                           std::optional<std::uint64_t> t0_ns)
+    : s_(std::make_unique<State>(params, options)) {
+  s_->t0 = t0_ns;
+}
+Resimulation::~Resimulation() = default;
+
+void Resimulation::feed(const sil::LoggedFrame& lf) {
+  State& s = *s_;
+  ResimReport& r = s.report;
+  ++r.frames_in_log;
+  if (!s.t0) s.t0 = lf.time_ns;
+  s.t1 = r.frames_in_log == 1 ? lf.time_ns : std::max(s.t1, lf.time_ns);
+  if (!s.options.iface.empty() && lf.iface != s.options.iface) return;
   // In the log's order, which is the order the recorder received the frames in: a recorder's
   // kernel timestamps can step back by some us between frames of one burst (seen on udp, where
   // sorting by them fed a SYNC before its SENSORS), so they only date the frames.
-  for (const sil::LoggedFrame& lf : log) {
-    if (!options.iface.empty() && lf.iface != options.iface) continue;
-    const hal::CanFrame& f = lf.frame;
-    const double t = since_start(lf.time_ns);
-    const bool ecu_output = !f.extended && (f.id == command_id || f.id == status_id);
-    if (ecu_output && !f.error && !f.rtr) {
-      (f.id == command_id ? logged_cmd : logged_sts).push_back({t, f});
-      continue;
+  const hal::CanFrame& f = lf.frame;
+  const double t = (static_cast<double>(lf.time_ns) - static_cast<double>(*s.t0)) * 1e-9;
+  const std::uint32_t command_id = protocol::dbc::kValveCommand.can_id;
+  const std::uint32_t status_id = protocol::dbc::kEcuStatus.can_id;
+  const bool ecu_output = !f.extended && (f.id == command_id || f.id == status_id);
+  if (ecu_output && !f.error && !f.rtr) {
+    if (f.id == command_id) {
+      s.cmd.logged(t, f);
+    } else {
+      s.sts.logged(t, f);
     }
-    if (f.error || f.rtr) {
-      ++r.not_delivered;
-      continue;
-    }
-    ++r.fed;
-    std::uint32_t step = 0;
-    if (!ecu.on_frame(f, step)) continue;
-    port.sent.clear();
-    ecu.run_cycle(step, static_cast<std::uint64_t>(step) * period_us, port);
-    ++r.cycles;
-    for (const auto& out : port.sent) {
-      if (out.id == command_id) produced_cmd.push_back({t, out});
-      if (out.id == status_id) produced_sts.push_back({t, out});
-    }
+    return;
   }
-  r.logged_commands = logged_cmd.size();
-  r.produced_commands = produced_cmd.size();
-  r.logged_status = logged_sts.size();
-  r.produced_status = produced_sts.size();
-  compare(protocol::dbc::kValveCommand, produced_cmd, logged_cmd, options, r);
-  compare(protocol::dbc::kEcuStatus, produced_sts, logged_sts, options, r);
-  r.ecu = ecu.counters();
+  if (f.error || f.rtr) {
+    ++r.not_delivered;
+    return;
+  }
+  ++r.fed;
+  std::uint32_t step = 0;
+  if (!s.ecu.on_frame(f, step)) return;
+  s.port.sent.clear();
+  const auto period_us = static_cast<std::uint64_t>(std::llround(s.options.period_s * 1e6));
+  s.ecu.run_cycle(step, static_cast<std::uint64_t>(step) * period_us, s.port);
+  ++r.cycles;
+  for (const auto& out : s.port.sent) {
+    if (out.id == command_id) s.cmd.produced(t, out);
+    if (out.id == status_id) s.sts.produced(t, out);
+  }
+}
+
+ResimReport Resimulation::finish() {
+  State& s = *s_;
+  ResimReport& r = s.report;
+  if (s.t0) r.log_span_s = (static_cast<double>(s.t1) - static_cast<double>(*s.t0)) * 1e-9;
+  r.logged_commands = s.cmd.logged_count();
+  r.produced_commands = s.cmd.produced_count();
+  r.logged_status = s.sts.logged_count();
+  r.produced_status = s.sts.produced_count();
+  s.cmd.finish();
+  s.sts.finish();
+  r.ecu = s.ecu.counters();
   return r;
+}
+
+ResimReport resimulate(const std::vector<sil::LoggedFrame>& log, const fw::ControllerParams& params,
+                       const ResimOptions& options) {
+  std::optional<std::uint64_t> t0;
+  for (const auto& f : log) t0 = t0 ? std::min(*t0, f.time_ns) : f.time_ns;
+  Resimulation resim(params, options, t0);
+  for (const auto& f : log) resim.feed(f);
+  return resim.finish();
 }
 
 std::string format_report(const ResimReport& r, const std::string& log_name) {

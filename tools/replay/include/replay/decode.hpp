@@ -15,6 +15,7 @@
 
 #include "sil/candump_log.hpp"
 #include "sil/dbc.hpp"
+#include "sil/frame_source.hpp"
 
 namespace sftc::replay {
 
@@ -35,6 +36,10 @@ struct DecodeStats {
 
 DecodeStats decode_log(const std::vector<sil::LoggedFrame>& log, const sil::Dbc& dbc, const DecodeOptions& options,
                        std::ostream& csv);
+
+/// The same streaming from a source (t from its first frame, with that frame's 6 or 9 digits).
+DecodeStats decode_source(sil::FrameSource& source, const sil::Dbc& dbc,
+                          const DecodeOptions& options, std::ostream& csv);
 
 /// One line for stderr about what was not decoded ("" when everything was).
 std::string describe_skipped(const DecodeStats& stats);

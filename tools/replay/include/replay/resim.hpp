@@ -8,6 +8,7 @@
 // for ECU_STATUS), signal by signal in physical units of the DBC.
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -56,6 +57,25 @@ struct ResimReport {
   bool beyond_tolerance() const;
 };
 
+/// The same, one frame at a time (sftc-replay resim streams the log through it): memory does not
+/// grow with the log, only with how far the logged and resimulated frames of a message drift
+/// apart (bounded). Times are from t0_ns, by default the first frame's time.
+class Resimulation {
+ public:
+  Resimulation(const fw::ControllerParams& params, const ResimOptions& options,
+               std::optional<std::uint64_t> t0_ns = std::nullopt);
+  ~Resimulation();
+  Resimulation(const Resimulation&) = delete;
+  Resimulation& operator=(const Resimulation&) = delete;
+  void feed(const sil::LoggedFrame& frame);
+  ResimReport finish();
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
+};
+
+/// A whole log in memory (times from its earliest frame).
 ResimReport resimulate(const std::vector<sil::LoggedFrame>& log, const fw::ControllerParams& params,
                        const ResimOptions& options);
 
