@@ -1,5 +1,6 @@
 # sftc-replay and the log/DBC readers (issue 5). Unit tests (Catch2) plus scripts against the real
 # clients: python-can (Debian's, at /usr/bin/python3) and lockstep SIL runs over the loopback bus.
+find_package(ZLIB REQUIRED)  # test_blf_gzip.cpp makes gzip input
 set(replay_fixture_dbc ${CMAKE_CURRENT_SOURCE_DIR}/data/fixture.dbc)
 set(replay_fixture_json ${CMAKE_CURRENT_BINARY_DIR}/fixture_dbc.json)
 add_custom_command(OUTPUT ${replay_fixture_json}
@@ -14,7 +15,8 @@ add_executable(sftc_replay_tests
   test_asc_reader.cpp
   test_dbc.cpp
   test_resim.cpp
-  test_decode_play.cpp)
+  test_decode_play.cpp
+  test_blf_gzip.cpp)
 add_dependencies(sftc_replay_tests sftc_replay_fixture_json sftc_protocol_dbc_json)
 target_compile_definitions(sftc_replay_tests PRIVATE
   SFTC_SUSPENSION_DBC="${PROJECT_SOURCE_DIR}/sil/protocol/suspension.dbc"
@@ -22,7 +24,7 @@ target_compile_definitions(sftc_replay_tests PRIVATE
   SFTC_FIXTURE_DBC="${replay_fixture_dbc}"
   SFTC_FIXTURE_DBC_JSON="${replay_fixture_json}")
 target_link_libraries(sftc_replay_tests PRIVATE
-  sftc_replay_core sftc_sil_core nlohmann_json::nlohmann_json sftc_catch_main sftc_warnings)
+  sftc_replay_core sftc_sil_core nlohmann_json::nlohmann_json ZLIB::ZLIB sftc_catch_main sftc_warnings)
 catch_discover_tests(sftc_replay_tests)
 
 # Lockstep SIL runs over udp resimulate bit-identically (the issue's acceptance), also after

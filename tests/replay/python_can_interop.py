@@ -4,6 +4,8 @@
      messages (classic std/ext, FD with BRS/ESI, remote, error, empty, 64 bytes, Rx/Tx);
   2. `sftc-replay convert` reads each (our readers) and writes candump (our writer);
   3. python-can reads our output and must get the same frames it gets from its own files.
+  4. python-can's BLFWriter file through our BLF reader, and our BLF and ASC writers (from
+     python-can's .log) through python-can's BLFReader and ASCReader: the same frames.
 Also a hand-written candump file with the forms python-can does not write (9 fractional digits,
 '.' separators, FD flags with FDF, remote frames with a length) goes through our writer and is read
 by python-can as the same frames. Exit 0 ok, 1 mismatch, 77 python-can missing."""
@@ -39,12 +41,13 @@ def messages():
 
 
 def key(msg, with_channel=True):
-    """What 'the same frame' means: everything python-can reports about it."""
+    """What 'the same frame' means: everything python-can reports about it (a remote frame's data
+    is not part of it: python-can's BLFReader returns DLC zero bytes for one)."""
     k = (round(msg.timestamp * 1e6), msg.is_error_frame)
     if msg.is_error_frame:
         return k
-    k += (msg.arbitration_id, msg.is_extended_id, msg.is_fd, msg.is_remote_frame, msg.dlc, bytes(msg.data),
-          msg.is_rx)
+    k += (msg.arbitration_id, msg.is_extended_id, msg.is_fd, msg.is_remote_frame, msg.dlc,
+          b"" if msg.is_remote_frame else bytes(msg.data), msg.is_rx)
     if msg.is_fd:
         k += (msg.bitrate_switch, msg.error_state_indicator)
     if with_channel:
@@ -95,6 +98,24 @@ def main():
             ok = same(os.path.basename(source), theirs, mine, with_channel=False) and ok
         else:
             ok = same(os.path.basename(source), theirs, mine) and ok
+
+    # BLF and ASC both ways: python-can's BLFWriter file through our reader (to candump), and our
+    # BLF and ASC writers (from python-can's .log) through python-can's readers.
+    pc_blf = os.path.join(args.work, "python-can.blf")
+    w = can.BLFWriter(pc_blf)
+    for m in messages():
+        w.on_message_received(m)
+    w.stop()
+    ours = pc_blf + ".ours.log"
+    subprocess.run([args.replay, "convert", pc_blf, ours], check=True)
+    # BLF numbers channels from 1 and has no interface names: compare without channel.
+    ok = same("python-can.blf", list(can.BLFReader(pc_blf)), list(can.CanutilsLogReader(ours)), False) and ok
+    theirs = list(can.LogReader(pc_log))
+    for suffix, reader in ((".blf", can.BLFReader), (".asc", can.ASCReader)):
+        ours = pc_log + ".ours" + suffix
+        subprocess.run([args.replay, "convert", pc_log, ours], check=True)
+        mine = list(reader(ours))  # our ASC times are the log's own (absolute), as python-can reads them
+        ok = same("our " + suffix[1:] + " of python-can.log", theirs, mine, False) and ok
 
     # The candump forms python-can does not write, through our writer.
     hand = os.path.join(args.work, "forms.log")
