@@ -11,11 +11,17 @@ add_library(sftc_fuzz_can_log STATIC
   ${PROJECT_SOURCE_DIR}/sil/src/candump_log.cpp
   ${PROJECT_SOURCE_DIR}/sil/src/asc_log.cpp
   ${PROJECT_SOURCE_DIR}/sil/src/can_log.cpp
-  ${PROJECT_SOURCE_DIR}/sil/src/dbc.cpp)
+  ${PROJECT_SOURCE_DIR}/sil/src/dbc.cpp
+  ${PROJECT_SOURCE_DIR}/sil/src/byte_input.cpp
+  ${PROJECT_SOURCE_DIR}/sil/src/frame_source.cpp
+  ${PROJECT_SOURCE_DIR}/sil/src/blf_log.cpp
+  ${PROJECT_SOURCE_DIR}/sil/src/trc_log.cpp
+  ${PROJECT_SOURCE_DIR}/sil/src/frame_sink.cpp)
+find_package(ZLIB REQUIRED)
 target_include_directories(sftc_fuzz_can_log PUBLIC ${PROJECT_SOURCE_DIR}/sil/include)
-target_link_libraries(sftc_fuzz_can_log PUBLIC sftc_hal PRIVATE sftc_warnings)
+target_link_libraries(sftc_fuzz_can_log PUBLIC sftc_hal ZLIB::ZLIB PRIVATE sftc_warnings)
 
-foreach(target IN ITEMS fuzz_candump_line fuzz_asc_line fuzz_dbc fuzz_frame_decoders)
+foreach(target IN ITEMS fuzz_candump_line fuzz_asc_line fuzz_dbc fuzz_frame_decoders fuzz_blf fuzz_gzip)
   add_executable(${target} ${target}.cpp)
   target_compile_options(${target} PRIVATE ${sftc_fuzz_flags})
   target_link_options(${target} PRIVATE ${sftc_fuzz_flags})
@@ -24,5 +30,8 @@ endforeach()
 target_link_libraries(fuzz_candump_line PRIVATE sftc_fuzz_can_log)
 target_link_libraries(fuzz_asc_line PRIVATE sftc_fuzz_can_log)
 target_link_libraries(fuzz_dbc PRIVATE sftc_fuzz_can_log)
+target_link_libraries(fuzz_blf PRIVATE sftc_fuzz_can_log)
+target_link_libraries(fuzz_gzip PRIVATE sftc_fuzz_can_log)
 target_link_libraries(fuzz_frame_decoders PRIVATE sftc_protocol)
-add_custom_target(sftc_fuzz_targets DEPENDS fuzz_candump_line fuzz_asc_line fuzz_dbc fuzz_frame_decoders)
+add_custom_target(sftc_fuzz_targets DEPENDS fuzz_candump_line fuzz_asc_line fuzz_dbc fuzz_frame_decoders fuzz_blf
+                  fuzz_gzip)
