@@ -2,13 +2,13 @@
 # Builds the libFuzzer targets of tests/fuzz (preset `fuzz`: clang++-14, ASan + UBSan) and runs
 # each for a bounded time from its seed corpus tests/fuzz/corpus/<target>/. Fails on any crash,
 # sanitizer report, leak, timeout or out-of-memory; the input that did it is left in
-# build/fuzz/artifacts/. Usage: tools/fuzz.sh [SECONDS_PER_TARGET (default 20)] [TARGET ...]
+# build/fuzz/artifacts/. Usage: tools/fuzz [SECONDS_PER_TARGET (default 20)] [TARGET ...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-20}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(fuzz_candump_line fuzz_asc_line fuzz_dbc fuzz_frame_decoders)
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_candump_line fuzz_asc_line fuzz_dbc fuzz_frame_decoders fuzz_blf fuzz_gzip)
 command -v clang++-14 >/dev/null || { echo "tools/fuzz.sh: clang++-14 is missing (tools/ensure-deps.sh installs it)" >&2; exit 1; }
 echo "== configure + build: fuzz" >&2
 cmake --preset fuzz >/dev/null
@@ -25,7 +25,7 @@ for t in "${targets[@]}"; do
   if ! build/fuzz/tests/fuzz/"$t" "$work" "tests/fuzz/corpus/$t" -max_total_time="$seconds" -timeout=10 \
       -rss_limit_mb=2048 -max_len=4096 -print_final_stats=1 -artifact_prefix="build/fuzz/artifacts/$t-" \
       >"build/fuzz/$t.log" 2>&1; then
-    echo "tools/fuzz.sh: $t FAILED (build/fuzz/$t.log, artifacts in build/fuzz/artifacts/):" >&2
+    echo "tools/fuzz: $t FAILED (build/fuzz/$t.log, artifacts in build/fuzz/artifacts/):" >&2
     grep -E "ERROR|runtime error|SUMMARY|Test unit written" "build/fuzz/$t.log" | head -20 >&2 || tail -30 "build/fuzz/$t.log" >&2
     failed=1
   else

@@ -14,15 +14,17 @@ add_custom_target(sftc_canlog_fixture_json DEPENDS ${canlog_fixture_json})
 add_executable(sftc_canlog_tests
   canlog/test_candump_log.cpp
   canlog/test_asc_reader.cpp
-  canlog/test_dbc.cpp)
+  canlog/test_dbc.cpp
+  canlog/test_blf_gzip.cpp)
 add_dependencies(sftc_canlog_tests sftc_canlog_fixture_json sftc_protocol_dbc_json)
 target_compile_definitions(sftc_canlog_tests PRIVATE
   SFTC_SUSPENSION_DBC="${sftc_dbc}"
   SFTC_SUSPENSION_DBC_JSON="${PROJECT_BINARY_DIR}/tests/firmware/protocol/suspension_dbc.json"
   SFTC_FIXTURE_DBC="${canlog_fixture_dbc}"
   SFTC_FIXTURE_DBC_JSON="${canlog_fixture_json}")
+find_package(ZLIB REQUIRED)  # test_blf_gzip.cpp makes gzip input
 target_link_libraries(sftc_canlog_tests PRIVATE
-  sftc_canlog sftc_ecu_app nlohmann_json::nlohmann_json sftc_catch_main sftc_warnings)
+  sftc_canlog sftc_ecu_app nlohmann_json::nlohmann_json ZLIB::ZLIB sftc_catch_main sftc_warnings)
 catch_discover_tests(sftc_canlog_tests)
 
 add_executable(sftc_experiment_tests

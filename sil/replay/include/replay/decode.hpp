@@ -1,6 +1,6 @@
 #pragma once
 // sftc-replay decode: a log's frames as physical signal values through a DBC (parsed at run time,
-// canlog/dbc.hpp), like `cantools decode`, as CSV:
+// sil/dbc.hpp), like `cantools decode`, as CSV:
 //   wide (default)  t,<one column per DBC signal, DBC order>: one row per decoded frame, cells of
 //                   signals the frame does not carry left empty
 //   long            t,id,message,signal,value: one row per signal of each decoded frame
@@ -15,6 +15,7 @@
 
 #include "canlog/candump_log.hpp"
 #include "canlog/dbc.hpp"
+#include "canlog/frame_source.hpp"
 
 namespace sftc::replay {
 
@@ -35,6 +36,10 @@ struct DecodeStats {
 
 DecodeStats decode_log(const std::vector<sil::LoggedFrame>& log, const sil::Dbc& dbc, const DecodeOptions& options,
                        std::ostream& csv);
+
+/// The same streaming from a source (t from its first frame, with that frame's 6 or 9 digits).
+DecodeStats decode_source(sil::FrameSource& source, const sil::Dbc& dbc,
+                          const DecodeOptions& options, std::ostream& csv);
 
 /// One line for stderr about what was not decoded ("" when everything was).
 std::string describe_skipped(const DecodeStats& stats);
