@@ -13,7 +13,8 @@ constexpr std::uint64_t kSensorStream = 0x5EB5'0A5E'D00D'F00DULL;
 
 bool SensorSpec::enabled() const {
   for (const auto& c : channel) {
-    if (c.noise_sigma != 0 || c.bias != 0 || c.delay_samples != 0 || c.bandwidth_hz != 0) return true;
+    if (c.noise_sigma != 0 || c.bias != 0 || c.delay_samples != 0 || c.bandwidth_hz != 0)
+      return true;
   }
   return false;
 }
@@ -93,7 +94,8 @@ Outputs SensorModel::measure(const Outputs& y_true) {
       y[row] = signal + c.bias + c.noise_sigma * white;
       continue;
     }
-    // The filters start settled: on the first signal sample and with noise at its stationary spread.
+    // The filters start settled: on the first signal sample and with noise at its stationary
+    // spread.
     signal_state_[row] = samples_ == 0 ? signal : a * signal_state_[row] + (1.0 - a) * signal;
     noise_state_[row] = samples_ == 0 ? white : a * noise_state_[row] + noise_gain_[i] * white;
     y[row] = signal_state_[row] + c.bias + c.noise_sigma * noise_state_[row];

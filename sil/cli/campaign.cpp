@@ -17,10 +17,10 @@
 #include <mutex>
 #include <thread>
 
-#include "report/campaign_report.hpp"
 #include "commands.hpp"
 #include "experiment/controller_variant.hpp"
 #include "experiment/experiment.hpp"
+#include "report/campaign_report.hpp"
 #include "report/run_output.hpp"
 
 #ifndef SFTC_SOURCE_DIR
@@ -86,7 +86,8 @@ std::string shell_quote(const std::string& s) {
 PlotOutcome run_plots(const std::string& dir) {
   PlotOutcome p;
   const char* env = std::getenv("SFTC_PLOT_SCRIPT");
-  const std::string script = env != nullptr ? env : std::string(SFTC_SOURCE_DIR) + "/tools/plots/plot_figures.py";
+  const std::string script =
+      env != nullptr ? env : std::string(SFTC_SOURCE_DIR) + "/tools/plots/plot_figures.py";
   if (!fs::is_regular_file(script)) {
     p.message = "plot script not found: " + script;
     return p;
@@ -137,8 +138,10 @@ int campaign_command(const CampaignOptions& o) {
     return scenario == "synchronous-faults" ? 50 : 10;
   };
 
-  const auto wanted = [](const std::vector<std::string>& subset, const std::string& name, const char* always) {
-    return subset.empty() || name == always || std::find(subset.begin(), subset.end(), name) != subset.end();
+  const auto wanted = [](const std::vector<std::string>& subset, const std::string& name,
+                         const char* always) {
+    return subset.empty() || name == always ||
+           std::find(subset.begin(), subset.end(), name) != subset.end();
   };
   for (const std::string& s : o.scenarios) {
     if (!builtin_scenario(s)) {
@@ -148,7 +151,8 @@ int campaign_command(const CampaignOptions& o) {
   }
   for (const std::string& c : o.controllers) {
     if (!controller_variant(c, o.tau_s)) {
-      std::cerr << "error: --controllers: unknown controller '" << c << "'; expected " << controller_variant_list() << "\n";
+      std::cerr << "error: --controllers: unknown controller '" << c << "'; expected "
+                << controller_variant_list() << "\n";
       return 2;
     }
   }
@@ -181,7 +185,8 @@ int campaign_command(const CampaignOptions& o) {
   std::error_code ec;
   fs::remove_all(fs::path(o.out_dir) / "runs", ec);
   if (ec) {
-    std::cerr << "error: " << (fs::path(o.out_dir) / "runs").string() << ": cannot clear: " << ec.message() << "\n";
+    std::cerr << "error: " << (fs::path(o.out_dir) / "runs").string()
+              << ": cannot clear: " << ec.message() << "\n";
     return 2;
   }
   const std::size_t total = phase1.size() + phase2.size() + phase3.size();
@@ -190,17 +195,18 @@ int campaign_command(const CampaignOptions& o) {
   std::mutex mutex;
   std::vector<RunRecord> records;
   std::vector<std::string> errors;
-  std::map<std::string, RunResult> nominal_runs;                      // by controller
+  std::map<std::string, RunResult> nominal_runs;                     // by controller
   std::map<std::pair<std::string, std::uint64_t>, Metrics> passive;  // by scenario, seed
 
   const auto experiment = [&](const Job& j) {
-    return make_experiment(scenarios.at(j.scenario), j.controller, j.seed == 0 ? 1 : j.seed, o.tau_s, o.period_s,
-                           {});
+    return make_experiment(scenarios.at(j.scenario), j.controller, j.seed == 0 ? 1 : j.seed,
+                           o.tau_s, o.period_s, {});
   };
-  const auto finish = [&](const Job& j, const Experiment& e, const RunResult& run, const Metrics& pm,
-                          const RunResult* nominal) {
+  const auto finish = [&](const Job& j, const Experiment& e, const RunResult& run,
+                          const Metrics& pm, const RunResult* nominal) {
     const RunRecord rec = make_record(e, run, pm, nominal);
-    const fs::path dir = fs::path(o.out_dir) / "runs" / j.controller / j.scenario / ("seed-" + std::to_string(j.seed));
+    const fs::path dir = fs::path(o.out_dir) / "runs" / j.controller / j.scenario /
+                         ("seed-" + std::to_string(j.seed));
     write_run_files(dir.string(), rec, j.seed <= 1 ? &run.trace : nullptr);
     const std::lock_guard<std::mutex> lock(mutex);
     records.push_back(rec);
@@ -210,7 +216,8 @@ int campaign_command(const CampaignOptions& o) {
       body();
     } catch (const std::exception& e) {
       const std::lock_guard<std::mutex> lock(mutex);
-      errors.push_back(j.controller + "/" + j.scenario + "/seed-" + std::to_string(j.seed) + ": " + e.what());
+      errors.push_back(j.controller + "/" + j.scenario + "/seed-" + std::to_string(j.seed) + ": " +
+                       e.what());
     }
     progress.tick();
   };
@@ -220,7 +227,8 @@ int campaign_command(const CampaignOptions& o) {
   parallel_for(phase1.size(), jobs, [&](std::size_t i) {
     guarded(phase1[i], [&] { phase1_runs[i] = run_in_process(run_config(experiment(phase1[i]))); });
   });
-  for (std::size_t i = 0; i < phase1.size(); ++i) nominal_runs[phase1[i].controller] = std::move(phase1_runs[i]);
+  for (std::size_t i = 0; i < phase1.size(); ++i)
+    nominal_runs[phase1[i].controller] = std::move(phase1_runs[i]);
   if (nominal_runs.count("passive") != 0 && errors.empty()) {
     const Metrics pm = compute_metrics(nominal_runs.at("passive").trace);
     passive[{"nominal", 0}] = pm;
@@ -268,7 +276,7 @@ int campaign_command(const CampaignOptions& o) {
   info.jobs = jobs;
   info.elapsed_s = progress.elapsed_s();
   info.errors = errors;
-  info.seeds = o.quick ? "1..3 (--quick)"
+  info.seeds = o.quick   ? "1..3 (--quick)"
                : o.seeds ? "1.." + std::to_string(*o.seeds)
                          : "1..10, synchronous-faults 1..50";
   PlotOutcome plots;
@@ -287,9 +295,11 @@ int campaign_command(const CampaignOptions& o) {
     std::cerr << "error: " << report_path << ": cannot write\n";
     return 2;
   }
-  const auto diverged = std::count_if(records.begin(), records.end(), [](const RunRecord& r) { return !r.finite; });
-  std::fprintf(stderr, "campaign: %zu runs, %zd non-finite, %zu errors, %.1f s; wrote %s\n", records.size(),
-               static_cast<std::ptrdiff_t>(diverged), errors.size(), info.elapsed_s, report_path.c_str());
+  const auto diverged =
+      std::count_if(records.begin(), records.end(), [](const RunRecord& r) { return !r.finite; });
+  std::fprintf(stderr, "campaign: %zu runs, %zd non-finite, %zu errors, %.1f s; wrote %s\n",
+               records.size(), static_cast<std::ptrdiff_t>(diverged), errors.size(), info.elapsed_s,
+               report_path.c_str());
   for (const auto& e : errors) std::cerr << "error: " << e << "\n";
   if (!errors.empty()) return 2;
   if (diverged > 0) return 1;

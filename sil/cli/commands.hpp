@@ -27,8 +27,9 @@ int plant_command(const PlantCliOptions& options);
 
 struct CampaignOptions {
   std::string out_dir = "out/campaign";
-  std::optional<int> seeds;  ///< seeds per uncertain scenario; default 50 synchronous-faults, 10 others
-  unsigned jobs = 0;         ///< 0: hardware concurrency
+  std::optional<int>
+      seeds;          ///< seeds per uncertain scenario; default 50 synchronous-faults, 10 others
+  unsigned jobs = 0;  ///< 0: hardware concurrency
   double tau_s = kDefaultTau;
   double period_s = kDefaultPeriod;
   /// Subsets (empty = all). nominal and passive always run: they are every run's references.

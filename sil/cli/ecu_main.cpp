@@ -9,28 +9,31 @@
 
 #include "app/ecu_app.hpp"
 #include "app/lockstep_ecu.hpp"
+#include "bus/realtime_loops.hpp"
+#include "experiment/experiment.hpp"
 #include "hal/linux/bus_factory.hpp"
 #include "hal/linux/realtime.hpp"
-#include "experiment/experiment.hpp"
 #include "node_options.hpp"
-#include "bus/realtime_loops.hpp"
 
 using namespace sftc;
 
 namespace {
 volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int /*signal*/) { g_stop = 1; }
+void on_signal(int /*signal*/) {
+  g_stop = 1;
+}
 constexpr int kIdleTimeout_ms = 10000;  // no frame for this long: the plant is gone, exit
 
 void print_counters(const app::EcuApp& ecu) {
   const auto& c = ecu.counters();
-  std::cerr << "sftc-ecu: " << c.commands_sent << " commands, " << c.sensor_frames << " sensor frames, rejected "
-            << c.bad_crc << " crc / " << c.bad_counter << " counter / " << c.out_of_range << " range, "
-            << c.missed_cycles << " missed cycles\n";
+  std::cerr << "sftc-ecu: " << c.commands_sent << " commands, " << c.sensor_frames
+            << " sensor frames, rejected " << c.bad_crc << " crc / " << c.bad_counter
+            << " counter / " << c.out_of_range << " range, " << c.missed_cycles
+            << " missed cycles\n";
 }
 
-int run_realtime(app::EcuApp& ecu, hal::PollableCanPort& port, std::uint64_t period_us, std::uint64_t window_us,
-                 int priority, const sil::NodeOptions& opt) {
+int run_realtime(app::EcuApp& ecu, hal::PollableCanPort& port, std::uint64_t period_us,
+                 std::uint64_t window_us, int priority, const sil::NodeOptions& opt) {
   hal::rt::enter_realtime("sftc-ecu", priority);
   sil::EcuRealtimeOptions o;
   o.period_us = period_us;
@@ -38,15 +41,18 @@ int run_realtime(app::EcuApp& ecu, hal::PollableCanPort& port, std::uint64_t per
   sil::EcuRealtimeReport r;
   sil::run_ecu_realtime(ecu, port, o, g_stop, r);
   print_counters(ecu);
-  std::cerr << "sftc-ecu: realtime " << r.cycles << " cycles, " << r.missed_deadlines << " missed deadlines, "
-            << r.stale_cycles << " without a fresh sensor frame; wake lateness " << r.wake_lateness_us.summary()
+  std::cerr << "sftc-ecu: realtime " << r.cycles << " cycles, " << r.missed_deadlines
+            << " missed deadlines, " << r.stale_cycles
+            << " without a fresh sensor frame; wake lateness " << r.wake_lateness_us.summary()
             << "; compute " << r.compute_us.summary() << "\n";
   if (opt.run.out_dir) {
     std::filesystem::create_directories(*opt.run.out_dir);
     std::ofstream j(*opt.run.out_dir + "/ecu_timing.json");
     j << "{\"cycles\": " << r.cycles << ", \"missed_deadlines\": " << r.missed_deadlines
-      << ", \"stale_cycles\": " << r.stale_cycles << ",\n \"wake_lateness_us\": " << r.wake_lateness_us.json()
-      << ",\n \"period_us\": " << r.period_us.json() << ",\n \"compute_us\": " << r.compute_us.json() << "}\n";
+      << ", \"stale_cycles\": " << r.stale_cycles
+      << ",\n \"wake_lateness_us\": " << r.wake_lateness_us.json()
+      << ",\n \"period_us\": " << r.period_us.json()
+      << ",\n \"compute_us\": " << r.compute_us.json() << "}\n";
   }
   return 0;
 }
@@ -54,7 +60,8 @@ int run_realtime(app::EcuApp& ecu, hal::PollableCanPort& port, std::uint64_t per
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"sftc-ecu: the firmware core behind the HAL, on a CAN bus (lockstep: one step per SYNC)"};
+  CLI::App app{
+      "sftc-ecu: the firmware core behind the HAL, on a CAN bus (lockstep: one step per SYNC)"};
   sil::NodeOptions opt;
   opt.add_to(app);
   std::string mode = "lockstep";
@@ -63,9 +70,11 @@ int main(int argc, char** argv) {
   int priority = 80;
   app.add_option("--priority", priority, "SCHED_FIFO priority in realtime mode (when permitted)");
   std::uint64_t window_us = 500;
-  app.add_option("--sensor-window", window_us, "realtime: wait after a deadline for its SENSORS frame [us]");
-  app.footer("Realtime writes DIR/ecu_timing.json (with --out). Exit status: 0 stopped by SIGINT/SIGTERM "
-             "or idle (realtime: the plant went quiet), 2 usage or bus error.");
+  app.add_option("--sensor-window", window_us,
+                 "realtime: wait after a deadline for its SENSORS frame [us]");
+  app.footer(
+      "Realtime writes DIR/ecu_timing.json (with --out). Exit status: 0 stopped by SIGINT/SIGTERM "
+      "or idle (realtime: the plant went quiet), 2 usage or bus error.");
   CLI11_PARSE(app, argc, argv);
   opt.finish();
   if (!opt.run.controller) opt.run.controller = "apid-smc";
@@ -75,7 +84,8 @@ int main(int argc, char** argv) {
   std::string error;
   const auto bus = hal::parse_bus_argument(opt.bus, error);
   if (!bus || bus->kind == hal::BusKind::kInProcess) {
-    std::cerr << "sftc-ecu: --bus " << opt.bus << ": " << (bus ? "inproc needs one process (sftc-sil run --bus inproc)" : error) << "\n";
+    std::cerr << "sftc-ecu: --bus " << opt.bus << ": "
+              << (bus ? "inproc needs one process (sftc-sil run --bus inproc)" : error) << "\n";
     return 2;
   }
   auto port = hal::open_bus_port(*bus, {}, error);

@@ -16,7 +16,8 @@ namespace {
 
 std::string scenario_names() {
   std::string s;
-  for (const char* const* n = builtin_scenario_names(); *n != nullptr; ++n) s += (s.empty() ? "" : ", ") + std::string(*n);
+  for (const char* const* n = builtin_scenario_names(); *n != nullptr; ++n)
+    s += (s.empty() ? "" : ", ") + std::string(*n);
   return s;
 }
 
@@ -34,23 +35,26 @@ std::string wrapped(const std::vector<std::string>& items, const std::string& in
 }
 
 const char* const kExitCodes =
-    "Exit status: 0 ok, 1 a run went non-finite (diverged; outputs still written), 2 usage or input error.";
+    "Exit status: 0 ok, 1 a run went non-finite (diverged; outputs still written), 2 usage or "
+    "input error.";
 
 std::string run_footer() {
-  return "Built-in scenarios: " + scenario_names() +
-         ".\nScenario file (TOML) keys:\n" + wrapped(scenario_file_keys(), "  ") +
-         "\n\nControllers: " + controller_variant_list() +
-         " (apid-smc = the product law with fault handling; apid-smc-realloc = rho-hat re-allocation only;"
+  return "Built-in scenarios: " + scenario_names() + ".\nScenario file (TOML) keys:\n" +
+         wrapped(scenario_file_keys(), "  ") + "\n\nControllers: " + controller_variant_list() +
+         " (apid-smc = the product law with fault handling; apid-smc-realloc = rho-hat "
+         "re-allocation only;"
          " apid-smc-nofa = the paper's law with the ECU guards, no fault handling).\n"
          "Controller parameter keys (--set key=value, [gains] in a scenario file):\n" +
          wrapped(controller_param_keys(), "  ") +
-         "\n\nOutputs: DIR/trace.csv (every 1 ms), DIR/metrics.json; summary table on stdout.\n" + kExitCodes;
+         "\n\nOutputs: DIR/trace.csv (every 1 ms), DIR/metrics.json; summary table on stdout.\n" +
+         kExitCodes;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"suspension-ftc SIL runner: the 22-state plant and the firmware core in one process"};
+  CLI::App app{
+      "suspension-ftc SIL runner: the 22-state plant and the firmware core in one process"};
   app.require_subcommand(1);
   app.footer(std::string("Run `sftc-sil SUBCOMMAND --help` for each subcommand.\n") + kExitCodes);
 
@@ -58,23 +62,33 @@ int main(int argc, char** argv) {
   std::string controller, out_dir;
   std::uint64_t seed = 1;
   double duration = 0;
-  auto* r = app.add_subcommand("run", "one scenario with one controller (plus its passive/nominal references)");
-  r->add_option("--scenario", run.scenario, "built-in scenario name or TOML scenario file")->required();
-  auto* o_controller = r->add_option("--controller", controller, controller_variant_list() +
-                                                                    " (required unless the file names one)");
-  auto* o_seed = r->add_option("--seed", seed, "seed of the uncertain parameters (default: the file's, else 1)");
-  auto* o_duration = r->add_option("--duration", duration, "simulated time [s] (default: the scenario's, 10)");
-  r->add_option("--tau", run.tau_s, "spool time constant [s], plant nominal and controller (default 1/30)");
+  auto* r = app.add_subcommand(
+      "run", "one scenario with one controller (plus its passive/nominal references)");
+  r->add_option("--scenario", run.scenario, "built-in scenario name or TOML scenario file")
+      ->required();
+  auto* o_controller =
+      r->add_option("--controller", controller,
+                    controller_variant_list() + " (required unless the file names one)");
+  auto* o_seed = r->add_option("--seed", seed,
+                               "seed of the uncertain parameters (default: the file's, else 1)");
+  auto* o_duration =
+      r->add_option("--duration", duration, "simulated time [s] (default: the scenario's, 10)");
+  r->add_option("--tau", run.tau_s,
+                "spool time constant [s], plant nominal and controller (default 1/30)");
   r->add_option("--period", run.period_s, "control period [s] (default 1e-3; 1e-4 = the paper's)");
-  auto* o_out = r->add_option("--out", out_dir, "output folder (default out/run/<scenario>-<controller>)");
+  auto* o_out =
+      r->add_option("--out", out_dir, "output folder (default out/run/<scenario>-<controller>)");
   r->add_option("--set", run.sets, "controller parameter override key=value (repeatable)");
-  r->add_option("--mode", run.mode,
-                "lockstep (default: the plant owns simulated time, as fast as the pair runs) or "
-                "realtime (both processes on the wall clock; DIR/ecu_timing.json, DIR/bus_latency.json)")
+  r->add_option(
+       "--mode", run.mode,
+       "lockstep (default: the plant owns simulated time, as fast as the pair runs) or "
+       "realtime (both processes on the wall clock; DIR/ecu_timing.json, DIR/bus_latency.json)")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
-  r->add_option("--inject", run.inject,
-                "fault between plant and ECU through sftc-can-proxy, repeatable: KIND:MESSAGE@FIRST[-LAST] "
-                "(KIND drop|crc|repeat|jump|range|delay; MESSAGE sensors|sync|command|status; frame indices)");
+  r->add_option(
+      "--inject", run.inject,
+      "fault between plant and ECU through sftc-can-proxy, repeatable: KIND:MESSAGE@FIRST[-LAST] "
+      "(KIND drop|crc|repeat|jump|range|delay; MESSAGE sensors|sync|command|status; frame "
+      "indices)");
   r->add_option("--sensors", run.sensors,
                 "sensor emulation: off or datasheet (noise of a production sensor set, README "
                 "\"Sensor emulation\"); default: the scenario's [sensors], else off")
@@ -89,27 +103,38 @@ int main(int argc, char** argv) {
   PlantCliOptions plant;
   std::string valves;
   bool no_road = false;
-  auto* p = app.add_subcommand("plant", "the plant alone, open loop, nominal vehicle, from a valve CSV");
-  auto* o_valves = p->add_option("--valves", valves,
-                                 "CSV with header t,u_fr,u_fl,u_rr,u_rl (spool commands [m], zero-order hold "
-                                 "at each RK4 step start; zero before the first row); omit for u = 0");
+  auto* p =
+      app.add_subcommand("plant", "the plant alone, open loop, nominal vehicle, from a valve CSV");
+  auto* o_valves =
+      p->add_option("--valves", valves,
+                    "CSV with header t,u_fr,u_fl,u_rr,u_rl (spool commands [m], zero-order hold "
+                    "at each RK4 step start; zero before the first row); omit for u = 0");
   p->add_flag("--no-road", no_road, "road heights identically zero");
   p->add_option("--duration", plant.duration_s, "simulated time [s] (default 1)");
   p->add_option("--tau", plant.tau_s, "spool time constant [s] (default 1/30)");
   p->add_option("--step", plant.step_s, "RK4 step [s] (default 1e-4)");
   p->add_option("--out", plant.out_dir, "output folder (default out/plant)");
-  p->footer("Writes DIR/trace.csv: columns t,x1,...,x22, one row per 1 ms (the state after round(t/h) steps), "
-            "%.17g.\nSame conventions as tests/plant/reference/plant_reference.py.\n" + std::string(kExitCodes));
+  p->footer(
+      "Writes DIR/trace.csv: columns t,x1,...,x22, one row per 1 ms (the state after round(t/h) "
+      "steps), "
+      "%.17g.\nSame conventions as tests/plant/reference/plant_reference.py.\n" +
+      std::string(kExitCodes));
 
   CampaignOptions campaign;
   int seeds = 0;
-  auto* c = app.add_subcommand("campaign", "every controller x built-in scenario (x seeds), in parallel, report.md");
-  c->add_option("--out", campaign.out_dir, "output folder (default out/campaign; its runs/ is replaced)");
-  auto* o_seeds = c->add_option("--seeds", seeds, "seeds 1..N per uncertain scenario (default 50 for "
-                                                  "synchronous-faults, 10 for the others)");
-  c->add_option("--scenarios", campaign.scenarios, "only these built-in scenarios (comma-separated or "
-                                                   "repeated; nominal always runs)")->delimiter(',');
-  c->add_option("--controllers", campaign.controllers, "only these controllers (passive always runs)")
+  auto* c = app.add_subcommand(
+      "campaign", "every controller x built-in scenario (x seeds), in parallel, report.md");
+  c->add_option("--out", campaign.out_dir,
+                "output folder (default out/campaign; its runs/ is replaced)");
+  auto* o_seeds = c->add_option("--seeds", seeds,
+                                "seeds 1..N per uncertain scenario (default 50 for "
+                                "synchronous-faults, 10 for the others)");
+  c->add_option("--scenarios", campaign.scenarios,
+                "only these built-in scenarios (comma-separated or "
+                "repeated; nominal always runs)")
+      ->delimiter(',');
+  c->add_option("--controllers", campaign.controllers,
+                "only these controllers (passive always runs)")
       ->delimiter(',');
   c->add_option("--jobs", campaign.jobs, "worker threads (default: hardware concurrency)");
   c->add_option("--tau", campaign.tau_s, "spool time constant [s] (default 1/30)");
@@ -118,12 +143,15 @@ int main(int argc, char** argv) {
   bool no_plots = false;
   c->add_flag("--no-plots", no_plots, "do not run tools/plots/plot_figures.py");
   c->add_flag("--require-plots", campaign.require_plots, "exit 3 if the plots fail");
-  c->footer("Controllers: " + controller_variant_list() + ". Scenarios: " + scenario_names() +
-            ".\nWrites DIR/runs/<controller>/<scenario>/seed-<N>/{metrics.json, trace.csv (seed 1 and "
-            "deterministic runs, seed-0, only)}, DIR/report.md and, via plot_figures.py (SFTC_PLOT_SCRIPT "
-            "overrides its path), DIR/figs/.\n"
-            "Exit status: 0 all runs finite, 1 some run non-finite (report still written), 2 usage or I/O "
-            "error, 3 --require-plots and the plots failed.");
+  c->footer(
+      "Controllers: " + controller_variant_list() + ". Scenarios: " + scenario_names() +
+      ".\nWrites DIR/runs/<controller>/<scenario>/seed-<N>/{metrics.json, trace.csv (seed 1 and "
+      "deterministic runs, seed-0, only)}, DIR/report.md and, via plot_figures.py "
+      "(SFTC_PLOT_SCRIPT "
+      "overrides its path), DIR/figs/.\n"
+      "Exit status: 0 all runs finite, 1 some run non-finite (report still written), 2 usage or "
+      "I/O "
+      "error, 3 --require-plots and the plots failed.");
 
   try {
     app.parse(argc, argv);

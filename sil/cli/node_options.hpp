@@ -31,7 +31,8 @@ struct NodeOptions {
     app.add_option("--period", run.period_s, "control period [s]");
     app.add_option("--set", run.sets, "controller parameter override key=value");
     o_out = app.add_option("--out", out_dir, "output folder");
-    o_sensors = app.add_option("--sensors", sensors, "off or datasheet (sensor noise; default: the scenario's)");
+    o_sensors = app.add_option("--sensors", sensors,
+                               "off or datasheet (sensor noise; default: the scenario's)");
   }
   /// Copies what was given into `run` (call after parsing).
   void finish() {

@@ -1,5 +1,6 @@
 // sftc-sil plant: the plant alone, open loop, from a valve-command CSV, so that it can be checked
-// against another implementation (tests/plant/reference/plant_reference.py has the same conventions).
+// against another implementation (tests/plant/reference/plant_reference.py has the same
+// conventions).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -11,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "plant/plant.hpp"
 #include "commands.hpp"
+#include "plant/plant.hpp"
 
 namespace sftc::sil {
 namespace {
@@ -46,7 +47,8 @@ std::vector<ValveRow> read_valves(const std::string& path) {
   if (!in) throw std::runtime_error(path + ": cannot open the valve CSV");
   std::string line;
   if (!std::getline(in, line)) {
-    throw std::runtime_error(path + ":1: empty file; expected the header " + std::string(kValveHeader));
+    throw std::runtime_error(path + ":1: empty file; expected the header " +
+                             std::string(kValveHeader));
   }
   if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 byte-order mark
   const std::vector<std::string> header = split(line);
@@ -57,7 +59,8 @@ std::vector<ValveRow> read_valves(const std::string& path) {
     for (std::size_t k = 0; k < header.size(); ++k) {
       if (header[k] != kValveColumns[c]) continue;
       if (index[c] >= 0) {
-        throw std::runtime_error(path + ":1: column '" + kValveColumns[c] + "' appears twice in the header");
+        throw std::runtime_error(path + ":1: column '" + kValveColumns[c] +
+                                 "' appears twice in the header");
       }
       index[c] = static_cast<int>(k);
     }
@@ -74,7 +77,8 @@ std::vector<ValveRow> read_valves(const std::string& path) {
     const std::string where = path + ":" + std::to_string(lineno) + ": ";
     if (fields.size() != header.size()) {
       throw std::runtime_error(where + "expected " + std::to_string(header.size()) +
-                               " comma-separated fields as in the header, got " + std::to_string(fields.size()));
+                               " comma-separated fields as in the header, got " +
+                               std::to_string(fields.size()));
     }
     double v[5];
     for (int c = 0; c < 5; ++c) {
@@ -82,15 +86,17 @@ std::vector<ValveRow> read_valves(const std::string& path) {
       char* end = nullptr;
       v[c] = std::strtod(f.c_str(), &end);
       if (f.empty() || *end != '\0' || !std::isfinite(v[c])) {
-        throw std::runtime_error(where + "column '" + kValveColumns[c] + "': expected a finite number" +
-                                 (c == 0 ? " of seconds" : " (spool command, m)") + ", got '" + f + "'");
+        throw std::runtime_error(
+            where + "column '" + kValveColumns[c] + "': expected a finite number" +
+            (c == 0 ? " of seconds" : " (spool command, m)") + ", got '" + f + "'");
       }
     }
     if (!rows.empty() && v[0] < rows.back().t_s) {
       char prev[32];
       std::snprintf(prev, sizeof prev, "%.17g", rows.back().t_s);
       throw std::runtime_error(where + "column 't': expected t non-decreasing (>= " + prev +
-                               " of the previous row), got '" + fields[static_cast<std::size_t>(index[0])] + "'");
+                               " of the previous row), got '" +
+                               fields[static_cast<std::size_t>(index[0])] + "'");
     }
     rows.push_back({v[0], Eigen::Vector4d(v[1], v[2], v[3], v[4])});
   }
@@ -148,7 +154,8 @@ int plant_command(const PlantCliOptions& o) {
     out << '\n';
   };
 
-  // Zero-order hold: at each step start t_n the last row with t <= t_n + 1e-12, zero before the first.
+  // Zero-order hold: at each step start t_n the last row with t <= t_n + 1e-12, zero before the
+  // first.
   std::size_t next = 0;
   Eigen::Vector4d u = Eigen::Vector4d::Zero();
   const std::int64_t n_out = std::llround(o.duration_s * 1000.0);
@@ -170,7 +177,8 @@ int plant_command(const PlantCliOptions& o) {
     std::cerr << "error: " << path << ": write failed\n";
     return 2;
   }
-  std::cout << "wrote " << path << " (" << n_out + 1 << " rows" << (finite ? "" : ", NON-FINITE state") << ")\n";
+  std::cout << "wrote " << path << " (" << n_out + 1 << " rows"
+            << (finite ? "" : ", NON-FINITE state") << ")\n";
   return finite ? 0 : 1;
 }
 

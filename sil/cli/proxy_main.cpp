@@ -9,14 +9,16 @@
 #include <csignal>
 #include <iostream>
 
-#include "hal/linux/bus_factory.hpp"
 #include "bus/fault_injection.hpp"
+#include "hal/linux/bus_factory.hpp"
 
 using namespace sftc;
 
 namespace {
 volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int /*signal*/) { g_stop = 1; }
+void on_signal(int /*signal*/) {
+  g_stop = 1;
+}
 constexpr int kIdleTimeout_ms = 10000;
 constexpr auto kSpin = std::chrono::microseconds(500);
 
@@ -24,8 +26,8 @@ std::unique_ptr<hal::PollableCanPort> open(const std::string& text, const char* 
   std::string error;
   const auto bus = hal::parse_bus_argument(text, error);
   if (!bus || bus->kind == hal::BusKind::kInProcess) {
-    std::cerr << "sftc-can-proxy: " << option << " " << text << ": " << (bus ? "inproc has no other process" : error)
-              << "\n";
+    std::cerr << "sftc-can-proxy: " << option << " " << text << ": "
+              << (bus ? "inproc has no other process" : error) << "\n";
     return nullptr;
   }
   auto port = hal::open_bus_port(*bus, {}, error);
@@ -35,16 +37,22 @@ std::unique_ptr<hal::PollableCanPort> open(const std::string& text, const char* 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"sftc-can-proxy: forwards frames between the plant's bus and the ECU's, injecting faults"};
+  CLI::App app{
+      "sftc-can-proxy: forwards frames between the plant's bus and the ECU's, injecting faults"};
   std::string plant_bus, ecu_bus;
   std::vector<std::string> rules_text;
-  app.add_option("--plant-bus", plant_bus, "the plant's side: udp:PORT or a SocketCAN interface")->required();
-  app.add_option("--ecu-bus", ecu_bus, "the ECU's side: udp:PORT or a SocketCAN interface")->required();
-  app.add_option("--inject", rules_text,
-                 "KIND:MESSAGE@FIRST[-LAST], repeatable; KIND drop|crc|repeat|jump|range|delay, MESSAGE "
-                 "sensors|sync|command|status, FIRST/LAST per-message frame indices (LAST may be end)");
-  app.footer("Exit status: 0 stopped by SIGINT/SIGTERM or idle (10 s), 1 some frame could not be forwarded, "
-             "2 usage or bus error.");
+  app.add_option("--plant-bus", plant_bus, "the plant's side: udp:PORT or a SocketCAN interface")
+      ->required();
+  app.add_option("--ecu-bus", ecu_bus, "the ECU's side: udp:PORT or a SocketCAN interface")
+      ->required();
+  app.add_option(
+      "--inject", rules_text,
+      "KIND:MESSAGE@FIRST[-LAST], repeatable; KIND drop|crc|repeat|jump|range|delay, MESSAGE "
+      "sensors|sync|command|status, FIRST/LAST per-message frame indices (LAST may be end)");
+  app.footer(
+      "Exit status: 0 stopped by SIGINT/SIGTERM or idle (10 s), 1 some frame could not be "
+      "forwarded, "
+      "2 usage or bus error.");
   CLI11_PARSE(app, argc, argv);
   std::vector<sil::FaultRule> rules;
   for (const auto& t : rules_text) {
@@ -73,8 +81,10 @@ int main(int argc, char** argv) {
       out.clear();
       injector.process(f, out);
       for (const auto& o : out) {
-        if (to.send(o) == hal::ErrorCode::kOk) ++forwarded;
-        else ++send_failures;
+        if (to.send(o) == hal::ErrorCode::kOk)
+          ++forwarded;
+        else
+          ++send_failures;
       }
     }
     return any;
@@ -92,7 +102,7 @@ int main(int argc, char** argv) {
     if (poll(fds, 2, kIdleTimeout_ms) == 0) break;
     idle_since = std::chrono::steady_clock::now();
   }
-  std::cerr << "sftc-can-proxy: " << forwarded << " frames forwarded, " << injector.injected() << " faults injected, "
-            << send_failures << " send failures\n";
+  std::cerr << "sftc-can-proxy: " << forwarded << " frames forwarded, " << injector.injected()
+            << " faults injected, " << send_failures << " send failures\n";
   return send_failures == 0 ? 0 : 1;
 }

@@ -7,22 +7,24 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "commands.hpp"
 #include "bus/bus_harness.hpp"
 #include "bus/plant_link.hpp"
+#include "commands.hpp"
 #include "experiment/controller_config.hpp"
 #include "experiment/controller_variant.hpp"
 #include "experiment/experiment.hpp"
-#include "report/run_output.hpp"
 #include "experiment/scenario_file.hpp"
+#include "report/run_output.hpp"
 
 namespace sftc::sil {
 namespace {
 
 /// The experiment options both bus processes get, so they build the same experiment.
 std::vector<std::string> child_args(const RunOptions& o, const Experiment& e) {
-  std::vector<std::string> a{"--scenario", o.scenario, "--controller", e.controller, "--seed",
-                             std::to_string(e.seed), "--duration", std::to_string(e.scenario.duration_s)};
+  std::vector<std::string> a{"--scenario",   o.scenario,
+                             "--controller", e.controller,
+                             "--seed",       std::to_string(e.seed),
+                             "--duration",   std::to_string(e.scenario.duration_s)};
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", o.tau_s);
   a.insert(a.end(), {"--tau", buf});
@@ -49,18 +51,23 @@ int run_command(const RunOptions& o) {
   Experiment e;
   if (const int rc = resolve_experiment_or_report(o, e); rc != 0) return rc;
 
-  const std::string out_dir = o.out_dir ? *o.out_dir : "out/run/" + e.scenario.name + "-" + e.controller;
+  const std::string out_dir =
+      o.out_dir ? *o.out_dir : "out/run/" + e.scenario.name + "-" + e.controller;
   RunResult run, passive, nominal;
   const bool faults = e.scenario.faults.any_fault();
   try {
-    auto passive_f = std::async(std::launch::async, [&] { return run_in_process(passive_config(e)); });
-    auto nominal_f = std::async(faults ? std::launch::async : std::launch::deferred,
-                                [&] { return faults ? run_in_process(nominal_config(e)) : RunResult{}; });
+    auto passive_f =
+        std::async(std::launch::async, [&] { return run_in_process(passive_config(e)); });
+    auto nominal_f = std::async(faults ? std::launch::async : std::launch::deferred, [&] {
+      return faults ? run_in_process(nominal_config(e)) : RunResult{};
+    });
     if (o.mode == "realtime" && (!o.bus || *o.bus == "inproc")) {
-      throw std::invalid_argument("--mode realtime needs two processes on a bus: --bus udp:PORT or a SocketCAN interface");
+      throw std::invalid_argument(
+          "--mode realtime needs two processes on a bus: --bus udp:PORT or a SocketCAN interface");
     }
     if (!o.inject.empty() && (!o.bus || *o.bus == "inproc")) {
-      throw std::invalid_argument("--inject needs the processes on a bus: --bus udp:PORT or a SocketCAN interface");
+      throw std::invalid_argument(
+          "--inject needs the processes on a bus: --bus udp:PORT or a SocketCAN interface");
     }
     if (o.bus && *o.bus == "inproc") {
       std::filesystem::create_directories(out_dir);
@@ -74,12 +81,14 @@ int run_command(const RunOptions& o) {
     }
     passive = passive_f.get();
     nominal = nominal_f.get();
-  } catch (const std::invalid_argument& err) {  // e.g. a period that is no multiple of the plant step
+  } catch (
+      const std::invalid_argument& err) {  // e.g. a period that is no multiple of the plant step
     std::cerr << "error: " << err.what() << "\n";
     return 2;
   }
 
-  const RunRecord record = make_record(e, run, compute_metrics(passive.trace), faults ? &nominal : nullptr);
+  const RunRecord record =
+      make_record(e, run, compute_metrics(passive.trace), faults ? &nominal : nullptr);
   const std::string& dir = out_dir;
   try {
     write_run_files(dir, record, &run.trace);

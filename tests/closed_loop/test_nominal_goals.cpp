@@ -1,9 +1,9 @@
 // Closed-loop goals of the core issue on the fault-free nominal road (1 kHz, float firmware).
 #include <catch2/catch.hpp>
 
-#include "goal_runs.hpp"
 #include "experiment/experiment.hpp"
 #include "experiment/scenario_file.hpp"
+#include "goal_runs.hpp"
 
 using namespace sftc;
 
@@ -25,7 +25,8 @@ void require_nominal_goals(double tau_s) {
   const auto controlled = test::run("nominal", "apid-smc", kSeed, tau_s);
   const auto passive = test::run("nominal", "passive", kSeed, tau_s);
   REQUIRE(controlled.finite);
-  check_goals(test::ratios(sil::compute_metrics(controlled.trace), sil::compute_metrics(passive.trace)));
+  check_goals(
+      test::ratios(sil::compute_metrics(controlled.trace), sil::compute_metrics(passive.trace)));
 }
 }  // namespace
 
@@ -56,14 +57,16 @@ TEST_CASE("APID-SMC beats the SMC baseline on heave and pitch", "[closed-loop]")
 TEST_CASE("With datasheet sensor noise the calibrated APID-SMC still meets the nominal goals",
           "[closed-loop]") {
   // Property: sil/scenarios/nominal-datasheet-sensors.toml (noisy sensors, passive-term observer)
-  // keeps RMS ratios ≤ 0.2 / ≤ 0.5 against passive, while noise-free gains on the same noise do not.
+  // keeps RMS ratios ≤ 0.2 / ≤ 0.5 against passive, while noise-free gains on the same noise do
+  // not.
   const sil::ScenarioFile sf =
       sil::load_scenario_file(SFTC_SOURCE_DIR "/sil/scenarios/nominal-datasheet-sensors.toml");
   REQUIRE(sf.scenario.sensors.enabled());
   double period_s = 1e-3;
   sil::RunConfig cfg;
   cfg.scenario = sf.scenario;
-  cfg.controller = sil::make_controller_params(*sf.controller, test::kDefaultTau, period_s, sf.gains);
+  cfg.controller =
+      sil::make_controller_params(*sf.controller, test::kDefaultTau, period_s, sf.gains);
   const auto controlled = sil::run_in_process(cfg);
   sil::RunConfig uncalibrated = cfg;
   uncalibrated.controller = *sil::controller_variant("apid-smc", test::kDefaultTau);

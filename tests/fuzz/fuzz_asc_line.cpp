@@ -4,9 +4,9 @@
 #include <cstdint>
 #include <string>
 
-#include "fuzz_frame_checks.hpp"
 #include "canlog/asc_log.hpp"
 #include "canlog/can_log.hpp"
+#include "fuzz_frame_checks.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

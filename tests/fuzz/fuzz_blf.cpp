@@ -1,13 +1,13 @@
-// libFuzzer: the BLF reader (canlog/blf_log.hpp) through sil/frame_source.hpp on arbitrary bytes after
-// a valid file header; every frame it accepts must convert to candump and back, and an error must
-// name the file.
+// libFuzzer: the BLF reader (canlog/blf_log.hpp) through sil/frame_source.hpp on arbitrary bytes
+// after a valid file header; every frame it accepts must convert to candump and back, and an error
+// must name the file.
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <string>
 
-#include "fuzz_frame_checks.hpp"
 #include "canlog/frame_source.hpp"
+#include "fuzz_frame_checks.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::string bytes(144, '\0');  // the header is fixed so the fuzzer spends its time on objects

@@ -18,8 +18,9 @@ inline void require_candump_round_trip(const sil::LoggedFrame& f) {
   require(back.time_ns == f.time_ns && back.iface == f.iface && back.direction == f.direction);
   const hal::CanFrame& a = f.frame;
   const hal::CanFrame& b = back.frame;
-  require(a.id == b.id && a.extended == b.extended && a.fd == b.fd && a.brs == b.brs && a.esi == b.esi &&
-          a.rtr == b.rtr && a.error == b.error && a.len == b.len && a.timestamp_us == b.timestamp_us);
+  require(a.id == b.id && a.extended == b.extended && a.fd == b.fd && a.brs == b.brs &&
+          a.esi == b.esi && a.rtr == b.rtr && a.error == b.error && a.len == b.len &&
+          a.timestamp_us == b.timestamp_us);
   for (std::uint8_t i = 0; i < a.len && !a.rtr; ++i) require(a.data[i] == b.data[i]);
 }
 

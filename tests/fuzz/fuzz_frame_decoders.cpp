@@ -11,7 +11,8 @@
 #include "protocol/signal.hpp"
 #include "protocol/suspension_dbc.hpp"
 
-static_assert(sftc::protocol::dbc::kSensors.signals[0].length_bits == 8, "signal 0 of each frame is its CRC");
+static_assert(sftc::protocol::dbc::kSensors.signals[0].length_bits == 8,
+              "signal 0 of each frame is its CRC");
 
 namespace protocol = sftc::protocol;
 
@@ -31,7 +32,8 @@ void check(const protocol::FrameDescriptor& d, const std::uint8_t* payload, std:
   std::array<std::uint8_t, 64> again{};
   require(protocol::encode(frame, alive, again.data(), again.size()) == protocol::CodecStatus::kOk);
   for (std::size_t i = 1; i < d.signal_count; ++i) {  // signal 0 is the CRC
-    require(protocol::read_raw(d.signals[i], payload, size) == protocol::read_raw(d.signals[i], again.data(), size));
+    require(protocol::read_raw(d.signals[i], payload, size) ==
+            protocol::read_raw(d.signals[i], again.data(), size));
   }
 }
 
@@ -42,10 +44,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::uint8_t* payload = data + 1;
   const std::size_t n = size - 1;
   switch (data[0] % 4U) {
-    case 0: check<protocol::SyncFrame>(protocol::dbc::kSync, payload, n); break;
-    case 1: check<protocol::SensorFrame>(protocol::dbc::kSensors, payload, n); break;
-    case 2: check<protocol::ValveCommandFrame>(protocol::dbc::kValveCommand, payload, n); break;
-    default: check<protocol::EcuStatusFrame>(protocol::dbc::kEcuStatus, payload, n); break;
+    case 0:
+      check<protocol::SyncFrame>(protocol::dbc::kSync, payload, n);
+      break;
+    case 1:
+      check<protocol::SensorFrame>(protocol::dbc::kSensors, payload, n);
+      break;
+    case 2:
+      check<protocol::ValveCommandFrame>(protocol::dbc::kValveCommand, payload, n);
+      break;
+    default:
+      check<protocol::EcuStatusFrame>(protocol::dbc::kEcuStatus, payload, n);
+      break;
   }
   return 0;
 }

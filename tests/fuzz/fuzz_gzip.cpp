@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "fuzz_frame_checks.hpp"
 #include "canlog/frame_source.hpp"
+#include "fuzz_frame_checks.hpp"
 
 namespace {
 std::vector<sftc::sil::LoggedFrame> read(const std::string& bytes, std::string& error) {

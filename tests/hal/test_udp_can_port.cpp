@@ -180,7 +180,8 @@ TEST_CASE("udp CAN send_all hands every frame to every other endpoint, in order"
   open_or_fail(a, bus_config(base));
   open_or_fail(b, bus_config(base));
   std::array<CanFrame, 6> frames{};
-  for (std::size_t i = 0; i < frames.size(); ++i) frames[i] = classic_frame(static_cast<std::uint32_t>(0x100 + i));
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    frames[i] = classic_frame(static_cast<std::uint32_t>(0x100 + i));
   REQUIRE(sender.send_all(frames.data(), frames.size()) == ErrorCode::kOk);
   CHECK(sender.counters().tx == frames.size());
   for (UdpCanPort* r : {&a, &b}) {

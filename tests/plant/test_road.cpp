@@ -2,8 +2,8 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "vehicle/vehicle_params.hpp"
 #include "plant/road.hpp"
+#include "vehicle/vehicle_params.hpp"
 
 namespace {
 

@@ -29,7 +29,8 @@ TEST_CASE("Sensors that are off read the true outputs exactly", "[sensors]") {
 }
 
 TEST_CASE("White sensor noise has the configured standard deviation and zero mean", "[sensors]") {
-  // Property: over 20 000 samples the sample std is within 3 % of noise_sigma, the mean within 4 σ/√n.
+  // Property: over 20 000 samples the sample std is within 3 % of noise_sigma, the mean within 4
+  // σ/√n.
   plant::SensorSpec spec;
   spec.channel[7].noise_sigma = 3.3e-3;
   plant::SensorModel m(spec, 42, kPeriod);
@@ -47,7 +48,8 @@ TEST_CASE("White sensor noise has the configured standard deviation and zero mea
   CHECK(std::abs(mean) < 4 * 3.3e-3 / std::sqrt(double(n)));
 }
 
-TEST_CASE("A band-limited sensor keeps its rms noise but correlates successive samples", "[sensors]") {
+TEST_CASE("A band-limited sensor keeps its rms noise but correlates successive samples",
+          "[sensors]") {
   // Property: with a 116 Hz filter at 1 kHz the rms stays noise_sigma (±5 %) and the lag-1
   // autocorrelation equals the filter pole exp(-2π·116·T) (±0.03); white noise has none.
   plant::SensorSpec spec;

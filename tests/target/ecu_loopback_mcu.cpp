@@ -1,9 +1,9 @@
-// The M4 port skeleton end to end: the firmware app (EcuApp in the app's lockstep loop) behind McuCanPort on the
-// loopback CAN mock, paced by SysTick. The far end of the mock plays the plant: each period it
-// sends SENSORS (the golden inputs) and SYNC(k), the lockstep loop services its port, and the VALVE_CMD
-// it answers with is compared with the payload the host's EcuApp produced for the same frames:
-// byte for byte with the scalar host build, within one 5 µm LSB with the SSE host build (a
-// sub-µm difference can round to the neighbouring LSB; golden_compare.hpp).
+// The M4 port skeleton end to end: the firmware app (EcuApp in the app's lockstep loop) behind
+// McuCanPort on the loopback CAN mock, paced by SysTick. The far end of the mock plays the plant:
+// each period it sends SENSORS (the golden inputs) and SYNC(k), the lockstep loop services its
+// port, and the VALVE_CMD it answers with is compared with the payload the host's EcuApp produced
+// for the same frames: byte for byte with the scalar host build, within one 5 µm LSB with the SSE
+// host build (a sub-µm difference can round to the neighbouring LSB; golden_compare.hpp).
 #include <cstring>
 
 #include "app/ecu_app.hpp"

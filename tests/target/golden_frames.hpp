@@ -5,8 +5,8 @@
 #include <cstdint>
 
 #include "app/ecu_app.hpp"
-#include "app/lockstep_ecu.hpp"
 #include "app/frame_builder.hpp"
+#include "app/lockstep_ecu.hpp"
 #include "control/controller.hpp"
 #include "golden_format.hpp"
 #include "golden_sample.hpp"

@@ -62,7 +62,8 @@ int main(int argc, char** argv) {
                  argv[1], argv[2]);
     return 2;
   }
-  fw::Controller controller(fw::default_params_for_spool(fw::ControllerKind::kApidSmc, kDefaultSpoolTau_s));
+  fw::Controller controller(
+      fw::default_params_for_spool(fw::ControllerKind::kApidSmc, kDefaultSpoolTau_s));
   target::GoldenComparison vs_host;
   target::GoldenComparison vs_scalar;
   for (std::uint32_t k = 0; k < host.header.records; ++k) {

@@ -16,5 +16,9 @@ extern "C" void _exit(int /*status*/) {
   for (;;) {
   }
 }
-extern "C" int _kill(int /*pid*/, int /*sig*/) { return -1; }
-extern "C" int _getpid() { return 1; }
+extern "C" int _kill(int /*pid*/, int /*sig*/) {
+  return -1;
+}
+extern "C" int _getpid() {
+  return 1;
+}

@@ -1,8 +1,9 @@
 #pragma once
 // The per-part cost breakdown: Controller::step() rebuilt from the firmware's public parts (same
-// order, same inputs), so each part can be timed on its own without instrumenting firmware/control/src.
-// The harness checks every period that the shadow's outputs equal the real step()'s bit for bit;
-// if controller.cpp changes and they drift apart, the breakdown is reported as approximate.
+// order, same inputs), so each part can be timed on its own without instrumenting
+// firmware/control/src. The harness checks every period that the shadow's outputs equal the real
+// step()'s bit for bit; if controller.cpp changes and they drift apart, the breakdown is reported
+// as approximate.
 #include <cstdint>
 
 #include "control/adaptive_pid.hpp"

@@ -73,8 +73,8 @@ std::optional<BusArgument> parse_bus_argument(std::string_view text, std::string
   return std::nullopt;
 }
 
-std::unique_ptr<PollableCanPort> open_bus_port(const BusArgument& bus, const BusPortOptions& options,
-                                       std::string& error) {
+std::unique_ptr<PollableCanPort> open_bus_port(const BusArgument& bus,
+                                               const BusPortOptions& options, std::string& error) {
   switch (bus.kind) {
     case BusKind::kSocketCan: {
       auto port = std::make_unique<SocketCanPort>();

@@ -50,8 +50,8 @@ ErrorCode UdpCanPort::open(const Config& config, std::string& error) {
   }
   const std::uint32_t last_port =
       static_cast<std::uint32_t>(config.base_port) + config.endpoint_count - 1U;
-  if (config.base_port == 0 || config.endpoint_count < 2 || config.endpoint_count > kMaxEndpointCount ||
-      last_port > 65535U) {
+  if (config.base_port == 0 || config.endpoint_count < 2 ||
+      config.endpoint_count > kMaxEndpointCount || last_port > 65535U) {
     error = "udp: port range [" + std::to_string(config.base_port) + ", " +
             std::to_string(last_port + 1U) + ") must lie within 1..65535 and hold >= 2 ports";
     return ErrorCode::kInvalidArgument;
@@ -90,7 +90,9 @@ ErrorCode UdpCanPort::open(const Config& config, std::string& error) {
   return ErrorCode::kInvalidArgument;
 }
 
-ErrorCode UdpCanPort::send(const CanFrame& frame) { return send_all(&frame, 1); }
+ErrorCode UdpCanPort::send(const CanFrame& frame) {
+  return send_all(&frame, 1);
+}
 
 ErrorCode UdpCanPort::send_all(const CanFrame* frames, std::size_t count) {
   if (fd_ < 0) return ErrorCode::kNotOpen;

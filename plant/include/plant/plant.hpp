@@ -5,8 +5,8 @@
 #include <array>
 #include <cstdint>
 
-#include "vehicle/vehicle_params.hpp"
 #include "plant/road.hpp"
+#include "vehicle/vehicle_params.hpp"
 
 namespace sftc::plant {
 

@@ -1,6 +1,7 @@
 #pragma once
 // The plant's sensors, not just its states: each measured output y_i is read as
-//   y_meas(t_k) = F_i[ y_true(t_{k - delay_i}) ] + bias_i + F_i[ white noise ] scaled to noise_i rms,
+//   y_meas(t_k) = F_i[ y_true(t_{k - delay_i}) ] + bias_i + F_i[ white noise ] scaled to noise_i
+//   rms,
 // F_i the sensor's own first-order low-pass at bandwidth_i (none when 0: white noise, raw signal).
 // One draw per channel per control sample, from a seeded generator (reproducible on any platform:
 // SplitMix64 and Box–Muller, no std:: distributions). Off (all zeros) by default.

@@ -11,16 +11,18 @@
 #include <fstream>
 #include <iostream>
 
-#include "hal/linux/bus_factory.hpp"
-#include "canlog/candump_log.hpp"
 #include "bus/realtime_loops.hpp"
+#include "canlog/candump_log.hpp"
+#include "hal/linux/bus_factory.hpp"
 #include "protocol/suspension_dbc.hpp"
 
 namespace sftc::sil {
 namespace {
 
 volatile std::sig_atomic_t g_interrupted = 0;
-void on_interrupt(int /*signal*/) { g_interrupted = 1; }
+void on_interrupt(int /*signal*/) {
+  g_interrupted = 1;
+}
 
 constexpr std::uint16_t kFallbackUdpPort = 47000;
 constexpr useconds_t kRecorderBatch_us = 1000;
@@ -59,13 +61,15 @@ std::string ecu_side_bus(const std::string& bus, std::string& error) {
   }
   const auto digits = bus.find_last_not_of("0123456789");
   if (digits == std::string::npos || digits + 1 == bus.size()) {
-    error = "the ECU's side of " + bus + " must be the next interface (e.g. vcan0 -> vcan1); " + bus +
-            " has no number";
+    error = "the ECU's side of " + bus + " must be the next interface (e.g. vcan0 -> vcan1); " +
+            bus + " has no number";
     return {};
   }
-  const std::string next = bus.substr(0, digits + 1) + std::to_string(std::stoi(bus.substr(digits + 1)) + 1);
+  const std::string next =
+      bus.substr(0, digits + 1) + std::to_string(std::stoi(bus.substr(digits + 1)) + 1);
   if (geteuid() == 0 && next.rfind("vcan", 0) == 0) {
-    const std::string cmd = "ip link add dev " + next + " type vcan 2>/dev/null; ip link set up " + next + " 2>/dev/null";
+    const std::string cmd = "ip link add dev " + next + " type vcan 2>/dev/null; ip link set up " +
+                            next + " 2>/dev/null";
     if (std::system(cmd.c_str()) != 0) {
       error = "cannot create " + next;
       return {};
@@ -83,12 +87,13 @@ std::unique_ptr<hal::PollableCanPort> open_recorder(std::string& bus_text, std::
   if (port || bus->kind != hal::BusKind::kSocketCan) return port;
   if (geteuid() == 0 && bus->interface_name.rfind("vcan", 0) == 0) {
     const std::string& n = bus->interface_name;
-    const std::string cmd = "ip link add dev " + n + " type vcan 2>/dev/null; ip link set up " + n + " 2>/dev/null";
+    const std::string cmd =
+        "ip link add dev " + n + " type vcan 2>/dev/null; ip link set up " + n + " 2>/dev/null";
     if (std::system(cmd.c_str()) == 0) port = hal::open_bus_port(*bus, {}, error);
     if (port) return port;
   }
-  std::cerr << "sftc-sil: " << bus_text << " unavailable (" << error << "); using the loopback transport udp:"
-            << kFallbackUdpPort << "\n";
+  std::cerr << "sftc-sil: " << bus_text << " unavailable (" << error
+            << "); using the loopback transport udp:" << kFallbackUdpPort << "\n";
   bus_text = "udp:" + std::to_string(kFallbackUdpPort);
   bus = hal::parse_bus_argument(bus_text, error);
   return bus ? hal::open_bus_port(*bus, {}, error) : nullptr;
@@ -115,7 +120,8 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
 
   std::vector<std::string> common{"--bus", bus};
   common.insert(common.end(), request.child_args.begin(), request.child_args.end());
-  if (request.realtime) common.insert(common.end(), {"--mode", "realtime", "--out", request.out_dir});
+  if (request.realtime)
+    common.insert(common.end(), {"--mode", "realtime", "--out", request.out_dir});
   auto plant_args = common;
   if (!request.realtime) plant_args.insert(plant_args.end(), {"--out", request.out_dir});
   pid_t proxy = -1;

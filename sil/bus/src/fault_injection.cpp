@@ -46,11 +46,13 @@ bool parse_index(const std::string& s, std::uint64_t& out) {
 bool push_out_of_range(hal::CanFrame& f) {
   const bool is_sensors = f.id == protocol::dbc::kSensors.can_id;
   if (!is_sensors && f.id != protocol::dbc::kValveCommand.can_id) return false;
-  const protocol::FrameDescriptor* d = is_sensors ? &protocol::dbc::kSensors : &protocol::dbc::kValveCommand;
-  const std::size_t index =
-      is_sensors ? protocol::dbc::sensor_signal::kPressureFr : protocol::dbc::command_signal::kSpoolFr;
+  const protocol::FrameDescriptor* d =
+      is_sensors ? &protocol::dbc::kSensors : &protocol::dbc::kValveCommand;
+  const std::size_t index = is_sensors ? protocol::dbc::sensor_signal::kPressureFr
+                                       : protocol::dbc::command_signal::kSpoolFr;
   const protocol::SignalDescriptor& signal = d->signals[index];
-  const std::uint8_t field_bits = static_cast<std::uint8_t>(signal.length_bits - (signal.is_signed ? 1U : 0U));
+  const std::uint8_t field_bits =
+      static_cast<std::uint8_t>(signal.length_bits - (signal.is_signed ? 1U : 0U));
   const auto field_max = static_cast<std::int64_t>((std::uint64_t{1} << field_bits) - 1U);
   if (!protocol::write_raw(signal, field_max, f.data.data(), f.len)) return false;
   const std::uint8_t alive = protocol::e2e_alive_counter(f.data.data(), f.len);
@@ -60,8 +62,9 @@ bool push_out_of_range(hal::CanFrame& f) {
 }  // namespace
 
 std::optional<FaultRule> parse_fault_rule(const std::string& text, std::string& error) {
-  const std::string form = "KIND:MESSAGE@FIRST[-LAST] (KIND drop|crc|repeat|jump|range|delay; MESSAGE "
-                           "sensors|sync|command|status or a DBC name; LAST a frame index or end)";
+  const std::string form =
+      "KIND:MESSAGE@FIRST[-LAST] (KIND drop|crc|repeat|jump|range|delay; MESSAGE "
+      "sensors|sync|command|status or a DBC name; LAST a frame index or end)";
   const auto colon = text.find(':');
   const auto at = text.find('@');
   if (colon == std::string::npos || at == std::string::npos || at < colon) {
@@ -71,32 +74,38 @@ std::optional<FaultRule> parse_fault_rule(const std::string& text, std::string& 
   const std::string kind = text.substr(0, colon), message = text.substr(colon + 1, at - colon - 1);
   const std::string range = text.substr(at + 1);
   FaultRule rule;
-  const std::pair<const char*, FaultKind> kinds[] = {{"drop", FaultKind::kDrop},   {"crc", FaultKind::kCrc},
-                                                     {"repeat", FaultKind::kRepeat}, {"jump", FaultKind::kJump},
-                                                     {"range", FaultKind::kRange}, {"delay", FaultKind::kDelay}};
+  const std::pair<const char*, FaultKind> kinds[] = {
+      {"drop", FaultKind::kDrop}, {"crc", FaultKind::kCrc},     {"repeat", FaultKind::kRepeat},
+      {"jump", FaultKind::kJump}, {"range", FaultKind::kRange}, {"delay", FaultKind::kDelay}};
   bool known = false;
   for (const auto& [name, k] : kinds) {
     if (kind == name) rule.kind = k, known = true;
   }
   if (!known) {
-    error = "'" + text + "': unknown fault kind '" + kind + "'; expected drop, crc, repeat, jump, range or delay";
+    error = "'" + text + "': unknown fault kind '" + kind +
+            "'; expected drop, crc, repeat, jump, range or delay";
     return std::nullopt;
   }
   const auto* d = descriptor_by_name(message);
   if (d == nullptr) {
-    error = "'" + text + "': unknown message '" + message + "'; expected sensors, sync, command, status "
+    error = "'" + text + "': unknown message '" + message +
+            "'; expected sensors, sync, command, status "
             "(or SENSORS, SYNC, VALVE_CMD, ECU_STATUS)";
     return std::nullopt;
   }
-  if (rule.kind == FaultKind::kRange && d != &protocol::dbc::kSensors && d != &protocol::dbc::kValveCommand) {
+  if (rule.kind == FaultKind::kRange && d != &protocol::dbc::kSensors &&
+      d != &protocol::dbc::kValveCommand) {
     error = "'" + text + "': range faults apply to sensors or command only";
     return std::nullopt;
   }
   rule.can_id = d->can_id;
   const auto dash = range.find('-');
-  const std::string first = range.substr(0, dash), last = dash == std::string::npos ? first : range.substr(dash + 1);
-  if (!parse_index(first, rule.first) || first == "end" || !parse_index(last, rule.last) || rule.last < rule.first) {
-    error = "'" + text + "': bad frame range '" + range + "'; expected FIRST or FIRST-LAST with FIRST <= LAST";
+  const std::string first = range.substr(0, dash),
+                    last = dash == std::string::npos ? first : range.substr(dash + 1);
+  if (!parse_index(first, rule.first) || first == "end" || !parse_index(last, rule.last) ||
+      rule.last < rule.first) {
+    error = "'" + text + "': bad frame range '" + range +
+            "'; expected FIRST or FIRST-LAST with FIRST <= LAST";
     return std::nullopt;
   }
   return rule;
@@ -126,7 +135,8 @@ void FaultInjector::process(const hal::CanFrame& in, std::vector<hal::CanFrame>&
         forward = false;
         break;
       case FaultKind::kCrc:
-        if (f.len >= protocol::kE2eMinFrameBytes) f.data[f.len - 1U] ^= 0x01U;  // the CRC no longer matches
+        if (f.len >= protocol::kE2eMinFrameBytes)
+          f.data[f.len - 1U] ^= 0x01U;  // the CRC no longer matches
         break;
       case FaultKind::kRepeat:
         if (s.has_previous) f = s.previous;
@@ -134,7 +144,9 @@ void FaultInjector::process(const hal::CanFrame& in, std::vector<hal::CanFrame>&
       case FaultKind::kJump: {
         const auto* d = descriptor_by_id(in.id);
         const std::uint8_t alive = protocol::e2e_alive_counter(f.data.data(), f.len);
-        if (d != nullptr) protocol::e2e_protect(d->data_id, static_cast<std::uint8_t>(alive + 5U), f.data.data(), f.len);
+        if (d != nullptr)
+          protocol::e2e_protect(d->data_id, static_cast<std::uint8_t>(alive + 5U), f.data.data(),
+                                f.len);
         break;
       }
       case FaultKind::kRange:

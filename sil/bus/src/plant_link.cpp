@@ -4,11 +4,11 @@
 #include <ostream>
 
 #include "app/ecu_app.hpp"
-#include "app/lockstep_ecu.hpp"
 #include "app/frame_builder.hpp"
+#include "app/lockstep_ecu.hpp"
+#include "canlog/candump_log.hpp"
 #include "hal/inmemory/in_memory_bus.hpp"
 #include "protocol/messages.hpp"
-#include "canlog/candump_log.hpp"
 
 namespace sftc::sil {
 

@@ -5,10 +5,10 @@
 #include <limits>
 
 #include "app/frame_builder.hpp"
+#include "bus/plant_link.hpp"
 #include "plant/sensors.hpp"
 #include "protocol/messages.hpp"
 #include "protocol/suspension_dbc.hpp"
-#include "bus/plant_link.hpp"
 
 namespace sftc::sil {
 
@@ -33,9 +33,9 @@ void run_ecu_realtime(app::EcuApp& ecu, hal::PollableCanPort& port, const EcuRea
   // The wait for a late frame must end in time to sleep before the next deadline's spin, or a
   // run of stale cycles would keep the core busy for good.
   const std::uint64_t spin_ns = o.spin_us * 1000ULL;
-  const std::uint64_t window_ns =
-      std::min<std::uint64_t>(o.sensor_window_us * 1000ULL,
-                              period_ns > spin_ns + kMinSleep_ns ? period_ns - spin_ns - kMinSleep_ns : 0);
+  const std::uint64_t window_ns = std::min<std::uint64_t>(
+      o.sensor_window_us * 1000ULL,
+      period_ns > spin_ns + kMinSleep_ns ? period_ns - spin_ns - kMinSleep_ns : 0);
   // The plant publishes SENSORS then SYNC(k) on its absolute grid origin + k·T. A frame can come
   // late, never early, so the earliest (arrival − k·T) seen is the grid plus the least transport
   // delay: the ECU's deadlines sit `lead` before it. The first frames of a cold process are late;
@@ -62,7 +62,9 @@ void run_ecu_realtime(app::EcuApp& ecu, hal::PollableCanPort& port, const EcuRea
     if (!wait_readable_until_ns(port.read_fd(), monotonic_ns() + kFirstFrameTimeout_ns)) return;
     feed();
   }
-  const auto deadline_of = [&](std::uint64_t k) { return origin_ns + k * period_ns - o.lead_us * 1000ULL; };
+  const auto deadline_of = [&](std::uint64_t k) {
+    return origin_ns + k * period_ns - o.lead_us * 1000ULL;
+  };
   std::uint64_t k = (monotonic_ns() - origin_ns) / period_ns, previous_wake_ns = 0;
   while (stop == 0) {
     ++k;
@@ -103,7 +105,8 @@ RunResult run_plant_realtime(const RunConfig& config, hal::CanPort& port,
   // The road's speed is the one source of the time base and of the rear delay.
   road.set_kinematics(road.speed_mps, result.true_vehicle.wheelbase_m());
   plant::Plant plant(result.true_vehicle, road, sc.plant);
-  plant::SensorModel sensors(sc.sensors, config.seed, static_cast<double>(config.controller.period_s));
+  plant::SensorModel sensors(sc.sensors, config.seed,
+                             static_cast<double>(config.controller.period_s));
   const bool sensed = sc.sensors.enabled();
 
   const double h = sc.plant.step_s;
@@ -132,7 +135,8 @@ RunResult run_plant_realtime(const RunConfig& config, hal::CanPort& port,
     port.send(f);
     // SYNC(k) tells the ECU which grid slot this is (it does not pace it, as in lockstep).
     hal::CanFrame sync = app::frame_for(protocol::dbc::kSync);
-    protocol::encode(protocol::SyncFrame{static_cast<std::uint32_t>(k)}, counter, sync.data.data(), sync.data.size());
+    protocol::encode(protocol::SyncFrame{static_cast<std::uint32_t>(k)}, counter, sync.data.data(),
+                     sync.data.size());
     port.send(sync);
   };
   const auto take_frames = [&] {
@@ -144,7 +148,8 @@ RunResult run_plant_realtime(const RunConfig& config, hal::CanPort& port,
           ++report.rejected;
           continue;
         }
-        for (int i = 0; i < 4; ++i) pending[i] = static_cast<double>(cmd.spool_cmd_m[static_cast<std::size_t>(i)]);
+        for (int i = 0; i < 4; ++i)
+          pending[i] = static_cast<double>(cmd.spool_cmd_m[static_cast<std::size_t>(i)]);
         // Kernel receive time on CLOCK_MONOTONIC [us]: when the command reached the actuator.
         // Of two commands in one period the later-received one wins (a ZOH valve driver).
         pending_arrival_ns = f.timestamp_us * 1000ULL;
@@ -153,7 +158,8 @@ RunResult run_plant_realtime(const RunConfig& config, hal::CanPort& port,
         protocol::EcuStatusFrame status;
         if (protocol::decode(f.data.data(), f.len, status, alive) == protocol::CodecStatus::kOk) {
           for (int i = 0; i < 4; ++i)
-            control.rho_hat[i] = static_cast<double>(status.effectiveness[static_cast<std::size_t>(i)]);
+            control.rho_hat[i] =
+                static_cast<double>(status.effectiveness[static_cast<std::size_t>(i)]);
         }
       }
     }
@@ -183,12 +189,14 @@ RunResult run_plant_realtime(const RunConfig& config, hal::CanPort& port,
     for (std::int64_t j = 0; j < per_control; ++j) {
       const std::int64_t n = (k - 1) * per_control + j;
       const double t = static_cast<double>(n) * h;
-      if (has_pending && pending_arrival_ns <= interval_start_ns + static_cast<std::uint64_t>(j) * step_ns) {
+      if (has_pending &&
+          pending_arrival_ns <= interval_start_ns + static_cast<std::uint64_t>(j) * step_ns) {
         control.spool_cmd_m = pending;
         has_pending = false;
       }
       const Eigen::Vector4d rho = sc.faults.rho(t);
-      if (j != 0 && n % per_record == 0) result.trace.push_back(trace_row(t, plant, control.spool_cmd_m, rho, control));
+      if (j != 0 && n % per_record == 0)
+        result.trace.push_back(trace_row(t, plant, control.spool_cmd_m, rho, control));
       plant.step(rho.cwiseProduct(control.spool_cmd_m));
     }
     if (has_pending) {  // arrived within the last RK4 step: it acts from t_k

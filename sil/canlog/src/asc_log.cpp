@@ -11,12 +11,16 @@ namespace {
 using detail::split_tokens;
 using Tokens = std::vector<std::string_view>;
 
-std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
+std::string quoted(std::string_view s) {
+  return "'" + std::string(s) + "'";
+}
 
 bool iequals(std::string_view a, std::string_view b) {
   if (a.size() != b.size()) return false;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
+    if (std::tolower(static_cast<unsigned char>(a[i])) !=
+        std::tolower(static_cast<unsigned char>(b[i])))
+      return false;
   }
   return true;
 }
@@ -35,7 +39,8 @@ std::string parse_id(std::string_view s, int base, hal::CanFrame& f) {
   const std::string_view digits = extended ? s.substr(0, s.size() - 1) : s;
   std::uint64_t id = 0;
   if (!detail::parse_unsigned(digits, base, base == 16 ? 8 : 10, id)) {
-    return "id " + quoted(s) + " is not a " + (base == 16 ? "hex" : "decimal") + " number (with 'x' if extended)";
+    return "id " + quoted(s) + " is not a " + (base == 16 ? "hex" : "decimal") +
+           " number (with 'x' if extended)";
   }
   if (id > (extended ? hal::kMaxExtendedId : hal::kMaxStandardId)) {
     return (extended ? "extended id " : "standard id ") + quoted(s) + " is out of range";
@@ -56,14 +61,17 @@ std::string parse_direction(std::string_view s, LoggedFrame& out) {
   return {};
 }
 
-std::string parse_bytes(const Tokens& t, std::size_t first, std::size_t count, int base, hal::CanFrame& f) {
+std::string parse_bytes(const Tokens& t, std::size_t first, std::size_t count, int base,
+                        hal::CanFrame& f) {
   if (t.size() < first + count) {
-    return "expected " + std::to_string(count) + " data bytes, found " + std::to_string(t.size() - first);
+    return "expected " + std::to_string(count) + " data bytes, found " +
+           std::to_string(t.size() - first);
   }
   for (std::size_t i = 0; i < count; ++i) {
     std::uint64_t b = 0;
     if (!detail::parse_unsigned(t[first + i], base, base == 16 ? 2 : 3, b) || b > 0xFFU) {
-      return "data byte " + quoted(t[first + i]) + " is not a " + (base == 16 ? "hex" : "decimal") + " byte";
+      return "data byte " + quoted(t[first + i]) + " is not a " + (base == 16 ? "hex" : "decimal") +
+             " byte";
     }
     f.data[i] = static_cast<std::uint8_t>(b);
   }
@@ -84,7 +92,8 @@ std::string parse_classic(const Tokens& t, int base, LoggedFrame& out) {
   if (t.size() < 4) return "expected 'CHANNEL ID Rx|Tx d|r DLC [BYTES]' after the timestamp";
   if (std::string what = parse_id(t[1], base, f); !what.empty()) return what;
   if (std::string what = parse_direction(t[2], out); !what.empty()) return what;
-  if (t[3] != "d" && t[3] != "r") return "frame type must be d (data) or r (remote), got " + quoted(t[3]);
+  if (t[3] != "d" && t[3] != "r")
+    return "frame type must be d (data) or r (remote), got " + quoted(t[3]);
   const bool remote = t[3] == "r";
   if (t.size() < 5) {
     if (remote) {
@@ -94,7 +103,8 @@ std::string parse_classic(const Tokens& t, int base, LoggedFrame& out) {
     return "data frame lacks its DLC";
   }
   std::uint64_t dlc = 0;
-  if (!detail::parse_unsigned(t[4], base, 2, dlc) || dlc > 15U) return "DLC " + quoted(t[4]) + " is not 0..15";
+  if (!detail::parse_unsigned(t[4], base, 2, dlc) || dlc > 15U)
+    return "DLC " + quoted(t[4]) + " is not 0..15";
   if (dlc > hal::kMaxClassicLen) return "classic DLC " + quoted(t[4]) + " above 8 is not supported";
   if (remote) {
     if (t.size() > 5) return "unexpected " + quoted(t[5]) + " after the remote frame's DLC";
@@ -134,12 +144,14 @@ std::string parse_fd(const Tokens& t, int base, LoggedFrame& out) {
   f.brs = t[i] == "1";
   f.esi = t[i + 1] == "1";
   std::uint64_t dlc = 0, length = 0;
-  if (!detail::parse_unsigned(t[i + 2], base, 2, dlc) || dlc > 15U) return "DLC " + quoted(t[i + 2]) + " is not 0..15";
-  if (!detail::parse_unsigned(t[i + 3], 10, 2, length)) return "data length " + quoted(t[i + 3]) + " is not a number";
+  if (!detail::parse_unsigned(t[i + 2], base, 2, dlc) || dlc > 15U)
+    return "DLC " + quoted(t[i + 2]) + " is not 0..15";
+  if (!detail::parse_unsigned(t[i + 3], 10, 2, length))
+    return "data length " + quoted(t[i + 3]) + " is not a number";
   const std::uint8_t dlc_len = hal::dlc_to_len(static_cast<std::uint8_t>(dlc));
   const auto mismatch = [&] {
-    return "DLC " + std::string(t[i + 2]) + " means " + std::to_string(dlc_len) + " bytes, the data length says " +
-           std::string(t[i + 3]);
+    return "DLC " + std::string(t[i + 2]) + " means " + std::to_string(dlc_len) +
+           " bytes, the data length says " + std::string(t[i + 3]);
   };
   // 0 bytes may be a remote frame and 8 bytes with DLC 9..F a classic raw DLC: the flags decide.
   const bool maybe_remote = length == 0,
@@ -154,7 +166,8 @@ std::string parse_fd(const Tokens& t, int base, LoggedFrame& out) {
   }
   for (std::size_t k = first_trailer; k < t.size(); ++k) {
     std::uint64_t v = 0;
-    if (!detail::parse_unsigned(t[k], 16, 16, v)) return "trailer word " + quoted(t[k]) + " is not a number";
+    if (!detail::parse_unsigned(t[k], 16, 16, v))
+      return "trailer word " + quoted(t[k]) + " is not a number";
   }
   // The flags word (third after the data), when written, decides the frame kind: CANoe and
   // can-utils' log2asc -f write classic frames as CANFD lines without the FD bit.
@@ -184,7 +197,8 @@ std::string parse_fd(const Tokens& t, int base, LoggedFrame& out) {
 
 }  // namespace
 
-std::string parse_asc_line(std::string_view line, AscState& state, LoggedFrame& out, bool& is_frame) {
+std::string parse_asc_line(std::string_view line, AscState& state, LoggedFrame& out,
+                           bool& is_frame) {
   is_frame = false;
   const std::string_view s = detail::trim(line);
   if (s.empty() || s.substr(0, 2) == "//") return {};
@@ -195,16 +209,19 @@ std::string parse_asc_line(std::string_view line, AscState& state, LoggedFrame& 
     if (t.size() < 2 || (t[1] != "hex" && t[1] != "dec")) {
       return "base must be hex or dec, got " + quoted(t.size() < 2 ? "" : t[1]);
     }
-    if (t.size() > 2 && !(t.size() == 4 && t[2] == "timestamps" && (t[3] == "absolute" || t[3] == "relative"))) {
+    if (t.size() > 2 &&
+        !(t.size() == 4 && t[2] == "timestamps" && (t[3] == "absolute" || t[3] == "relative"))) {
       return "expected 'base hex|dec [timestamps absolute|relative]'";
     }
     state.base = t[1] == "dec" ? 10 : 16;
     state.relative = t.size() == 4 && t[3] == "relative";
     return {};
   }
-  if (t.size() == 3 && iequals(t[0], "internal") && iequals(t[1], "events") && iequals(t[2], "logged")) return {};
-  if (t.size() == 4 && iequals(t[0], "no") && iequals(t[1], "internal") && iequals(t[2], "events") &&
-      iequals(t[3], "logged")) {
+  if (t.size() == 3 && iequals(t[0], "internal") && iequals(t[1], "events") &&
+      iequals(t[2], "logged"))
+    return {};
+  if (t.size() == 4 && iequals(t[0], "no") && iequals(t[1], "internal") &&
+      iequals(t[2], "events") && iequals(t[3], "logged")) {
     return {};
   }
   if (iequals(t[0], "begin") && t.size() >= 2 && iequals(t[1], "triggerblock")) return {};
@@ -237,8 +254,8 @@ std::string parse_asc_line(std::string_view line, AscState& state, LoggedFrame& 
   return {};
 }
 
-bool read_asc_text(std::string_view text, const std::string& file_name, std::vector<LoggedFrame>& out,
-                   std::string& error) {
+bool read_asc_text(std::string_view text, const std::string& file_name,
+                   std::vector<LoggedFrame>& out, std::string& error) {
   out.reserve(out.size() + detail::count_lines(text));
   AscState state;
   std::size_t number = 0;

@@ -358,7 +358,8 @@ class BlfSource final : public FrameSource {
         f.error = true;
         f.extended = true;
         f.id = u32(d + 16) & hal::kMaxExtendedId;
-        if (f.id == 0) f.id = 0x80U;  // no class given (python-can writes 0): CAN_ERR_BUSERROR, as ASC
+        if (f.id == 0)
+          f.id = 0x80U;  // no class given (python-can writes 0): CAN_ERR_BUSERROR, as ASC
         f.len = dlc > 8U ? 8U : dlc;
         if (n >= 24U + f.len) std::memcpy(f.data.data(), d + 24, f.len);
         break;

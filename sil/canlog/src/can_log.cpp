@@ -4,9 +4,9 @@
 #include <fstream>
 #include <iostream>
 
-#include "log_text.hpp"
 #include "canlog/asc_log.hpp"
 #include "canlog/frame_source.hpp"
+#include "log_text.hpp"
 
 namespace sftc::sil {
 namespace {
@@ -27,8 +27,9 @@ LogFormat detect_log_format(std::string_view text) {
     first = detail::trim(detail::next_line(text, pos));
   }
   if (first.empty() || first[0] == '(' || first[0] == '#') return LogFormat::kCandump;
-  if (starts_with_word(first, "date") || starts_with_word(first, "base") || first.substr(0, 2) == "//" ||
-      starts_with_word(first, "begin") || starts_with_word(first, "internal") ||
+  if (starts_with_word(first, "date") || starts_with_word(first, "base") ||
+      first.substr(0, 2) == "//" || starts_with_word(first, "begin") ||
+      starts_with_word(first, "internal") ||
       std::isdigit(static_cast<unsigned char>(first[0])) != 0) {
     return LogFormat::kAsc;
   }
@@ -49,13 +50,13 @@ bool read_all(std::unique_ptr<FrameSource> source, std::vector<LoggedFrame>& out
 
 }  // namespace
 
-bool read_can_text(std::string_view text, const std::string& name, std::vector<LoggedFrame>& out, std::string& error,
-                   LogFormat* format) {
+bool read_can_text(std::string_view text, const std::string& name, std::vector<LoggedFrame>& out,
+                   std::string& error, LogFormat* format) {
   return read_all(memory_frame_source(text, name, error), out, error, format);
 }
 
-bool read_can_log(std::istream& in, const std::string& name, std::vector<LoggedFrame>& out, std::string& error,
-                  LogFormat* format) {
+bool read_can_log(std::istream& in, const std::string& name, std::vector<LoggedFrame>& out,
+                  std::string& error, LogFormat* format) {
   std::string text;
   if (!detail::slurp(in, text)) {
     error = name + ": read error";
@@ -64,7 +65,8 @@ bool read_can_log(std::istream& in, const std::string& name, std::vector<LoggedF
   return read_can_text(text, name, out, error, format);
 }
 
-bool read_can_log(const std::string& path, std::vector<LoggedFrame>& out, std::string& error, LogFormat* format) {
+bool read_can_log(const std::string& path, std::vector<LoggedFrame>& out, std::string& error,
+                  LogFormat* format) {
   return read_all(open_frame_source(path, error), out, error, format);
 }
 

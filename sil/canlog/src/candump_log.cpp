@@ -16,7 +16,9 @@ constexpr unsigned kFlagEsi = 0x2U;
 constexpr unsigned kFlagFdf = 0x4U;  // CANFD_FDF: set by newer kernels on every FD frame
 constexpr char kHex[] = "0123456789ABCDEF";
 
-std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
+std::string quoted(std::string_view s) {
+  return "'" + std::string(s) + "'";
+}
 
 /// The FRAME token: id, kind, payload.
 std::string parse_frame(std::string_view text, hal::CanFrame& f, std::uint8_t& raw_dlc) {
@@ -41,10 +43,12 @@ std::string parse_frame(std::string_view text, hal::CanFrame& f, std::uint8_t& r
     return "id " + quoted(id_text) + " must be 3 (standard) or 8 (extended) hex digits";
   }
   std::uint64_t id = 0;
-  if (!detail::parse_unsigned(id_text, 16, 8, id)) return "id " + quoted(id_text) + " is not hexadecimal";
+  if (!detail::parse_unsigned(id_text, 16, 8, id))
+    return "id " + quoted(id_text) + " is not hexadecimal";
   f = hal::CanFrame{};
   f.extended = id_text.size() == 8;
-  if (!f.extended && id > hal::kMaxStandardId) return "standard id " + quoted(id_text) + " exceeds 7FF";
+  if (!f.extended && id > hal::kMaxStandardId)
+    return "standard id " + quoted(id_text) + " exceeds 7FF";
   if (f.extended) {
     if ((id & kCanErrFlag) != 0U) {
       f.error = true;
@@ -197,12 +201,14 @@ std::string parse_candump_line(std::string_view line, LoggedFrame& out) {
   // frame).
   out.direction = Direction::kNone;
   out.raw_dlc = 0;
-  if (std::string what = detail::parse_decimal_time(t.substr(1, close - 1), 6, out.time_ns, out.time_digits);
+  if (std::string what =
+          detail::parse_decimal_time(t.substr(1, close - 1), 6, out.time_ns, out.time_digits);
       !what.empty()) {
     return what;
   }
   const std::string_view rest = t.substr(close + 1);
-  if (rest.empty() || !detail::is_space(rest.front())) return "expected a blank after the timestamp";
+  if (rest.empty() || !detail::is_space(rest.front()))
+    return "expected a blank after the timestamp";
   thread_local std::vector<std::string_view> tokens;  // reused: no allocation per line
   detail::split_tokens(rest, tokens);
   if (tokens.size() < 2) return "expected 'IFACE ID#DATA' after the timestamp";
@@ -210,7 +216,8 @@ std::string parse_candump_line(std::string_view line, LoggedFrame& out) {
   if (std::string what = parse_frame(tokens[1], out.frame, out.raw_dlc); !what.empty()) return what;
   if (tokens.size() >= 3) {
     if (tokens.size() > 3 || (tokens[2] != "R" && tokens[2] != "T")) {
-      return "unexpected " + quoted(tokens[2]) + " after the frame (only the direction R or T may follow)";
+      return "unexpected " + quoted(tokens[2]) +
+             " after the frame (only the direction R or T may follow)";
     }
     out.direction = tokens[2] == "R" ? Direction::kRx : Direction::kTx;
   }

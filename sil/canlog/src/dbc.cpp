@@ -23,8 +23,12 @@ struct Token {
   std::size_t column = 0;
 };
 
-bool ident_start(char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_'; }
-bool digit(char c) { return c >= '0' && c <= '9'; }
+bool ident_start(char c) {
+  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_';
+}
+bool digit(char c) {
+  return c >= '0' && c <= '9';
+}
 
 std::vector<Token> tokenize(const std::string& s, std::string& error) {
   std::vector<Token> out;
@@ -131,7 +135,8 @@ class Parser {
   }
   void expect_punct(const char* p) {
     const Token& t = next();
-    if (t.kind != Kind::kPunct || t.text != p) fail(t, std::string("expected '") + p + "', got " + describe(t));
+    if (t.kind != Kind::kPunct || t.text != p)
+      fail(t, std::string("expected '") + p + "', got " + describe(t));
   }
   std::string ident(const char* what) {
     const Token& t = next();
@@ -143,7 +148,8 @@ class Parser {
     if (t.kind != Kind::kNumber) fail(t, std::string("expected ") + what + ", got " + describe(t));
     char* end = nullptr;
     const double v = std::strtod(t.text.c_str(), &end);
-    if (end == nullptr || *end != '\0') fail(t, std::string(what) + " '" + t.text + "' is not a number");
+    if (end == nullptr || *end != '\0')
+      fail(t, std::string(what) + " '" + t.text + "' is not a number");
     return v;
   }
   std::uint64_t integer(const char* what) {
@@ -153,18 +159,21 @@ class Parser {
     }
     std::uint64_t v = 0;
     for (char c : t.text) {
-      if (!digit(c) || v > (UINT64_MAX - 9U) / 10U) fail(t, std::string(what) + " '" + t.text + "' is not an unsigned integer");
+      if (!digit(c) || v > (UINT64_MAX - 9U) / 10U)
+        fail(t, std::string(what) + " '" + t.text + "' is not an unsigned integer");
       v = v * 10U + static_cast<std::uint64_t>(c - '0');
     }
     return v;
   }
   std::string string(const char* what) {
     const Token& t = next();
-    if (t.kind != Kind::kString) fail(t, std::string("expected ") + what + " (a quoted string), got " + describe(t));
+    if (t.kind != Kind::kString)
+      fail(t, std::string("expected ") + what + " (a quoted string), got " + describe(t));
     return t.text;
   }
   void skip_to_semicolon(const Token& start) {
-    while (peek().kind != Kind::kEnd && !(peek().kind == Kind::kPunct && peek().text == ";")) next();
+    while (peek().kind != Kind::kEnd && !(peek().kind == Kind::kPunct && peek().text == ";"))
+      next();
     if (peek().kind == Kind::kEnd) fail(start, "'" + start.text + "' statement has no closing ';'");
     next();
   }
@@ -214,7 +223,8 @@ class Parser {
       ident("the sender");
       return;
     }
-    if (raw_id > 0xFFFFFFFFULL) fail(key, "message id " + std::to_string(raw_id) + " does not fit 32 bits");
+    if (raw_id > 0xFFFFFFFFULL)
+      fail(key, "message id " + std::to_string(raw_id) + " does not fit 32 bits");
     m.extended = (raw_id & kDbcExtendedFlag) != 0U;
     m.id = static_cast<std::uint32_t>(raw_id & ~static_cast<std::uint64_t>(kDbcExtendedFlag));
     if (m.id > (m.extended ? 0x1FFFFFFFU : 0x7FFU)) {
@@ -223,10 +233,13 @@ class Parser {
     }
     expect_punct(":");
     const std::uint64_t length = integer("the message length");
-    if (length > 64U) fail(key, "message " + m.name + " is " + std::to_string(length) + " bytes, at most 64 allowed");
+    if (length > 64U)
+      fail(key,
+           "message " + m.name + " is " + std::to_string(length) + " bytes, at most 64 allowed");
     m.length = static_cast<unsigned>(length);
     m.sender = ident("the sender");
-    if (out_.find(m.id, m.extended) != nullptr) fail(key, "message id " + std::to_string(raw_id) + " is defined twice");
+    if (out_.find(m.id, m.extended) != nullptr)
+      fail(key, "message id " + std::to_string(raw_id) + " is defined twice");
     out_.messages.push_back(std::move(m));
     frame_format_.emplace_back();
   }
@@ -237,7 +250,8 @@ class Parser {
     DbcMessage& m = skipping_ ? skipped : out_.messages.back();
     DbcSignal s;
     s.name = ident("the signal name");
-    if (peek().kind == Kind::kIdent) fail(peek(), "multiplexed signal " + s.name + " is not supported");
+    if (peek().kind == Kind::kIdent)
+      fail(peek(), "multiplexed signal " + s.name + " is not supported");
     expect_punct(":");
     const std::uint64_t start = integer("the start bit");
     expect_punct("|");
@@ -264,18 +278,22 @@ class Parser {
     s.unit = string("the unit");
     while (peek().kind != Kind::kEnd && peek().line == key.line && peek().column != 0) {
       const Token& r = next();
-      if (r.kind == Kind::kIdent) s.receivers.push_back(r.text);
-      else if (!(r.kind == Kind::kPunct && r.text == ",")) fail(r, "expected a receiver name, got " + describe(r));
+      if (r.kind == Kind::kIdent)
+        s.receivers.push_back(r.text);
+      else if (!(r.kind == Kind::kPunct && r.text == ","))
+        fail(r, "expected a receiver name, got " + describe(r));
     }
-    if (length < 1 || length > 64) fail(key, "signal " + s.name + " is " + std::to_string(length) + " bits, expected 1..64");
+    if (length < 1 || length > 64)
+      fail(key, "signal " + s.name + " is " + std::to_string(length) + " bits, expected 1..64");
     s.start_bit = static_cast<unsigned>(start > 1023 ? 1023 : start);
     s.length = static_cast<unsigned>(length);
     s.little_endian = order.text == "1";
     s.is_signed = sign.text == "-";
     if (skipping_) return;
     if (!fits(s, m.length)) {
-      fail(key, "signal " + s.name + " (start bit " + std::to_string(start) + ", " + std::to_string(length) +
-                    " bits) does not fit the " + std::to_string(m.length) + "-byte message " + m.name);
+      fail(key, "signal " + s.name + " (start bit " + std::to_string(start) + ", " +
+                    std::to_string(length) + " bits) does not fit the " + std::to_string(m.length) +
+                    "-byte message " + m.name);
     }
     for (const auto& other : m.signals) {
       if (other.name == s.name) fail(key, "signal " + s.name + " is defined twice in " + m.name);
@@ -300,7 +318,8 @@ class Parser {
     return s;
   }
   DbcSignal* lookup_signal(std::uint64_t raw_id, const std::string& name) {
-    const auto id = static_cast<std::uint32_t>(raw_id & ~static_cast<std::uint64_t>(kDbcExtendedFlag));
+    const auto id =
+        static_cast<std::uint32_t>(raw_id & ~static_cast<std::uint64_t>(kDbcExtendedFlag));
     for (auto& m : out_.messages) {
       if (m.id != id || m.extended != ((raw_id & kDbcExtendedFlag) != 0U)) continue;
       for (auto& s : m.signals) {
@@ -398,11 +417,16 @@ class Parser {
     }
   }
 
-  static inline const std::set<std::string> kIgnored{
-      "CM_",        "BA_DEF_REL_", "BA_REL_",      "BA_DEF_DEF_REL_", "BU_SG_REL_",   "BU_EV_REL_",
-      "BU_BO_REL_", "VAL_TABLE_",  "BO_TX_BU_",    "EV_",             "ENVVAR_DATA_", "SGTYPE_",
-      "SGTYPE_VAL_", "BA_DEF_SGTYPE_", "BA_SGTYPE_", "SIG_TYPE_REF_",  "SIG_GROUP_",   "CAT_DEF_",
-      "CAT_",       "FILTER"};
+  static inline const std::set<std::string> kIgnored{"CM_",          "BA_DEF_REL_",
+                                                     "BA_REL_",      "BA_DEF_DEF_REL_",
+                                                     "BU_SG_REL_",   "BU_EV_REL_",
+                                                     "BU_BO_REL_",   "VAL_TABLE_",
+                                                     "BO_TX_BU_",    "EV_",
+                                                     "ENVVAR_DATA_", "SGTYPE_",
+                                                     "SGTYPE_VAL_",  "BA_DEF_SGTYPE_",
+                                                     "BA_SGTYPE_",   "SIG_TYPE_REF_",
+                                                     "SIG_GROUP_",   "CAT_DEF_",
+                                                     "CAT_",         "FILTER"};
 
   std::vector<Token> t_;
   std::size_t pos_ = 0;
@@ -479,7 +503,8 @@ double dbc_physical(const DbcSignal& s, const std::uint8_t* data, std::size_t si
       std::memcpy(&value, &raw, sizeof value);
       break;
     case DbcValueType::kInteger:
-      value = s.is_signed ? static_cast<double>(static_cast<std::int64_t>(raw)) : static_cast<double>(raw);
+      value = s.is_signed ? static_cast<double>(static_cast<std::int64_t>(raw))
+                          : static_cast<double>(raw);
       break;
   }
   return value * s.scale + s.offset;

@@ -5,9 +5,9 @@
 #include <cerrno>
 #include <cstring>
 
+#include "canlog/asc_log.hpp"
 #include "frame_sources.hpp"
 #include "log_text.hpp"
-#include "canlog/asc_log.hpp"
 
 namespace sftc::sil {
 namespace detail {

@@ -28,10 +28,13 @@ inline int hex_value(char c) {
   return kHexTable.v[static_cast<unsigned char>(c)];
 }
 
-inline bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f'; }
+inline bool is_space(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f';
+}
 
 /// Digits of `base` (10 or 16) only, at most `max_digits` of them, into value.
-inline bool parse_unsigned(std::string_view s, int base, std::size_t max_digits, std::uint64_t& value) {
+inline bool parse_unsigned(std::string_view s, int base, std::size_t max_digits,
+                           std::uint64_t& value) {
   if (s.empty() || s.size() > max_digits) return false;
   value = 0;
   for (char c : s) {
@@ -83,14 +86,16 @@ inline std::string parse_decimal_time(std::string_view s, std::size_t digits, st
   std::uint64_t sec = 0, frac = 0;
   // 18446744072 s is the largest whole second that still fits in uint64 ns.
   if (!parse_unsigned(s.substr(0, dot), 10, 11, sec) || sec > 18446744072ULL) {
-    return "timestamp seconds '" + std::string(s.substr(0, dot)) + "' are not a number of at most 11 digits";
+    return "timestamp seconds '" + std::string(s.substr(0, dot)) +
+           "' are not a number of at most 11 digits";
   }
   const std::string_view f = s.substr(dot + 1);
   if (digits != 0 ? (f.size() != 6 && f.size() != 9) : (f.empty() || f.size() > 9)) {
     return "timestamp '" + std::string(s) + "' needs " + (digits != 0 ? "6 or 9" : "1 to 9") +
            " fractional digits, has " + std::to_string(f.size());
   }
-  if (!parse_unsigned(f, 10, 9, frac)) return "timestamp fraction '" + std::string(f) + "' is not decimal";
+  if (!parse_unsigned(f, 10, 9, frac))
+    return "timestamp fraction '" + std::string(f) + "' is not decimal";
   for (std::size_t i = f.size(); i < 9; ++i) frac *= 10U;
   ns = sec * 1000000000ULL + frac;
   frac_digits = static_cast<std::uint8_t>(f.size());

@@ -29,7 +29,8 @@ std::map<std::string, Entry> registry() {
     const std::string ax = axes[a];
     r["smc.lambda." + ax] = Entry{"1/s", [a](auto& p) { return &p.smc.lambda_per_s[a]; }, nullptr};
     r["smc.eta." + ax] = Entry{"m/s^2 | rad/s^2", [a](auto& p) { return &p.smc.eta[a]; }, nullptr};
-    r["smc.epsilon." + ax] = Entry{"m/s | rad/s", [a](auto& p) { return &p.smc.epsilon[a]; }, nullptr};
+    r["smc.epsilon." + ax] =
+        Entry{"m/s | rad/s", [a](auto& p) { return &p.smc.epsilon[a]; }, nullptr};
     r["smc_fault.lambda." + ax] =
         Entry{"1/s", [a](auto& p) { return &p.smc_fault.lambda_per_s[a]; }, nullptr};
     r["smc_fault.eta." + ax] =
@@ -50,7 +51,8 @@ std::map<std::string, Entry> registry() {
   real("apid.gain_ceiling", "x initial", [](auto& p) { return &p.apid.gain_ceiling; });
   real("apid.integral_limit", "MPa*s", [](auto& p) { return &p.apid.integral_limit_mpa_s; });
   real("apid.flow_floor", "x P_s", [](auto& p) { return &p.apid.flow_floor; });
-  real("pressure_smc.switching", "MPa/s", [](auto& p) { return &p.pressure_smc.switching_mpa_per_s; });
+  real("pressure_smc.switching", "MPa/s",
+       [](auto& p) { return &p.pressure_smc.switching_mpa_per_s; });
   real("pressure_smc.boundary", "MPa", [](auto& p) { return &p.pressure_smc.boundary_mpa; });
   real("differentiator.lipschitz", "MPa/s^3", [](auto& p) { return &p.differentiator.lipschitz; });
   real("differentiator.k0", "-", [](auto& p) { return &p.differentiator.k0; });
@@ -58,7 +60,8 @@ std::map<std::string, Entry> registry() {
   real("differentiator.k2", "-", [](auto& p) { return &p.differentiator.k2; });
   real("period", "s", [](auto& p) { return &p.period_s; });
   flag("guards.clamp_pressure_ref", [](auto& p) { return &p.guards.clamp_pressure_ref; });
-  real("guards.pressure_ref_fraction", "x P_s", [](auto& p) { return &p.guards.pressure_ref_fraction; });
+  real("guards.pressure_ref_fraction", "x P_s",
+       [](auto& p) { return &p.guards.pressure_ref_fraction; });
   flag("guards.prioritize_tilt", [](auto& p) { return &p.guards.prioritize_tilt; });
   real("guards.tilt_share", "x limit", [](auto& p) { return &p.guards.tilt_share; });
   flag("guards.saturate_spool", [](auto& p) { return &p.guards.saturate_spool; });
@@ -143,10 +146,14 @@ std::vector<ControllerParamValue> controller_param_values(const fw::ControllerPa
 }
 
 bool parse_controller_kind(const std::string& name, fw::ControllerKind& kind) {
-  if (name == "passive") kind = fw::ControllerKind::kPassive;
-  else if (name == "smc") kind = fw::ControllerKind::kSmc;
-  else if (name == "apid-smc") kind = fw::ControllerKind::kApidSmc;
-  else return false;
+  if (name == "passive")
+    kind = fw::ControllerKind::kPassive;
+  else if (name == "smc")
+    kind = fw::ControllerKind::kSmc;
+  else if (name == "apid-smc")
+    kind = fw::ControllerKind::kApidSmc;
+  else
+    return false;
   return true;
 }
 

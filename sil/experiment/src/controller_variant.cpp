@@ -16,7 +16,8 @@ std::string controller_variant_list() {
   return s;
 }
 
-std::optional<fw::ControllerParams> controller_variant(const std::string& name, double spool_tau_s) {
+std::optional<fw::ControllerParams> controller_variant(const std::string& name,
+                                                       double spool_tau_s) {
   fw::ControllerParams p = default_controller_params(fw::ControllerKind::kApidSmc, spool_tau_s);
   if (name == "apid-smc-nofa") {
     // The paper's law with the ECU guards only: no ρ̂, so none of the fault modes engage.

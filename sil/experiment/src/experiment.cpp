@@ -18,8 +18,8 @@ std::string fmt(double v) {
 }
 }  // namespace
 
-fw::ControllerParams make_controller_params(const std::string& variant, double tau_s, double& period_s,
-                                            const ParamOverrides& overrides) {
+fw::ControllerParams make_controller_params(const std::string& variant, double tau_s,
+                                            double& period_s, const ParamOverrides& overrides) {
   if (!(tau_s > 0.0) || !std::isfinite(tau_s)) {
     throw std::invalid_argument("tau must be a number of seconds > 0, got " + fmt(tau_s));
   }
@@ -28,7 +28,8 @@ fw::ControllerParams make_controller_params(const std::string& variant, double t
   }
   auto params = controller_variant(variant, tau_s);
   if (!params) {
-    throw std::invalid_argument("unknown controller '" + variant + "'; expected " + controller_variant_list());
+    throw std::invalid_argument("unknown controller '" + variant + "'; expected " +
+                                controller_variant_list());
   }
   params->period_s = static_cast<fw::Real>(period_s);
   for (const auto& [key, value] : overrides) {
@@ -36,18 +37,22 @@ fw::ControllerParams make_controller_params(const std::string& variant, double t
     if (!err.empty()) throw std::invalid_argument(err);
     if (key == "period") {
       period_s = std::strtod(value.c_str(), nullptr);
-      if (!(period_s > 0.0)) throw std::invalid_argument("'period' must be > 0, got '" + value + "'");
+      if (!(period_s > 0.0))
+        throw std::invalid_argument("'period' must be > 0, got '" + value + "'");
     }
   }
   // The explicit-Euler observer is stable for ω·T below ~0.83; keep a margin.
-  const double observer_wt = 2.0 * 3.14159265358979 * static_cast<double>(params->passive_observer_hz) * period_s;
+  const double observer_wt =
+      2.0 * 3.14159265358979 * static_cast<double>(params->passive_observer_hz) * period_s;
   if (params->passive_observer_hz < 0 || observer_wt >= 0.8) {
-    throw std::invalid_argument("'passive_observer' must be >= 0 Hz and below 0.8/(2*pi*period) = " +
-                                fmt(0.8 / (2.0 * 3.14159265358979 * period_s)) + " Hz, got " +
-                                fmt(static_cast<double>(params->passive_observer_hz)));
+    throw std::invalid_argument(
+        "'passive_observer' must be >= 0 Hz and below 0.8/(2*pi*period) = " +
+        fmt(0.8 / (2.0 * 3.14159265358979 * period_s)) + " Hz, got " +
+        fmt(static_cast<double>(params->passive_observer_hz)));
   }
   if (params->passive_filter_s < 0) {
-    throw std::invalid_argument("'passive_filter' must be >= 0 s, got " + fmt(static_cast<double>(params->passive_filter_s)));
+    throw std::invalid_argument("'passive_filter' must be >= 0 s, got " +
+                                fmt(static_cast<double>(params->passive_filter_s)));
   }
   return *params;
 }
@@ -107,7 +112,8 @@ RunRecord make_record(const Experiment& e, const RunResult& run, const Metrics& 
   r.passive = passive;
   r.params = e.params;
   if (e.scenario.faults.any_fault()) {
-    if (nominal == nullptr) throw std::logic_error("make_record: a fault scenario needs the nominal run");
+    if (nominal == nullptr)
+      throw std::logic_error("make_record: a fault scenario needs the nominal run");
     if (run.finite && nominal->finite && run.trace.size() == nominal->trace.size()) {
       r.recovery = recovery_times(run.trace, nominal->trace, passive);
     } else {

@@ -12,7 +12,8 @@ namespace {
 
 std::string builtin_list() {
   std::string s;
-  for (const char* const* n = builtin_scenario_names(); *n != nullptr; ++n) s += (s.empty() ? "" : ", ") + std::string(*n);
+  for (const char* const* n = builtin_scenario_names(); *n != nullptr; ++n)
+    s += (s.empty() ? "" : ", ") + std::string(*n);
   return s;
 }
 
@@ -24,8 +25,8 @@ ScenarioFile resolve_scenario(const std::string& name_or_file) {
   }
   std::error_code ec;
   if (!std::filesystem::is_regular_file(name_or_file, ec)) {
-    throw UsageError("--scenario '" + name_or_file + "' is neither a built-in scenario (" + builtin_list() +
-                     ") nor a readable TOML scenario file");
+    throw UsageError("--scenario '" + name_or_file + "' is neither a built-in scenario (" +
+                     builtin_list() + ") nor a readable TOML scenario file");
   }
   return load_scenario_file(name_or_file);
 }
@@ -44,7 +45,8 @@ ParamOverrides parse_sets(const std::vector<std::string>& sets) {
 
 std::string key_hint() {
   std::string s;
-  for (const auto& v : controller_param_values(fw::ControllerParams{})) s += (s.empty() ? "" : ", ") + v.key;
+  for (const auto& v : controller_param_values(fw::ControllerParams{}))
+    s += (s.empty() ? "" : ", ") + v.key;
   return "; expected one of: " + s + " (units: sftc-sil run --help)";
 }
 
@@ -54,14 +56,18 @@ Experiment resolve_experiment(const RunOptions& o) {
   const ScenarioFile sf = resolve_scenario(o.scenario);
   std::string controller;
   if (o.controller && sf.controller && *o.controller != *sf.controller) {
-    throw UsageError("--controller " + *o.controller + " differs from controller = \"" + *sf.controller +
-                     "\" in " + o.scenario + "; give one or make them agree");
+    throw UsageError("--controller " + *o.controller + " differs from controller = \"" +
+                     *sf.controller + "\" in " + o.scenario + "; give one or make them agree");
   }
-  if (o.controller) controller = *o.controller;
-  else if (sf.controller) controller = *sf.controller;
-  else throw UsageError("no controller: give --controller " + controller_variant_list());
+  if (o.controller)
+    controller = *o.controller;
+  else if (sf.controller)
+    controller = *sf.controller;
+  else
+    throw UsageError("no controller: give --controller " + controller_variant_list());
   if (!controller_variant(controller, kDefaultTau)) {
-    throw UsageError("--controller must be one of " + controller_variant_list() + ", got '" + controller + "'");
+    throw UsageError("--controller must be one of " + controller_variant_list() + ", got '" +
+                     controller + "'");
   }
   Scenario scenario = sf.scenario;
   if (o.duration_s) {
@@ -69,9 +75,12 @@ Experiment resolve_experiment(const RunOptions& o) {
     scenario.duration_s = *o.duration_s;
   }
   if (o.sensors) {
-    if (*o.sensors == "off") scenario.sensors = plant::SensorSpec{};
-    else if (*o.sensors == "datasheet") scenario.sensors = plant::datasheet_sensors();
-    else throw UsageError("--sensors must be off or datasheet, got '" + *o.sensors + "'");
+    if (*o.sensors == "off")
+      scenario.sensors = plant::SensorSpec{};
+    else if (*o.sensors == "datasheet")
+      scenario.sensors = plant::datasheet_sensors();
+    else
+      throw UsageError("--sensors must be off or datasheet, got '" + *o.sensors + "'");
   }
   ParamOverrides overrides = sf.gains;
   for (auto& kv : parse_sets(o.sets)) overrides.push_back(std::move(kv));
@@ -83,6 +92,5 @@ Experiment resolve_experiment(const RunOptions& o) {
     throw UsageError(what + (what.find("unknown controller parameter") == 0 ? key_hint() : ""));
   }
 }
-
 
 }  // namespace sftc::sil

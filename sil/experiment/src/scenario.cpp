@@ -2,11 +2,13 @@
 
 namespace sftc::sil {
 namespace {
-constexpr const char* kNames[] = {"nominal",  "uncertain", "fault-fr",          "fault-fl",
+constexpr const char* kNames[] = {"nominal",  "uncertain", "fault-fr",           "fault-fl",
                                   "fault-rr", "fault-rl",  "synchronous-faults", nullptr};
 }
 
-const char* const* builtin_scenario_names() { return kNames; }
+const char* const* builtin_scenario_names() {
+  return kNames;
+}
 
 std::optional<Scenario> builtin_scenario(const std::string& name) {
   Scenario s;

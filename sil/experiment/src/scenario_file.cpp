@@ -1,5 +1,6 @@
 #include "experiment/scenario_file.hpp"
 
+#include <toml++/toml.h>
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -9,7 +10,6 @@
 #include <fstream>
 #include <map>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "experiment/controller_config.hpp"
 #include "experiment/controller_variant.hpp"
@@ -22,10 +22,12 @@ constexpr double kPi = 3.14159265358979323846;
 // Allowed keys per section; "" is the top level.
 const std::map<std::string, std::vector<std::string>>& sections() {
   static const std::map<std::string, std::vector<std::string>> s{
-      {"", {"name", "description", "duration_s", "controller", "road", "uncertainty", "faults", "plant",
-            "gains", "sensors"}},
-      {"sensors", {"preset", "pressure_fr", "pressure_fl", "pressure_rr", "pressure_rl", "heave",
-                   "heave_rate", "pitch", "pitch_rate", "roll", "roll_rate"}},
+      {"",
+       {"name", "description", "duration_s", "controller", "road", "uncertainty", "faults", "plant",
+        "gains", "sensors"}},
+      {"sensors",
+       {"preset", "pressure_fr", "pressure_fl", "pressure_rr", "pressure_rl", "heave", "heave_rate",
+        "pitch", "pitch_rate", "roll", "roll_rate"}},
       {"road", {"enabled", "omega_scale"}},
       {"uncertainty", {"enabled", "spread", "tyre_spread", "seed"}},
       {"faults", {"fr", "fl", "rr", "rl", "preset"}},
@@ -42,13 +44,20 @@ std::string join(const std::vector<std::string>& v, const std::string& prefix = 
 
 std::string type_name(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::table: return "a table";
-    default: return "a date/time";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a float";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::table:
+      return "a table";
+    default:
+      return "a date/time";
   }
 }
 
@@ -57,7 +66,9 @@ std::string format_number(double v, const char* fmt = "%.17g") {
   std::snprintf(buf, sizeof buf, fmt, v);
   return buf;
 }
-std::string show(double v) { return format_number(v, "%.10g"); }
+std::string show(double v) {
+  return format_number(v, "%.10g");
+}
 
 class Reader {
  public:
@@ -70,7 +81,8 @@ class Reader {
     os << ": " << msg;
     throw ScenarioFileError(os.str());
   }
-  [[noreturn]] void wrong(const std::string& key, const toml::node& n, const std::string& expected) const {
+  [[noreturn]] void wrong(const std::string& key, const toml::node& n,
+                          const std::string& expected) const {
     fail(n.source(), "'" + key + "' must be " + expected + ", got " + type_name(n));
   }
 
@@ -80,7 +92,8 @@ class Reader {
     for (const auto& [k, v] : t) {
       const std::string key(k.str());
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-        fail(k.source(), "unknown key '" + prefix + key + "'; expected one of " + join(allowed, prefix));
+        fail(k.source(),
+             "unknown key '" + prefix + key + "'; expected one of " + join(allowed, prefix));
       }
     }
   }
@@ -106,13 +119,15 @@ class Reader {
     if (!n.is_boolean()) wrong(key, n, "true or false");
     return n.value<bool>().value_or(false);
   }
-  std::string string(const std::string& key, const toml::node& n, const std::string& expected) const {
+  std::string string(const std::string& key, const toml::node& n,
+                     const std::string& expected) const {
     if (!n.is_string()) wrong(key, n, expected);
     return n.value<std::string>().value_or("");
   }
 
   plant::PiecewiseLinear corner_rho(const std::string& key, const toml::node& n) const {
-    const std::string expected = "\"dead\" or an array of [t, rho] pairs (t in s, non-decreasing; rho in [0, 1])";
+    const std::string expected =
+        "\"dead\" or an array of [t, rho] pairs (t in s, non-decreasing; rho in [0, 1])";
     if (n.is_string()) {
       if (n.value<std::string>() != "dead") fail(n.source(), "'" + key + "' must be " + expected);
       return plant::PiecewiseLinear({{0.0, 0.0}});
@@ -124,8 +139,10 @@ class Reader {
       const std::string ek = key + "[" + std::to_string(i++) + "]";
       const toml::array* pair = e.as_array();
       if (pair == nullptr || pair->size() != 2) wrong(ek, e, "a [t, rho] pair");
-      const double t = number(ek + "[0] (t)", *pair->get(0), -1e300, 1e300, false, "a finite number of seconds");
-      const double rho = number(ek + "[1] (rho)", *pair->get(1), 0.0, 1.0, false, "a number in [0, 1]");
+      const double t =
+          number(ek + "[0] (t)", *pair->get(0), -1e300, 1e300, false, "a finite number of seconds");
+      const double rho =
+          number(ek + "[1] (rho)", *pair->get(1), 0.0, 1.0, false, "a number in [0, 1]");
       if (!knots.empty() && t < knots.back().first) {
         fail(e.source(), "'" + ek + "': t = " + show(t) + " is before the previous knot's t = " +
                              show(knots.back().first) + "; t must be non-decreasing");
@@ -140,9 +157,12 @@ class Reader {
   void sensors(const toml::table& t, plant::SensorSpec& spec) const {
     if (const auto* n = t.get("preset")) {
       const std::string p = string("sensors.preset", *n, "\"off\" or \"datasheet\"");
-      if (p == "datasheet") spec = plant::datasheet_sensors();
-      else if (p == "off") spec = plant::SensorSpec{};
-      else fail(n->source(), "'sensors.preset' must be \"off\" or \"datasheet\", got '" + p + "'");
+      if (p == "datasheet")
+        spec = plant::datasheet_sensors();
+      else if (p == "off")
+        spec = plant::SensorSpec{};
+      else
+        fail(n->source(), "'sensors.preset' must be \"off\" or \"datasheet\", got '" + p + "'");
     }
     const auto& names = plant::sensor_channel_names();
     for (std::size_t i = 0; i < names.size(); ++i) {
@@ -155,22 +175,25 @@ class Reader {
         const std::string sub(k.str());
         const std::string full = key + "." + sub;
         if (sub == "noise_sigma") {
-          c.noise_sigma = number(full, v, 0.0, 1e300, false, "a number >= 0 (SI unit of the channel)");
+          c.noise_sigma =
+              number(full, v, 0.0, 1e300, false, "a number >= 0 (SI unit of the channel)");
         } else if (sub == "bias") {
-          c.bias = number(full, v, -1e300, 1e300, false, "a finite number (SI unit of the channel)");
+          c.bias =
+              number(full, v, -1e300, 1e300, false, "a finite number (SI unit of the channel)");
         } else if (sub == "delay_samples") {
           if (!v.is_integer()) wrong(full, v, "an integer number of control samples");
           const std::int64_t d = *v.value<std::int64_t>();
           if (d < 0 || d > plant::kMaxSensorDelaySamples) {
             fail(v.source(), "'" + full + "' must be an integer in [0, " +
-                                 std::to_string(plant::kMaxSensorDelaySamples) + "], got " + std::to_string(d));
+                                 std::to_string(plant::kMaxSensorDelaySamples) + "], got " +
+                                 std::to_string(d));
           }
           c.delay_samples = static_cast<std::uint32_t>(d);
         } else if (sub == "bandwidth_hz") {
           c.bandwidth_hz = number(full, v, 0.0, 1e12, false, "a number of Hz >= 0 (0: no filter)");
         } else {
-          fail(k.source(), "unknown key '" + full + "'; expected one of " + key + ".noise_sigma, " + key +
-                               ".bias, " + key + ".delay_samples, " + key + ".bandwidth_hz");
+          fail(k.source(), "unknown key '" + full + "'; expected one of " + key + ".noise_sigma, " +
+                               key + ".bias, " + key + ".delay_samples, " + key + ".bandwidth_hz");
         }
       }
     }
@@ -179,7 +202,8 @@ class Reader {
   void flatten_gains(const toml::table& t, const std::string& prefix,
                      std::map<std::string, const toml::node*>& out) const {
     for (const auto& [k, v] : t) {
-      const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+      const std::string key =
+          prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
       if (v.is_table()) {
         flatten_gains(*v.as_table(), key, out);
       } else if (!out.emplace(key, &v).second) {
@@ -194,17 +218,19 @@ class Reader {
     flatten_gains(*n.as_table(), "", flat);
     const auto params = controller_param_values(fw::ControllerParams{});
     for (const auto& [key, node] : flat) {
-      const auto it = std::find_if(params.begin(), params.end(), [&](const auto& p) { return p.key == key; });
+      const auto it =
+          std::find_if(params.begin(), params.end(), [&](const auto& p) { return p.key == key; });
       if (it == params.end()) {
         std::vector<std::string> keys;
         for (const auto& p : params) keys.push_back(p.key);
-        fail(node->source(), "unknown key 'gains." + key + "'; expected one of " + join(keys, "gains."));
+        fail(node->source(),
+             "unknown key 'gains." + key + "'; expected one of " + join(keys, "gains."));
       }
       if (it->is_flag) {
         sf.gains.emplace_back(key, boolean("gains." + key, *node) ? "true" : "false");
       } else {
-        sf.gains.emplace_back(
-            key, format_number(number("gains." + key, *node, -1e300, 1e300, false, "a number [" + it->unit + "]")));
+        sf.gains.emplace_back(key, format_number(number("gains." + key, *node, -1e300, 1e300, false,
+                                                        "a number [" + it->unit + "]")));
       }
     }
   }
@@ -219,7 +245,10 @@ class Reader {
       const bool ok = !sc.name.empty() && std::all_of(sc.name.begin(), sc.name.end(), [](char c) {
         return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
       });
-      if (!ok) fail(n->source(), "'name' must be non-empty and use only letters, digits, '-', '_', '.' (it names the output folder)");
+      if (!ok)
+        fail(n->source(),
+             "'name' must be non-empty and use only letters, digits, '-', '_', '.' (it names the "
+             "output folder)");
     }
     if (const auto* n = root.get("description")) string("description", *n, "a string");
     if (const auto* n = root.get("duration_s")) {
@@ -227,7 +256,9 @@ class Reader {
     }
     if (const auto* n = root.get("controller")) {
       const std::string c = string("controller", *n, controller_variant_list());
-      if (!controller_variant(c, 1.0)) fail(n->source(), "'controller' must be one of " + controller_variant_list() + ", got '" + c + "'");
+      if (!controller_variant(c, 1.0))
+        fail(n->source(),
+             "'controller' must be one of " + controller_variant_list() + ", got '" + c + "'");
       sf.controller = c;
     }
     if (const auto* road = section(root, "road")) {
@@ -236,9 +267,12 @@ class Reader {
         const std::string expected = "\"pi\", \"one\" or a number > 0";
         if (n->is_string()) {
           const std::string s = *n->value<std::string>();
-          if (s == "pi") sc.road.omega_scale = kPi;
-          else if (s == "one") sc.road.omega_scale = 1.0;
-          else fail(n->source(), "'road.omega_scale' must be " + expected + ", got '" + s + "'");
+          if (s == "pi")
+            sc.road.omega_scale = kPi;
+          else if (s == "one")
+            sc.road.omega_scale = 1.0;
+          else
+            fail(n->source(), "'road.omega_scale' must be " + expected + ", got '" + s + "'");
         } else {
           sc.road.omega_scale = number("road.omega_scale", *n, 0.0, 1e6, true, expected);
         }
@@ -248,15 +282,18 @@ class Reader {
       sc.uncertain = true;  // a present [uncertainty] table means enabled unless it says otherwise
       if (const auto* n = unc->get("enabled")) sc.uncertain = boolean("uncertainty.enabled", *n);
       if (const auto* n = unc->get("spread")) {
-        sc.uncertainty.spread = number("uncertainty.spread", *n, 0.0, 1.0, false, "a number in [0, 1]");
+        sc.uncertainty.spread =
+            number("uncertainty.spread", *n, 0.0, 1.0, false, "a number in [0, 1]");
       }
       if (const auto* n = unc->get("tyre_spread")) {
-        sc.uncertainty.tyre_spread = number("uncertainty.tyre_spread", *n, 0.0, 1.0, false, "a number in [0, 1]");
+        sc.uncertainty.tyre_spread =
+            number("uncertainty.tyre_spread", *n, 0.0, 1.0, false, "a number in [0, 1]");
       }
       if (const auto* n = unc->get("seed")) {
         if (!n->is_integer()) wrong("uncertainty.seed", *n, "an integer >= 0");
         if (*n->value<std::int64_t>() < 0) {
-          fail(n->source(), "'uncertainty.seed' must be an integer >= 0, got " + std::to_string(*n->value<std::int64_t>()));
+          fail(n->source(), "'uncertainty.seed' must be an integer >= 0, got " +
+                                std::to_string(*n->value<std::int64_t>()));
         }
         sf.seed = static_cast<std::uint64_t>(*n->value<std::int64_t>());
       }
@@ -273,22 +310,27 @@ class Reader {
       sc.faults = plant::FaultSchedule(rho);
       if (const auto* n = faults->get("preset")) {
         if (string("faults.preset", *n, "\"synchronous\"") != "synchronous") {
-          fail(n->source(), "'faults.preset' must be \"synchronous\", got '" + *n->value<std::string>() + "'");
+          fail(n->source(),
+               "'faults.preset' must be \"synchronous\", got '" + *n->value<std::string>() + "'");
         }
-        if (any_corner) fail(n->source(), "'faults.preset' cannot be combined with faults.fr/fl/rr/rl");
+        if (any_corner)
+          fail(n->source(), "'faults.preset' cannot be combined with faults.fr/fl/rr/rl");
         sc.faults = plant::FaultSchedule::synchronous();
       }
     }
     if (const auto* pl = section(root, "plant")) {
       if (const auto* n = pl->get("step_s")) {
-        const std::string expected = "a number of seconds that divides the 1 ms trace period (1e-4, 5e-5, ...)";
+        const std::string expected =
+            "a number of seconds that divides the 1 ms trace period (1e-4, 5e-5, ...)";
         sc.plant.step_s = number("plant.step_s", *n, 0.0, 1e-3, true, expected);
         const double per_ms = std::round(1e-3 / sc.plant.step_s);
         if (std::abs(per_ms * sc.plant.step_s - 1e-3) > 1e-9 * 1e-3) {
-          fail(n->source(), "'plant.step_s' must be " + expected + ", got " + show(sc.plant.step_s));
+          fail(n->source(),
+               "'plant.step_s' must be " + expected + ", got " + show(sc.plant.step_s));
         }
       }
-      if (const auto* n = pl->get("reverse_flow")) sc.plant.reverse_flow = boolean("plant.reverse_flow", *n);
+      if (const auto* n = pl->get("reverse_flow"))
+        sc.plant.reverse_flow = boolean("plant.reverse_flow", *n);
     }
     if (const auto* n = root.get("gains")) gains(*n, sf);
     if (const auto* sens = section(root, "sensors")) sensors(*sens, sc.sensors);
@@ -329,7 +371,8 @@ std::vector<std::string> scenario_file_keys() {
       keys.push_back(section.empty() ? n : section + "." + n);
     }
   }
-  keys.emplace_back("sensors.<pressure_fr|...|roll_rate>.{noise_sigma,bias,delay_samples,bandwidth_hz}");
+  keys.emplace_back(
+      "sensors.<pressure_fr|...|roll_rate>.{noise_sigma,bias,delay_samples,bandwidth_hz}");
   keys.emplace_back("gains.<controller key>");
   return keys;
 }

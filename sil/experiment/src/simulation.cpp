@@ -21,7 +21,8 @@ std::int64_t ticks(double period_s, double step_s, const char* what) {
 
 template <std::size_t N, typename V>
 void copy_to(std::array<double, N>& dst, const V& src) {
-  for (std::size_t i = 0; i < N; ++i) dst[i] = static_cast<double>(src[static_cast<Eigen::Index>(i)]);
+  for (std::size_t i = 0; i < N; ++i)
+    dst[i] = static_cast<double>(src[static_cast<Eigen::Index>(i)]);
 }
 
 }  // namespace
@@ -48,19 +49,19 @@ VehicleParams true_vehicle(const Scenario& scenario, std::uint64_t seed, double 
 
 RunResult run_in_process(const RunConfig& config) {
   fw::Controller controller(config.controller);
-  return run_loop(config, [&controller](const plant::Outputs& y, std::uint64_t t_us, ControlSample& out) {
-    const fw::ControlOutput& o = controller.step(to_sensor_sample(y), t_us);
-    out.spool_cmd_m = o.spool_cmd_m.cast<double>();
-    out.pressure_ref_pa = o.pressure_ref_pa.cast<double>();
-    out.rho_hat = o.effectiveness.cast<double>();
-  });
+  return run_loop(config,
+                  [&controller](const plant::Outputs& y, std::uint64_t t_us, ControlSample& out) {
+                    const fw::ControlOutput& o = controller.step(to_sensor_sample(y), t_us);
+                    out.spool_cmd_m = o.spool_cmd_m.cast<double>();
+                    out.pressure_ref_pa = o.pressure_ref_pa.cast<double>();
+                    out.rho_hat = o.effectiveness.cast<double>();
+                  });
 }
 
 RunResult run_loop(const RunConfig& config, const ControlFn& control) {
   const Scenario& sc = config.scenario;
   RunResult result;
-  result.true_vehicle =
-      true_vehicle(sc, config.seed, config.controller.vehicle.spool_tau_s);
+  result.true_vehicle = true_vehicle(sc, config.seed, config.controller.vehicle.spool_tau_s);
   plant::RoadOptions road = sc.road;
   // The road's speed is the one source of the time base and of the rear delay.
   road.set_kinematics(road.speed_mps, result.true_vehicle.wheelbase_m());
@@ -68,7 +69,8 @@ RunResult run_loop(const RunConfig& config, const ControlFn& control) {
 
   const double h = sc.plant.step_s;
   // The firmware period is a float; the plant counts whole RK4 steps per period.
-  const std::int64_t per_control = ticks(static_cast<double>(config.controller.period_s), h, "control period");
+  const std::int64_t per_control =
+      ticks(static_cast<double>(config.controller.period_s), h, "control period");
   const std::int64_t per_record = ticks(config.record_period_s, h, "record period");
   const auto total = static_cast<std::int64_t>(std::llround(sc.duration_s / h));
   result.trace.reserve(static_cast<std::size_t>(total / per_record + 1));
@@ -76,11 +78,13 @@ RunResult run_loop(const RunConfig& config, const ControlFn& control) {
   ControlSample out;
   // The controller sees the sensors' reading; the trace keeps the true states.
   const bool sensed = sc.sensors.enabled();
-  plant::SensorModel sensors(sc.sensors, config.seed, static_cast<double>(config.controller.period_s));
+  plant::SensorModel sensors(sc.sensors, config.seed,
+                             static_cast<double>(config.controller.period_s));
   for (std::int64_t n = 0; n <= total; ++n) {
     const double t = static_cast<double>(n) * h;
     if (n % per_control == 0) {
-      control(sensed ? sensors.measure(plant.outputs()) : plant.outputs(), static_cast<std::uint64_t>(std::llround(t * 1e6)), out);
+      control(sensed ? sensors.measure(plant.outputs()) : plant.outputs(),
+              static_cast<std::uint64_t>(std::llround(t * 1e6)), out);
     }
     const Eigen::Vector4d& spool_cmd = out.spool_cmd_m;
     const Eigen::Vector4d rho = sc.faults.rho(t);

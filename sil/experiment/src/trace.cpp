@@ -60,11 +60,14 @@ std::string read_trace_csv(std::istream& in, const std::string& file_name, Trace
     while (col < width) {
       char* end = nullptr;
       v[col++] = std::strtod(p, &end);
-      if (end == p) return file_name + ":" + std::to_string(number) + ": column " + std::to_string(col) + " is not a number";
+      if (end == p)
+        return file_name + ":" + std::to_string(number) + ": column " + std::to_string(col) +
+               " is not a number";
       p = end;
       if (*p == ',') ++p;
     }
-    if (*p != '\0') return file_name + ":" + std::to_string(number) + ": more columns than the header";
+    if (*p != '\0')
+      return file_name + ":" + std::to_string(number) + ": more columns than the header";
     TraceRow r;
     std::size_t k = 0;
     r.t_s = v[k++];

@@ -1,9 +1,11 @@
 // Playback timing benchmark, the receiving side: joins a bus (udp:PORT or a SocketCAN interface)
 // before `sftc-replay play LOG --bus ...` starts, timestamps every arriving frame (the port's
 // kernel receive time on CLOCK_MONOTONIC), and compares the arrivals with the log:
-//   offset_k = (arrival_k − arrival_0) − (log_k − log_0) / speed,  error_k = |offset_k − median(offset)|
+//   offset_k = (arrival_k − arrival_0) − (log_k − log_0) / speed,  error_k = |offset_k −
+//   median(offset)|
 // for the k-th frame of the log (the same frames in the same order; checked): the constant part is
-// the bus latency, the rest is timing error. Prints median, p99 and max of error_k. Exit 0 when every frame arrived in order, 1 otherwise, 2 usage error.
+// the bus latency, the rest is timing error. Prints median, p99 and max of error_k. Exit 0 when
+// every frame arrived in order, 1 otherwise, 2 usage error.
 #include <poll.h>
 #include <sys/socket.h>
 
@@ -13,20 +15,22 @@
 #include <cstdio>
 #include <iostream>
 
-#include "hal/linux/bus_factory.hpp"
 #include "canlog/can_log.hpp"
+#include "hal/linux/bus_factory.hpp"
 
 using namespace sftc;
 
 int main(int argc, char** argv) {
-  CLI::App app{"sftc_bench_playback: receive a playback on the bus and measure its timing against the log"};
+  CLI::App app{
+      "sftc_bench_playback: receive a playback on the bus and measure its timing against the log"};
   std::string log_path, bus_text;
   double speed = 1.0, timeout_s = 5.0;
   std::string ready_file;
   app.add_option("LOG", log_path, "the log being played")->required();
   app.add_option("--bus", bus_text, "udp:PORT or a SocketCAN interface")->required();
   app.add_option("--speed", speed, "the player's --speed");
-  app.add_option("--idle-timeout", timeout_s, "stop after this long without a frame [s] (default 5)");
+  app.add_option("--idle-timeout", timeout_s,
+                 "stop after this long without a frame [s] (default 5)");
   app.add_option("--ready-file", ready_file, "touch this file once the port is open");
   CLI11_PARSE(app, argc, argv);
 
@@ -66,7 +70,8 @@ int main(int argc, char** argv) {
       const std::size_t k = arrival_us.size();
       if (k >= expected.size()) break;
       const hal::CanFrame& e = expected[k]->frame;
-      if (f.id != e.id || f.len != e.len || !std::equal(f.data.begin(), f.data.begin() + f.len, e.data.begin())) {
+      if (f.id != e.id || f.len != e.len ||
+          !std::equal(f.data.begin(), f.data.begin() + f.len, e.data.begin())) {
         ++mismatched;
       }
       arrival_us.push_back(f.timestamp_us);
@@ -86,17 +91,22 @@ int main(int argc, char** argv) {
     offset_us.push_back(static_cast<double>(arrival_us[k] - arrival_us[0]) - want);
   }
   std::vector<double> sorted = offset_us;
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2),
+                   sorted.end());
   const double median_offset = sorted[sorted.size() / 2];
   std::vector<double> err_us;
   err_us.reserve(offset_us.size());
   for (const double o : offset_us) err_us.push_back(std::fabs(o - median_offset));
   std::sort(err_us.begin(), err_us.end());
   const auto q = [&](double p) {
-    return err_us[std::min(err_us.size() - 1, static_cast<std::size_t>(std::ceil(p * static_cast<double>(err_us.size()))) - (p > 0 ? 1 : 0))];
+    return err_us[std::min(err_us.size() - 1, static_cast<std::size_t>(std::ceil(
+                                                  p * static_cast<double>(err_us.size()))) -
+                                                  (p > 0 ? 1 : 0))];
   };
-  std::printf("bench_playback: %zu of %zu frames arrived (%zu out of order or different); arrival timing error vs the "
-              "log (around the median latency): median %.1f us, p99 %.1f us, max %.1f us\n",
-              arrival_us.size(), expected.size(), mismatched, q(0.5), q(0.99), err_us.back());
+  std::printf(
+      "bench_playback: %zu of %zu frames arrived (%zu out of order or different); arrival timing "
+      "error vs the "
+      "log (around the median latency): median %.1f us, p99 %.1f us, max %.1f us\n",
+      arrival_us.size(), expected.size(), mismatched, q(0.5), q(0.99), err_us.back());
   return arrival_us.size() == expected.size() && mismatched == 0 ? 0 : 1;
 }

@@ -9,15 +9,18 @@
 namespace sftc::replay {
 namespace {
 
-std::string format_time(const sil::LoggedFrame& f, std::uint64_t t0, bool absolute, std::uint8_t digits) {
+std::string format_time(const sil::LoggedFrame& f, std::uint64_t t0, bool absolute,
+                        std::uint8_t digits) {
   const bool negative = !absolute && f.time_ns < t0;
   const std::uint64_t ns = absolute ? f.time_ns : (negative ? t0 - f.time_ns : f.time_ns - t0);
   char b[48];
   if (digits == 9) {
-    std::snprintf(b, sizeof b, "%s%llu.%09llu", negative ? "-" : "", static_cast<unsigned long long>(ns / 1000000000ULL),
+    std::snprintf(b, sizeof b, "%s%llu.%09llu", negative ? "-" : "",
+                  static_cast<unsigned long long>(ns / 1000000000ULL),
                   static_cast<unsigned long long>(ns % 1000000000ULL));
   } else {
-    std::snprintf(b, sizeof b, "%s%llu.%06llu", negative ? "-" : "", static_cast<unsigned long long>(ns / 1000000000ULL),
+    std::snprintf(b, sizeof b, "%s%llu.%06llu", negative ? "-" : "",
+                  static_cast<unsigned long long>(ns / 1000000000ULL),
                   static_cast<unsigned long long>(ns % 1000000000ULL / 1000ULL));
   }
   return b;
@@ -101,7 +104,8 @@ DecodeStats decode_frames(Next&& next, std::uint8_t digits, const sil::Dbc& dbc,
         row += ',';
         row += format_value(sil::dbc_physical(s, f.frame.data.data(), f.frame.len));
       }
-      for (std::size_t c = first_column[index] + m->signals.size(); c < columns.size(); ++c) row += ',';
+      for (std::size_t c = first_column[index] + m->signals.size(); c < columns.size(); ++c)
+        row += ',';
       csv << row << '\n';
     } else {
       const std::string id = hex_id(*m);
@@ -149,8 +153,12 @@ std::string describe_skipped(const DecodeStats& s) {
     }
     out += ")";
   }
-  if (s.too_short > 0) out += std::string(out.empty() ? "" : "; ") + std::to_string(s.too_short) + " frames shorter than their DBC message";
-  if (s.error_or_remote > 0) out += std::string(out.empty() ? "" : "; ") + std::to_string(s.error_or_remote) + " error/remote frames";
+  if (s.too_short > 0)
+    out += std::string(out.empty() ? "" : "; ") + std::to_string(s.too_short) +
+           " frames shorter than their DBC message";
+  if (s.error_or_remote > 0)
+    out += std::string(out.empty() ? "" : "; ") + std::to_string(s.error_or_remote) +
+           " error/remote frames";
   return out;
 }
 

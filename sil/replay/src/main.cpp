@@ -12,21 +12,22 @@
 #include <iostream>
 #include <map>
 
-#include "replay/decode.hpp"
-#include "replay/play.hpp"
-#include "replay/resim.hpp"
 #include "canlog/can_log.hpp"
 #include "canlog/frame_sink.hpp"
 #include "canlog/frame_source.hpp"
 #include "experiment/experiment.hpp"
 #include "experiment/run_options.hpp"
+#include "replay/decode.hpp"
+#include "replay/play.hpp"
+#include "replay/resim.hpp"
 
 using namespace sftc;
 
 namespace {
 
 constexpr const char* kExit =
-    "Exit status: 0 ok, 1 beyond tolerance (resim) / frames refused (play) / frames not decoded with "
+    "Exit status: 0 ok, 1 beyond tolerance (resim) / frames refused (play) / frames not decoded "
+    "with "
     "--strict (decode), 2 usage or input error (the message names file and line).";
 
 bool read_log(const std::string& path, std::vector<sil::LoggedFrame>& frames) {
@@ -100,17 +101,21 @@ struct ResimCli {
     app.add_option("LOG", log, "candump -L or ASC log (- = stdin)")->required();
     run.scenario = "nominal";
     app.add_option("--scenario", run.scenario,
-                   "scenario name or TOML file the log was recorded with (its controller and gains; default nominal)");
-    o_controller = app.add_option("--controller", controller,
-                                  "controller variant (default: the scenario file's, else apid-smc as sftc-ecu)");
+                   "scenario name or TOML file the log was recorded with (its controller and "
+                   "gains; default nominal)");
+    o_controller = app.add_option(
+        "--controller", controller,
+        "controller variant (default: the scenario file's, else apid-smc as sftc-ecu)");
     app.add_option("--seed", seed, "accepted as sftc-ecu takes it (the ECU does not use it)");
     app.add_option("--duration", duration, "accepted as sftc-ecu takes it (the log decides)");
     app.add_option("--tau", run.tau_s, "spool time constant [s] (default 1/30)");
     app.add_option("--period", run.period_s, "control period [s] (default 1e-3)");
-    app.add_option("--set", run.sets, "controller parameter override key=value (repeatable)")->allow_extra_args(false);
+    app.add_option("--set", run.sets, "controller parameter override key=value (repeatable)")
+        ->allow_extra_args(false);
     app.add_option("--tol-lsb", tolerance_lsb,
                    "tolerance of every signal in steps of its DBC resolution (default 0: exact)");
-    app.add_option("--tol", tolerances, "per-signal tolerance SIGNAL=VALUE in physical units (repeatable)")
+    app.add_option("--tol", tolerances,
+                   "per-signal tolerance SIGNAL=VALUE in physical units (repeatable)")
         ->allow_extra_args(false);
     app.add_option("--iface", iface, "only frames of this log interface (default all)");
     app.add_option("--json", json, "also write the report as JSON to this file");
@@ -143,7 +148,8 @@ int resim_command(ResimCli& c) {
     std::string key, value;
     char* end = nullptr;
     if (!split_key_value(t, key, value) || (std::strtod(value.c_str(), &end), *end != '\0')) {
-      std::cerr << "sftc-replay resim: --tol " << t << ": expected SIGNAL=VALUE (e.g. CMD_SpoolFr=1e-5)\n";
+      std::cerr << "sftc-replay resim: --tol " << t
+                << ": expected SIGNAL=VALUE (e.g. CMD_SpoolFr=1e-5)\n";
       return 2;
     }
     o.tolerance_abs[key] = std::strtod(value.c_str(), nullptr);
@@ -169,12 +175,14 @@ int resim_command(ResimCli& c) {
   }
   report_skipped(*source, "resim");
   const replay::ResimReport r = resim.finish();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   for (const auto& [name, value] : o.tolerance_abs) {
     bool known = false;
     for (const auto& s : r.signals) known = known || s.signal == name;
     if (!known) {
-      std::cerr << "sftc-replay resim: --tol " << name << ": no such signal in VALVE_CMD or ECU_STATUS\n";
+      std::cerr << "sftc-replay resim: --tol " << name
+                << ": no such signal in VALVE_CMD or ECU_STATUS\n";
       return 2;
     }
   }
@@ -186,7 +194,8 @@ int resim_command(ResimCli& c) {
   const double simulated = static_cast<double>(r.cycles) * e.period_s;
   char speed[200];
   std::snprintf(speed, sizeof speed,
-                "speed: %zu cycles = %.3f s of control time (log span %.3f s) in %.4f s (read + resimulate) = %.0fx "
+                "speed: %zu cycles = %.3f s of control time (log span %.3f s) in %.4f s (read + "
+                "resimulate) = %.0fx "
                 "real time\n",
                 r.cycles, simulated, r.log_span_s, wall, wall > 0 ? simulated / wall : 0.0);
   std::cout << speed;
@@ -199,7 +208,8 @@ int resim_command(ResimCli& c) {
     }
   }
   if (r.cycles == 0) {
-    std::cerr << "sftc-replay resim: " << c.log << ": no SYNC frame the ECU accepted, nothing was resimulated\n";
+    std::cerr << "sftc-replay resim: " << c.log
+              << ": no SYNC frame the ECU accepted, nothing was resimulated\n";
     return 2;
   }
   return r.beyond_tolerance() ? 1 : 0;
@@ -291,25 +301,32 @@ int info_command(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"sftc-replay: resimulate, play and decode recorded CAN logs (candump -L or Vector ASC)"};
+  CLI::App app{
+      "sftc-replay: resimulate, play and decode recorded CAN logs (candump -L or Vector ASC)"};
   app.require_subcommand(1);
   app.footer(kExit);
 
   ResimCli resim;
-  auto* r = app.add_subcommand("resim", "re-run the firmware ECU on the log's SENSORS/SYNC frames and compare its "
-                                        "VALVE_CMD/ECU_STATUS with the logged ones");
+  auto* r =
+      app.add_subcommand("resim",
+                         "re-run the firmware ECU on the log's SENSORS/SYNC frames and compare its "
+                         "VALVE_CMD/ECU_STATUS with the logged ones");
   resim.add_to(*r);
 
   std::string play_log;
   replay::PlayOptions play;
   std::vector<std::string> maps, ids, exclude_ids;
   double skip_gaps = -1;
-  auto* p = app.add_subcommand("play", "play a log onto a bus, scheduled on absolute time from its first frame");
+  auto* p = app.add_subcommand(
+      "play", "play a log onto a bus, scheduled on absolute time from its first frame");
   p->add_option("LOG", play_log, "candump -L or ASC log (- = stdin)")->required();
-  p->add_option("--bus", play.bus, "vcan0 (a SocketCAN interface) or udp:PORT: where every frame goes, unless --map "
-                                   "sends its interface elsewhere");
-  p->add_option("--map", maps, "LOGIFACE=BUS: frames of this log interface go to BUS (repeatable, like canplayer's "
-                               "vcan0=can0); with --map and no --bus only mapped interfaces play")
+  p->add_option("--bus", play.bus,
+                "vcan0 (a SocketCAN interface) or udp:PORT: where every frame goes, unless --map "
+                "sends its interface elsewhere");
+  p->add_option(
+       "--map", maps,
+       "LOGIFACE=BUS: frames of this log interface go to BUS (repeatable, like canplayer's "
+       "vcan0=can0); with --map and no --bus only mapped interfaces play")
       ->allow_extra_args(false);
   p->add_option("--speed", play.speed, "playback speed factor (default 1; 2 = twice as fast)")
       ->check(CLI::PositiveNumber);
@@ -318,28 +335,34 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   p->add_option("--skip-gaps", skip_gaps, "cut every gap between frames longer than S seconds to S")
       ->check(CLI::NonNegativeNumber);
-  p->add_option("--id", ids, "only these ids: hex list, ID:MASK entries allowed (e.g. 100,040 or 100:7F0)")
+  p->add_option("--id", ids,
+                "only these ids: hex list, ID:MASK entries allowed (e.g. 100,040 or 100:7F0)")
       ->allow_extra_args(false);
   p->add_option("--exclude-id", exclude_ids, "not these ids (same form)")->allow_extra_args(false);
   double spin_us = 300;
-  p->add_option("--spin-us", spin_us, "wake this many us before each frame and busy-wait the rest (default 300: "
-                                      "hides the scheduler's wake-up latency at a CPU cost; 0 = sleep only)")
+  p->add_option("--spin-us", spin_us,
+                "wake this many us before each frame and busy-wait the rest (default 300: "
+                "hides the scheduler's wake-up latency at a CPU cost; 0 = sleep only)")
       ->check(CLI::NonNegativeNumber);
   bool no_realtime = false;
-  p->add_flag("--no-realtime", no_realtime,
-              "stay a normal thread (default: SCHED_FIFO priority 50 with locked memory when permitted, "
-              "said once when not)");
+  p->add_flag(
+      "--no-realtime", no_realtime,
+      "stay a normal thread (default: SCHED_FIFO priority 50 with locked memory when permitted, "
+      "said once when not)");
 
-  std::string decode_log, dbc_path = std::string(SFTC_SOURCE_DIR) + "/sil/protocol/suspension.dbc", format = "wide",
-                          decode_out;
+  std::string decode_log, dbc_path = std::string(SFTC_SOURCE_DIR) + "/sil/protocol/suspension.dbc",
+                          format = "wide", decode_out;
   bool absolute = false, strict = false;
-  auto* d = app.add_subcommand("decode", "physical signal values through the DBC, as CSV (like cantools decode)");
+  auto* d = app.add_subcommand(
+      "decode", "physical signal values through the DBC, as CSV (like cantools decode)");
   d->add_option("LOG", decode_log, "candump -L or ASC log (- = stdin)")->required();
   d->add_option("--dbc", dbc_path, "DBC file (default sil/protocol/suspension.dbc)");
-  d->add_option("--format", format, "wide: t + a column per signal (default); long: t,id,message,signal,value")
+  d->add_option("--format", format,
+                "wide: t + a column per signal (default); long: t,id,message,signal,value")
       ->check(CLI::IsMember({"wide", "long"}));
   d->add_option("--out", decode_out, "CSV file (default stdout)");
-  d->add_flag("--absolute-time", absolute, "t as in the log instead of seconds since its first frame");
+  d->add_flag("--absolute-time", absolute,
+              "t as in the log instead of seconds since its first frame");
   d->add_flag("--strict", strict, "exit 1 if any frame could not be decoded");
 
   std::string convert_in, convert_out, convert_format;
@@ -373,7 +396,8 @@ int main(int argc, char** argv) {
     for (const auto& m : maps) {
       std::string key, value;
       if (!split_key_value(m, key, value)) {
-        std::cerr << "sftc-replay play: --map " << m << ": expected LOGIFACE=BUS (e.g. vcan0=udp:47310)\n";
+        std::cerr << "sftc-replay play: --map " << m
+                  << ": expected LOGIFACE=BUS (e.g. vcan0=udp:47310)\n";
         return 2;
       }
       play.map[key] = value;
@@ -382,7 +406,8 @@ int main(int argc, char** argv) {
       std::cerr << "sftc-replay play: give --bus or at least one --map\n";
       return 2;
     }
-    for (const auto& [list, target] : {std::pair{&ids, &play.filter.include}, {&exclude_ids, &play.filter.exclude}}) {
+    for (const auto& [list, target] :
+         {std::pair{&ids, &play.filter.include}, {&exclude_ids, &play.filter.exclude}}) {
       for (const auto& text : *list) {
         if (const std::string what = replay::parse_id_list(text, *target); !what.empty()) {
           std::cerr << "sftc-replay play: " << what << "\n";
@@ -430,8 +455,8 @@ int main(int argc, char** argv) {
     }
     report_skipped(*source, "decode");
     const std::string skipped = replay::describe_skipped(stats);
-    std::cerr << "sftc-replay decode: " << stats.decoded << " frames decoded" << (skipped.empty() ? "" : "; not decoded: ")
-              << skipped << "\n";
+    std::cerr << "sftc-replay decode: " << stats.decoded << " frames decoded"
+              << (skipped.empty() ? "" : "; not decoded: ") << skipped << "\n";
     return strict && !skipped.empty() ? 1 : 0;
   }
 

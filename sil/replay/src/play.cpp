@@ -15,7 +15,9 @@ namespace sftc::replay {
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int /*signal*/) { g_stop = 1; }
+void on_signal(int /*signal*/) {
+  g_stop = 1;
+}
 
 using hal::rt::monotonic_ns;
 
@@ -25,9 +27,12 @@ bool parse_u32(std::string_view s, std::uint32_t& v) {
   v = 0;
   for (char c : s) {
     int d = -1;
-    if (c >= '0' && c <= '9') d = c - '0';
-    else if (c >= 'A' && c <= 'F') d = c - 'A' + 10;
-    else if (c >= 'a' && c <= 'f') d = c - 'a' + 10;
+    if (c >= '0' && c <= '9')
+      d = c - '0';
+    else if (c >= 'A' && c <= 'F')
+      d = c - 'A' + 10;
+    else if (c >= 'a' && c <= 'f')
+      d = c - 'a' + 10;
     if (d < 0) return false;
     v = (v << 4U) | static_cast<std::uint32_t>(d);
   }
@@ -116,7 +121,8 @@ int play(const std::vector<sil::LoggedFrame>& log, const PlayOptions& o) {
     std::string error;
     const auto arg = hal::parse_bus_argument(b, error);
     if (!arg || arg->kind == hal::BusKind::kInProcess) {
-      std::cerr << "sftc-replay play: bus " << b << ": " << (arg ? "inproc has no other process to play to" : error) << "\n";
+      std::cerr << "sftc-replay play: bus " << b << ": "
+                << (arg ? "inproc has no other process to play to" : error) << "\n";
       return 2;
     }
     auto port = hal::open_bus_port(*arg, {}, error);
@@ -138,18 +144,23 @@ int play(const std::vector<sil::LoggedFrame>& log, const PlayOptions& o) {
   constexpr std::uint64_t kLead_ns = 2000000;  // the first frame 2 ms after start: nothing is late
   const std::uint64_t start = monotonic_ns() + kLead_ns;
   const double per_ns = 1.0 / o.speed;
-  for (unsigned loop = 0; (o.loops == 0 || loop < o.loops) && g_stop == 0 && !schedule.frames.empty(); ++loop) {
-    const double loop_base = static_cast<double>(loop) * static_cast<double>(schedule.loop_length_ns);
+  for (unsigned loop = 0;
+       (o.loops == 0 || loop < o.loops) && g_stop == 0 && !schedule.frames.empty(); ++loop) {
+    const double loop_base =
+        static_cast<double>(loop) * static_cast<double>(schedule.loop_length_ns);
     for (const auto& sf : schedule.frames) {
       if (g_stop != 0) break;
       const std::uint64_t due =
-          start + static_cast<std::uint64_t>(std::llround((loop_base + static_cast<double>(sf.offset_ns)) * per_ns));
+          start + static_cast<std::uint64_t>(
+                      std::llround((loop_base + static_cast<double>(sf.offset_ns)) * per_ns));
       if (!hal::rt::sleep_until_ns(due, spin_ns, &g_stop)) break;
       // The send time is when the frame is handed to the bus (the write begins).
       timing.add((static_cast<double>(monotonic_ns()) - static_cast<double>(due)) * 1e-3);
       const hal::ErrorCode rc = ports[sf.target]->send(log[sf.index].frame);
-      if (rc == hal::ErrorCode::kOk) ++sent;
-      else ++refused;
+      if (rc == hal::ErrorCode::kOk)
+        ++sent;
+      else
+        ++refused;
     }
     if (g_stop == 0) ++loops_done;
   }
@@ -159,7 +170,8 @@ int play(const std::vector<sil::LoggedFrame>& log, const PlayOptions& o) {
 
   char line[512];
   std::snprintf(line, sizeof line,
-                "sftc-replay play: %zu frames sent, %zu loop%s in %.3f s; timing error vs schedule (1 us bins): "
+                "sftc-replay play: %zu frames sent, %zu loop%s in %.3f s; timing error vs schedule "
+                "(1 us bins): "
                 "median %.0f us, p99 %.0f us, max %.0f us",
                 sent, loops_done, loops_done == 1 ? "" : "s", wall_s, timing.percentile(50),
                 timing.percentile(99), timing.max());
@@ -171,7 +183,8 @@ int play(const std::vector<sil::LoggedFrame>& log, const PlayOptions& o) {
   };
   add(schedule.filtered, "filtered by id");
   std::string ifaces;
-  for (const auto& [name, n] : schedule.unmapped_ifaces) ifaces += (ifaces.empty() ? "" : " ") + name;
+  for (const auto& [name, n] : schedule.unmapped_ifaces)
+    ifaces += (ifaces.empty() ? "" : " ") + name;
   add(schedule.unmapped, "of unmapped interfaces (" + ifaces + ")");
   add(schedule.not_sendable, "error/remote frames (no bus port sends them)");
   if (!skipped.empty()) std::cout << "; not sent per loop: " << skipped;

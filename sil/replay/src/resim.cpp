@@ -122,7 +122,8 @@ class MessageComparison {
     }
     if (b.len != d.length_bytes) {
       ++r.length_mismatch;
-      note_divergence(r, t, std::string(d.name) + " length " + std::to_string(b.len) + " in the log");
+      note_divergence(r, t,
+                      std::string(d.name) + " length " + std::to_string(b.len) + " in the log");
       return;
     }
     std::size_t j = first_signal_;
@@ -259,29 +260,33 @@ ResimReport resimulate(const std::vector<sil::LoggedFrame>& log, const fw::Contr
 
 std::string format_report(const ResimReport& r, const std::string& log_name) {
   std::ostringstream o;
-  o << "sftc-replay resim: " << log_name << ": " << r.frames_in_log << " frames over " << fmt("%.3f", r.log_span_s)
-    << " s; " << r.fed << " fed to the ECU (" << r.ecu.sensor_frames << " SENSORS accepted), " << r.cycles
-    << " cycles; VALVE_CMD " << r.logged_commands << " logged / " << r.produced_commands
-    << " resimulated, ECU_STATUS " << r.logged_status << " / " << r.produced_status << "\n";
+  o << "sftc-replay resim: " << log_name << ": " << r.frames_in_log << " frames over "
+    << fmt("%.3f", r.log_span_s) << " s; " << r.fed << " fed to the ECU (" << r.ecu.sensor_frames
+    << " SENSORS accepted), " << r.cycles << " cycles; VALVE_CMD " << r.logged_commands
+    << " logged / " << r.produced_commands << " resimulated, ECU_STATUS " << r.logged_status
+    << " / " << r.produced_status << "\n";
   if (r.not_delivered > 0) {
-    o << "  " << r.not_delivered << " error/remote frames not fed (a CAN port never delivers them)\n";
+    o << "  " << r.not_delivered
+      << " error/remote frames not fed (a CAN port never delivers them)\n";
   }
   char line[256];
-  std::snprintf(line, sizeof line, "  %-22s %14s %10s %16s %14s  %s\n", "signal", "max |dev|", "at [s]",
-                "first diverg [s]", "tolerance", "verdict");
+  std::snprintf(line, sizeof line, "  %-22s %14s %10s %16s %14s  %s\n", "signal", "max |dev|",
+                "at [s]", "first diverg [s]", "tolerance", "verdict");
   o << line;
   for (const auto& s : r.signals) {
     const std::string at = s.max_abs > 0 ? fmt("%.6f", s.time_of_max_s) : "-";
     const std::string first = s.first_divergence_s ? fmt("%.6f", *s.first_divergence_s) : "-";
-    std::snprintf(line, sizeof line, "  %-22s %14.6g %10s %16s %14.6g  %s%s%s\n", s.signal.c_str(), s.max_abs, at.c_str(),
-                  first.c_str(), s.tolerance, s.first_beyond_s ? "BEYOND" : "ok", s.unit.empty() ? "" : "  ",
-                  s.unit.c_str());
+    std::snprintf(line, sizeof line, "  %-22s %14.6g %10s %16s %14.6g  %s%s%s\n", s.signal.c_str(),
+                  s.max_abs, at.c_str(), first.c_str(), s.tolerance,
+                  s.first_beyond_s ? "BEYOND" : "ok", s.unit.empty() ? "" : "  ", s.unit.c_str());
     o << line;
   }
   if (!r.count_mismatch.empty()) o << "  frame counts differ: " << r.count_mismatch << "\n";
-  if (r.length_mismatch > 0) o << "  " << r.length_mismatch << " logged ECU frames have another length than the DBC's\n";
+  if (r.length_mismatch > 0)
+    o << "  " << r.length_mismatch << " logged ECU frames have another length than the DBC's\n";
   if (r.bit_identical()) {
-    o << "result: bit-identical (" << r.identical << " of " << r.compared << " frames byte-equal)\n";
+    o << "result: bit-identical (" << r.identical << " of " << r.compared
+      << " frames byte-equal)\n";
   } else {
     o << "result: " << (r.beyond_tolerance() ? "BEYOND TOLERANCE" : "within tolerance") << "; "
       << r.identical << " of " << r.compared << " frames byte-equal; first divergence at "
@@ -306,23 +311,28 @@ std::string report_json(const ResimReport& r, const std::string& log_name) {
   j["beyond_tolerance"] = r.beyond_tolerance();
   j["count_mismatch"] = r.count_mismatch;
   j["length_mismatch"] = r.length_mismatch;
-  j["first_divergence_s"] = r.first_divergence_s ? nlohmann::json(*r.first_divergence_s) : nlohmann::json();
+  j["first_divergence_s"] =
+      r.first_divergence_s ? nlohmann::json(*r.first_divergence_s) : nlohmann::json();
   j["first_divergence"] = r.first_divergence;
   auto& sig = j["signals"];
   sig = nlohmann::json::array();
   for (const auto& s : r.signals) {
-    sig.push_back({{"message", s.message},
-                   {"signal", s.signal},
-                   {"unit", s.unit},
-                   {"max_abs", s.max_abs},
-                   {"time_of_max_s", s.time_of_max_s},
-                   {"tolerance", s.tolerance},
-                   {"first_divergence_s", s.first_divergence_s ? nlohmann::json(*s.first_divergence_s) : nlohmann::json()},
-                   {"first_beyond_s", s.first_beyond_s ? nlohmann::json(*s.first_beyond_s) : nlohmann::json()}});
+    sig.push_back(
+        {{"message", s.message},
+         {"signal", s.signal},
+         {"unit", s.unit},
+         {"max_abs", s.max_abs},
+         {"time_of_max_s", s.time_of_max_s},
+         {"tolerance", s.tolerance},
+         {"first_divergence_s",
+          s.first_divergence_s ? nlohmann::json(*s.first_divergence_s) : nlohmann::json()},
+         {"first_beyond_s",
+          s.first_beyond_s ? nlohmann::json(*s.first_beyond_s) : nlohmann::json()}});
   }
-  j["ecu_counters"] = {{"sensor_frames", r.ecu.sensor_frames}, {"bad_crc", r.ecu.bad_crc},
-                       {"bad_counter", r.ecu.bad_counter},     {"out_of_range", r.ecu.out_of_range},
-                       {"missed_cycles", r.ecu.missed_cycles}, {"commands_sent", r.ecu.commands_sent}};
+  j["ecu_counters"] = {
+      {"sensor_frames", r.ecu.sensor_frames}, {"bad_crc", r.ecu.bad_crc},
+      {"bad_counter", r.ecu.bad_counter},     {"out_of_range", r.ecu.out_of_range},
+      {"missed_cycles", r.ecu.missed_cycles}, {"commands_sent", r.ecu.commands_sent}};
   return j.dump(2) + "\n";
 }
 

@@ -43,7 +43,8 @@ struct Group {
   std::vector<const RunRecord*> runs;
   std::vector<const RunRecord*> finite() const {
     std::vector<const RunRecord*> f;
-    for (const auto* r : runs) if (r->finite) f.push_back(r);
+    for (const auto* r : runs)
+      if (r->finite) f.push_back(r);
     return f;
   }
   template <typename Get>
@@ -65,12 +66,20 @@ double rms_ratio(const RunRecord& r, std::size_t axis) {
 }
 double recovery(const RunRecord& r, int axis) {
   if (!r.recovery) return std::nan("");
-  const std::optional<double>& v = axis == 0 ? r.recovery->heave : axis == 1 ? r.recovery->pitch : r.recovery->roll;
+  const std::optional<double>& v = axis == 0   ? r.recovery->heave
+                                   : axis == 1 ? r.recovery->pitch
+                                               : r.recovery->roll;
   return v ? *v : kNever;
 }
-bool peak_z_ok(const RunRecord& r) { return r.metrics.heave.peak <= r.passive.heave.peak; }
-bool peak_theta_ok(const RunRecord& r) { return r.metrics.pitch.peak <= r.passive.pitch.peak; }
-bool peak_phi_ok(const RunRecord& r) { return r.metrics.roll.peak <= r.passive.roll.peak; }
+bool peak_z_ok(const RunRecord& r) {
+  return r.metrics.heave.peak <= r.passive.heave.peak;
+}
+bool peak_theta_ok(const RunRecord& r) {
+  return r.metrics.pitch.peak <= r.passive.pitch.peak;
+}
+bool peak_phi_ok(const RunRecord& r) {
+  return r.metrics.roll.peak <= r.passive.roll.peak;
+}
 
 std::string cell(const Stat& s, bool seeded, const char* fmt = "%.3f") {
   if (!s.any) return "–";
@@ -84,22 +93,28 @@ class Report {
     for (const RunRecord& r : records) groups_[r.scenario][r.controller].runs.push_back(&r);
     for (auto& [s, by_c] : groups_) {
       for (auto& [c, g] : by_c) {
-        std::sort(g.runs.begin(), g.runs.end(),
-                  [](const auto* a, const auto* b) { return a->seed.value_or(0) < b->seed.value_or(0); });
+        std::sort(g.runs.begin(), g.runs.end(), [](const auto* a, const auto* b) {
+          return a->seed.value_or(0) < b->seed.value_or(0);
+        });
       }
     }
   }
 
   std::string str() {
     os_ << "# suspension-ftc SIL campaign\n\n";
-    os_ << "τ = " << num(info_.tau_s, "%.6g") << " s (plant nominal and controller), control period "
-        << num(info_.period_s, "%.6g") << " s, seeds " << info_.seeds << ", " << info_.jobs << " threads, "
+    os_ << "τ = " << num(info_.tau_s, "%.6g")
+        << " s (plant nominal and controller), control period " << num(info_.period_s, "%.6g")
+        << " s, seeds " << info_.seeds << ", " << info_.jobs << " threads, "
         << num(info_.elapsed_s, "%.1f") << " s.\n\n";
-    os_ << "**RMS ratio** = the controller's RMS / the passive RMS on the same scenario and seed (lower is "
-           "better). **Recovery** = earliest t after which |y − y_nominal| stays within 10 % of the passive "
+    os_ << "**RMS ratio** = the controller's RMS / the passive RMS on the same scenario and seed "
+           "(lower is "
+           "better). **Recovery** = earliest t after which |y − y_nominal| stays within 10 % of "
+           "the passive "
            "run's peak |y| to the end, y_nominal = the same controller's fault-free nominal run; "
-           "*never* = still outside at the end (README \"Metrics\"). For seeded scenarios a cell is "
-           "*median / worst* over the finite runs; *finite* counts the runs that stayed finite.\n\n";
+           "*never* = still outside at the end (README \"Metrics\"). For seeded scenarios a cell "
+           "is "
+           "*median / worst* over the finite runs; *finite* counts the runs that stayed "
+           "finite.\n\n";
     if (!info_.errors.empty()) {
       os_ << "**Errors** (these runs are missing):\n\n";
       for (const auto& e : info_.errors) os_ << "- " << e << "\n";
@@ -127,11 +142,13 @@ class Report {
     const bool faults = any->runs.front()->recovery.has_value();
     const bool sync = s == "synchronous-faults";
     os_ << "## " << s << "\n\n";
-    os_ << (seeded ? "Uncertain parameters, seeds " + num(static_cast<double>(any->runs.front()->seed.value_or(0)), "%.0f") +
+    os_ << (seeded ? "Uncertain parameters, seeds " +
+                         num(static_cast<double>(any->runs.front()->seed.value_or(0)), "%.0f") +
                          ".." + num(static_cast<double>(any->runs.back()->seed.value_or(0)), "%.0f")
                    : std::string("Deterministic (nominal parameters)"))
         << (faults ? "; actuator faults." : ".") << "\n\n";
-    os_ << "| controller | finite | RMS heave | RMS pitch | RMS roll | RMS acc heave | RMS acc pitch | RMS acc roll |";
+    os_ << "| controller | finite | RMS heave | RMS pitch | RMS roll | RMS acc heave | RMS acc "
+           "pitch | RMS acc roll |";
     if (faults) os_ << " recovery heave [s] | recovery pitch [s] | recovery roll [s] |";
     if (sync) os_ << " peak heave ≤ passive | peak pitch ≤ passive | peak roll ≤ passive |";
     os_ << "\n|---|---|---|---|---|---|---|---|";
@@ -145,25 +162,31 @@ class Report {
       os_ << "| " << c << " | " << (nf < g->runs.size() ? "**" : "") << nf << "/" << g->runs.size()
           << (nf < g->runs.size() ? "**" : "") << " |";
       for (std::size_t a = 0; a < 6; ++a) {
-        os_ << " " << cell(g->over_finite([a](const RunRecord& r) { return rms_ratio(r, a); }), seeded) << " |";
+        os_ << " "
+            << cell(g->over_finite([a](const RunRecord& r) { return rms_ratio(r, a); }), seeded)
+            << " |";
       }
       if (faults) {
         for (int a = 0; a < 3; ++a) {
-          os_ << " " << cell(g->over_finite([a](const RunRecord& r) { return recovery(r, a); }), seeded, "%.2f")
+          os_ << " "
+              << cell(g->over_finite([a](const RunRecord& r) { return recovery(r, a); }), seeded,
+                      "%.2f")
               << " |";
         }
       }
       if (sync) {
-        for (auto* pred : {&peak_z_ok, &peak_theta_ok, &peak_phi_ok}) os_ << " " << num(g->fraction(pred), "%.2f") << " |";
+        for (auto* pred : {&peak_z_ok, &peak_theta_ok, &peak_phi_ok})
+          os_ << " " << num(g->fraction(pred), "%.2f") << " |";
       }
       os_ << "\n";
     }
     if (const Group* p = group(s, "passive")) {
       os_ << "\nPassive RMS" << (seeded ? " (median over seeds)" : "") << ":";
       for (const MetricAxis& a : metric_axes()) {
-        const Stat st = p->over_finite([&a](const RunRecord& r) { return (r.metrics.*a.member).rms; });
-        os_ << (&a == &metric_axes().front() ? " " : ", ") << a.name << " " << num(st.median, "%.3e") << " "
-            << a.unit;
+        const Stat st =
+            p->over_finite([&a](const RunRecord& r) { return (r.metrics.*a.member).rms; });
+        os_ << (&a == &metric_axes().front() ? " " : ", ") << a.name << " "
+            << num(st.median, "%.3e") << " " << a.unit;
       }
       os_ << ".\n";
     }
@@ -187,13 +210,14 @@ class Report {
         flag = flag && r.finite && v <= (a < 3 ? 0.2 : 0.5);
         d += std::string(a ? ", " : "") + metric_axes()[a].name + " " + num(v);
       }
-      check("nominal: APID-SMC RMS displacement ≤ 0.20, acceleration ≤ 0.50 × passive", disp && acc, d);
+      check("nominal: APID-SMC RMS displacement ≤ 0.20, acceleration ≤ 0.50 × passive", disp && acc,
+            d);
       if (const Group* smc = group("nominal", "smc"); smc != nullptr && !smc->runs.empty()) {
         const RunRecord& b = *smc->runs.front();
         check("nominal: APID-SMC beats SMC on RMS heave and pitch",
               rms_ratio(r, 0) < rms_ratio(b, 0) && rms_ratio(r, 1) < rms_ratio(b, 1),
-              "heave " + num(rms_ratio(r, 0)) + " vs " + num(rms_ratio(b, 0)) + ", pitch " + num(rms_ratio(r, 1)) +
-                  " vs " + num(rms_ratio(b, 1)));
+              "heave " + num(rms_ratio(r, 0)) + " vs " + num(rms_ratio(b, 0)) + ", pitch " +
+                  num(rms_ratio(r, 1)) + " vs " + num(rms_ratio(b, 1)));
       }
     }
     for (const char* c : {"apid-smc", "apid-smc-realloc", "apid-smc-nofa"}) {
@@ -202,12 +226,15 @@ class Report {
       const std::size_t nf = g->finite().size();
       const double peak = g->fraction(&peak_z_ok);
       Stat rec[3];
-      for (int a = 0; a < 3; ++a) rec[a] = g->over_finite([a](const RunRecord& r) { return recovery(r, a); });
-      check(std::string("synchronous-faults, ") + c + ": all finite, peak heave ≤ passive every seed, median recovery ≤ 4.5 / 5 / 5 s",
-            nf == g->runs.size() && peak == 1.0 && rec[0].median <= 4.5 && rec[1].median <= 5.0 && rec[2].median <= 5.0,
-            std::to_string(nf) + "/" + std::to_string(g->runs.size()) + " finite, peak heave ok " + num(peak, "%.2f") +
-                ", median recovery " + num(rec[0].median, "%.2f") + " / " + num(rec[1].median, "%.2f") + " / " +
-                num(rec[2].median, "%.2f") + " s");
+      for (int a = 0; a < 3; ++a)
+        rec[a] = g->over_finite([a](const RunRecord& r) { return recovery(r, a); });
+      check(std::string("synchronous-faults, ") + c +
+                ": all finite, peak heave ≤ passive every seed, median recovery ≤ 4.5 / 5 / 5 s",
+            nf == g->runs.size() && peak == 1.0 && rec[0].median <= 4.5 && rec[1].median <= 5.0 &&
+                rec[2].median <= 5.0,
+            std::to_string(nf) + "/" + std::to_string(g->runs.size()) + " finite, peak heave ok " +
+                num(peak, "%.2f") + ", median recovery " + num(rec[0].median, "%.2f") + " / " +
+                num(rec[1].median, "%.2f") + " / " + num(rec[2].median, "%.2f") + " s");
     }
     for (const char* c : {"apid-smc", "apid-smc-realloc", "apid-smc-nofa"}) {
       bool ok = true, seen = false;
@@ -219,12 +246,17 @@ class Report {
         const Stat z = g->over_finite([](const RunRecord& r) { return rms_ratio(r, 0); });
         double others = 0;
         for (std::size_t a = 1; a < 6; ++a) {
-          others = std::max(others, g->over_finite([a](const RunRecord& r) { return rms_ratio(r, a); }).worst);
+          others = std::max(
+              others, g->over_finite([a](const RunRecord& r) { return rms_ratio(r, a); }).worst);
         }
         ok = ok && g->finite().size() == g->runs.size() && z.worst <= 0.5 && others <= 1.0;
-        d += std::string(d.empty() ? "" : "; ") + s + ": heave " + num(z.worst) + ", others ≤ " + num(others);
+        d += std::string(d.empty() ? "" : "; ") + s + ": heave " + num(z.worst) + ", others ≤ " +
+             num(others);
       }
-      if (seen) check(std::string("fault-xx, ") + c + ": all finite, worst RMS heave ≤ 0.5, the rest ≤ 1 × passive", ok, d);
+      if (seen)
+        check(std::string("fault-xx, ") + c +
+                  ": all finite, worst RMS heave ≤ 0.5, the rest ≤ 1 × passive",
+              ok, d);
     }
     os_ << "\n";
   }
@@ -247,8 +279,8 @@ class Report {
 
 }  // namespace
 
-std::string campaign_report_markdown(const std::vector<RunRecord>& records, const CampaignInfo& info,
-                                     const PlotOutcome& plots) {
+std::string campaign_report_markdown(const std::vector<RunRecord>& records,
+                                     const CampaignInfo& info, const PlotOutcome& plots) {
   return Report(records, info, plots).str();
 }
 

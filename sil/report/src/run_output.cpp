@@ -36,9 +36,13 @@ double as_decimal(double v) {
   return v;
 }
 
-Json optional_number(const std::optional<double>& v) { return v ? Json(*v) : Json(nullptr); }
+Json optional_number(const std::optional<double>& v) {
+  return v ? Json(*v) : Json(nullptr);
+}
 
-double ratio(double value, double passive) { return value / passive; }
+double ratio(double value, double passive) {
+  return value / passive;
+}
 
 }  // namespace
 
@@ -86,7 +90,8 @@ void write_run_files(const std::string& dir, const RunRecord& record, const Trac
     if (!out) throw std::runtime_error(path + ": write failed");
   };
   if (trace != nullptr) {
-    write((fs::path(dir) / "trace.csv").string(), [&](std::ostream& o) { write_trace_csv(o, *trace); });
+    write((fs::path(dir) / "trace.csv").string(),
+          [&](std::ostream& o) { write_trace_csv(o, *trace); });
   }
   write((fs::path(dir) / "metrics.json").string(),
         [&](std::ostream& o) { o << metrics_json(record).dump(2) << '\n'; });
@@ -94,21 +99,26 @@ void write_run_files(const std::string& dir, const RunRecord& record, const Trac
 
 void print_summary(std::ostream& out, const RunRecord& r) {
   char line[160];
-  std::snprintf(line, sizeof line, "scenario %s, controller %s, seed %s, tau %.6g s, period %.6g s, %.6g s: %s\n",
+  std::snprintf(line, sizeof line,
+                "scenario %s, controller %s, seed %s, tau %.6g s, period %.6g s, %.6g s: %s\n",
                 r.scenario.c_str(), r.controller.c_str(),
                 r.seed ? std::to_string(*r.seed).c_str() : "- (deterministic)", r.tau_s, r.period_s,
-                r.duration_s, r.finite ? "finite" : "NON-FINITE (diverged; metrics up to the divergence)");
+                r.duration_s,
+                r.finite ? "finite" : "NON-FINITE (diverged; metrics up to the divergence)");
   out << line;
   std::snprintf(line, sizeof line, "%-26s %12s %12s %8s\n", "metric", "value", "passive", "ratio");
   out << line;
   for (const MetricAxis& a : metric_axes()) {
     const AxisMetric& m = r.metrics.*a.member;
     const AxisMetric& p = r.passive.*a.member;
-    for (const auto& [what, v, pv] : {std::tuple{"rms", m.rms, p.rms}, std::tuple{"peak", m.peak, p.peak}}) {
+    for (const auto& [what, v, pv] :
+         {std::tuple{"rms", m.rms, p.rms}, std::tuple{"peak", m.peak, p.peak}}) {
       const std::string label = std::string(a.name) + " " + what + " [" + a.unit + "]";
       const double q = ratio(v, pv);
-      std::snprintf(line, sizeof line, std::abs(q) < 1e3 ? "%-26s %12.4e %12.4e %8.3f\n" : "%-26s %12.4e %12.4e %8.2e\n",
-                    label.c_str(), v, pv, q);
+      std::snprintf(
+          line, sizeof line,
+          std::abs(q) < 1e3 ? "%-26s %12.4e %12.4e %8.3f\n" : "%-26s %12.4e %12.4e %8.2e\n",
+          label.c_str(), v, pv, q);
       out << line;
     }
   }
@@ -119,8 +129,9 @@ void print_summary(std::ostream& out, const RunRecord& r) {
       std::snprintf(b, sizeof b, "%.3f s", *v);
       return std::string(b);
     };
-    out << "recovery (|y - y_nominal| <= 10 % of passive peak to the end): heave " << fmt(r.recovery->heave)
-        << ", pitch " << fmt(r.recovery->pitch) << ", roll " << fmt(r.recovery->roll) << '\n';
+    out << "recovery (|y - y_nominal| <= 10 % of passive peak to the end): heave "
+        << fmt(r.recovery->heave) << ", pitch " << fmt(r.recovery->pitch) << ", roll "
+        << fmt(r.recovery->roll) << '\n';
   }
 }
 

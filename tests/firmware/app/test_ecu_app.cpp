@@ -16,10 +16,10 @@ namespace {
 
 namespace proto = sftc::protocol;
 namespace dbc = sftc::protocol::dbc;
-using sftc::protocol::EcuMode;
 using sftc::hal::CanFrame;
 using sftc::hal::CanPort;
 using sftc::hal::ErrorCode;
+using sftc::protocol::EcuMode;
 
 constexpr std::uint64_t kPeriodUs = 1000;
 constexpr std::uint32_t kStatusEvery = 10;  // ECU_STATUS cycle time 10 ms at a 1 ms period

@@ -5,9 +5,9 @@
 
 namespace {
 
-using sftc::protocol::EcuMode;
 using sftc::app::Freshness;
 using sftc::app::SupervisorConfig;
+using sftc::protocol::EcuMode;
 using Supervisor = sftc::app::LinkSupervisor<3>;
 
 constexpr std::array<bool, 3> kAllGood{true, true, true};

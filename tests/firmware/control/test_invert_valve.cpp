@@ -37,8 +37,9 @@ TEST_CASE("Valve inversion for a rising pressure divides by gamma*sqrt(Ps - P)",
   constexpr double kRate_mpa_per_s = 1000.0, kPressure_mpa = 2.0;
   const SpoolCommand cmd =
       sftc::fw::invert_valve(Real(kRate_mpa_per_s), Real(kPressure_mpa), kFlowFloor, valve(0));
-  CHECK(static_cast<double>(cmd.spool_m) ==
-        Approx(expected_spool(kRate_mpa_per_s, kSupply_mpa - kPressure_mpa)).epsilon(kRelTolerance));
+  CHECK(
+      static_cast<double>(cmd.spool_m) ==
+      Approx(expected_spool(kRate_mpa_per_s, kSupply_mpa - kPressure_mpa)).epsilon(kRelTolerance));
   CHECK_FALSE(cmd.saturated);
 }
 
@@ -47,8 +48,9 @@ TEST_CASE("Valve inversion for a falling pressure divides by gamma*sqrt(Ps + P)"
   constexpr double kRate_mpa_per_s = -1000.0, kPressure_mpa = 2.0;
   const SpoolCommand cmd =
       sftc::fw::invert_valve(Real(kRate_mpa_per_s), Real(kPressure_mpa), kFlowFloor, valve(0));
-  CHECK(static_cast<double>(cmd.spool_m) ==
-        Approx(expected_spool(kRate_mpa_per_s, kSupply_mpa + kPressure_mpa)).epsilon(kRelTolerance));
+  CHECK(
+      static_cast<double>(cmd.spool_m) ==
+      Approx(expected_spool(kRate_mpa_per_s, kSupply_mpa + kPressure_mpa)).epsilon(kRelTolerance));
 }
 
 // Property: when the drop falls below floor·P_s (here P = P_s, drop 0) the floor keeps the

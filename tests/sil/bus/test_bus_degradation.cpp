@@ -4,18 +4,18 @@
 // ACTIVE) while the body stays bounded. The bus is udp:PORT here; set SFTC_TEST_BUS=vcan0 to run
 // the same cases on SocketCAN (tools/vcan-vm.py does, inside its VM; there SFTC_SIL_EXE and
 // SFTC_TEST_WORKDIR replace the build-tree paths).
+#include <unistd.h>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
-#include "protocol/messages.hpp"
-#include "protocol/suspension_dbc.hpp"
 #include "canlog/candump_log.hpp"
 #include "experiment/trace.hpp"
+#include "protocol/messages.hpp"
+#include "protocol/suspension_dbc.hpp"
 
 using namespace sftc;
 
@@ -47,8 +47,10 @@ std::string env_or(const char* name, const char* fallback) {
 }
 
 BusRun run_with(const std::vector<std::string>& faults, double duration_s = 2.0) {
-  const std::string dir = env_or("SFTC_TEST_WORKDIR", SFTC_TEST_WORKDIR) + "/degradation-" + std::to_string(getpid());
-  std::string cmd = env_or("SFTC_SIL_EXE", SFTC_SIL_EXE) + " run --scenario nominal --controller apid-smc --duration " +
+  const std::string dir =
+      env_or("SFTC_TEST_WORKDIR", SFTC_TEST_WORKDIR) + "/degradation-" + std::to_string(getpid());
+  std::string cmd = env_or("SFTC_SIL_EXE", SFTC_SIL_EXE) +
+                    " run --scenario nominal --controller apid-smc --duration " +
                     std::to_string(duration_s) + " --bus " + test_bus() + " --out " + dir;
   for (const auto& f : faults) cmd += " --inject " + f;
   cmd += " >" + dir + ".out 2>&1";
@@ -65,11 +67,13 @@ BusRun run_with(const std::vector<std::string>& faults, double duration_s = 2.0)
     std::uint8_t alive = 0;
     if (lf.frame.id == protocol::dbc::kEcuStatus.can_id) {
       protocol::EcuStatusFrame s;
-      REQUIRE(protocol::decode(lf.frame.data.data(), lf.frame.len, s, alive) == protocol::CodecStatus::kOk);
+      REQUIRE(protocol::decode(lf.frame.data.data(), lf.frame.len, s, alive) ==
+              protocol::CodecStatus::kOk);
       r.status.push_back({t, s.mode, s.fault_flags, s.rejected_frames});
     } else if (lf.frame.id == protocol::dbc::kValveCommand.can_id) {
       protocol::ValveCommandFrame c;
-      if (protocol::decode(lf.frame.data.data(), lf.frame.len, c, alive) == protocol::CodecStatus::kOk) {
+      if (protocol::decode(lf.frame.data.data(), lf.frame.len, c, alive) ==
+          protocol::CodecStatus::kOk) {
         r.commands.emplace_back(t, c.spool_cmd_m);
       }
     }
@@ -120,8 +124,9 @@ TEST_CASE("A long sensor gap goes DEGRADED, then SAFE with closed valves, then b
   const BusRun r = run_with({"drop:sensors@600-679"});
   REQUIRE(r.exit_code == 0);
   const auto seq = mode_sequence(r);
-  const std::vector<protocol::EcuMode> expected{protocol::EcuMode::kActive, protocol::EcuMode::kDegraded, protocol::EcuMode::kSafe,
-                                          protocol::EcuMode::kActive};
+  const std::vector<protocol::EcuMode> expected{
+      protocol::EcuMode::kActive, protocol::EcuMode::kDegraded, protocol::EcuMode::kSafe,
+      protocol::EcuMode::kActive};
   std::vector<protocol::EcuMode> after_init;
   for (auto m : seq) {
     if (m != protocol::EcuMode::kInit) after_init.push_back(m);
@@ -168,7 +173,8 @@ TEST_CASE("Repeated and jumping alive counters are rejected and flagged", "[bus]
   CHECK(r.max_heave_m < kBodyBound_m);
 }
 
-TEST_CASE("Out-of-range sensor values with a valid CRC are rejected and flagged", "[bus][degradation]") {
+TEST_CASE("Out-of-range sensor values with a valid CRC are rejected and flagged",
+          "[bus][degradation]") {
   // Property: a pressure past the DBC maximum is refused by the range check, not used.
   const BusRun r = run_with({"range:sensors@900-904"});
   REQUIRE(r.exit_code == 0);

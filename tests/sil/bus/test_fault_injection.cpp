@@ -3,10 +3,10 @@
 #include <catch2/catch.hpp>
 
 #include "app/frame_builder.hpp"
+#include "bus/fault_injection.hpp"
 #include "protocol/e2e.hpp"
 #include "protocol/messages.hpp"
 #include "protocol/suspension_dbc.hpp"
-#include "bus/fault_injection.hpp"
 
 using namespace sftc;
 
@@ -51,7 +51,8 @@ TEST_CASE("crc leaves a frame whose CRC no longer matches", "[fault-injection]")
   const auto out = run("crc:SENSORS@2", 4);
   REQUIRE(out.size() == 4);
   for (int i = 0; i < 4; ++i) {
-    const bool ok = protocol::e2e_crc_matches(protocol::dbc::kSensors.data_id, out[i].data.data(), out[i].len);
+    const bool ok =
+        protocol::e2e_crc_matches(protocol::dbc::kSensors.data_id, out[i].data.data(), out[i].len);
     CHECK(ok == (i != 2));
   }
 }
@@ -68,7 +69,8 @@ TEST_CASE("repeat resends the previous frame; jump advances the counter by 5 wit
   CHECK(alive == 7);
 }
 
-TEST_CASE("range pushes a sensor value past its DBC range and keeps the CRC valid", "[fault-injection]") {
+TEST_CASE("range pushes a sensor value past its DBC range and keeps the CRC valid",
+          "[fault-injection]") {
   // Property: the decoder reports out-of-range (not a CRC error) for the targeted frame.
   const auto out = run("range:sensors@1", 2);
   std::uint8_t alive = 0;
@@ -94,7 +96,9 @@ TEST_CASE("Fault rules with mistakes are refused with the expected form", "[faul
   // Property: unknown kind, unknown message, bad range each get their own message.
   std::string e;
   CHECK_FALSE(sil::parse_fault_rule("flip:sensors@1", e));
-  CHECK(e == "'flip:sensors@1': unknown fault kind 'flip'; expected drop, crc, repeat, jump, range or delay");
+  CHECK(e ==
+        "'flip:sensors@1': unknown fault kind 'flip'; expected drop, crc, repeat, jump, range or "
+        "delay");
   CHECK_FALSE(sil::parse_fault_rule("drop:wheel@1", e));
   CHECK(e.find("unknown message 'wheel'") != std::string::npos);
   CHECK_FALSE(sil::parse_fault_rule("drop:sensors@9-3", e));

@@ -4,10 +4,10 @@
 #include <sstream>
 #include <vector>
 
+#include "bus/plant_link.hpp"
 #include "canlog/candump_log.hpp"
 #include "experiment/controller_variant.hpp"
 #include "experiment/metrics.hpp"
-#include "bus/plant_link.hpp"
 
 using namespace sftc;
 

@@ -5,9 +5,9 @@
 #include <cstdint>
 #include <functional>
 
+#include "bus/plant_link.hpp"
 #include "hal/inmemory/in_memory_bus.hpp"
 #include "protocol/messages.hpp"
-#include "bus/plant_link.hpp"
 
 using namespace sftc;
 

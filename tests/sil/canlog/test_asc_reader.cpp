@@ -1,5 +1,6 @@
 // The ASC reader (canlog/asc_log.hpp) on the lines python-can's ASCWriter writes, and the exact
-// reason for every malformed line. tests/sil/replay/python_can_interop.py reads real ASCWriter files.
+// reason for every malformed line. tests/sil/replay/python_can_interop.py reads real ASCWriter
+// files.
 #include <catch2/catch.hpp>
 
 #include <sstream>
@@ -22,9 +23,11 @@ const char* const kPythonCanAsc =
     " 0.000000 1  100x            Rx   d 8 00 01 02 03 04 05 06 07\n"
     " 0.000250 1  123             Rx   r 4 \n"
     " 0.000400 1  ErrorFrame\n"
-    " 0.001000 CANFD   1 Rx        100                                   1 0 9 12 00 01 02 03 04 05 06 07 08 09 "
+    " 0.001000 CANFD   1 Rx        100                                   1 0 9 12 00 01 02 03 04 "
+    "05 06 07 08 09 "
     "0A 0B        0    0     3000        0        0        0        0        0\n"
-    " 0.002000 CANFD   1 Tx        100                                   0 1 0  0         0    0     5000        0 "
+    " 0.002000 CANFD   1 Tx        100                                   0 1 0  0         0    0   "
+    "  5000        0 "
     "       0        0        0        0\n"
     " 0.003000 4  7               Tx   d 0 \n"
     "End TriggerBlock\n";
@@ -38,7 +41,8 @@ std::string reason(const std::string& line, int base = 16) {
 }
 }  // namespace
 
-// Property: every line python-can writes is read: frames with their kinds, header and events without.
+// Property: every line python-can writes is read: frames with their kinds, header and events
+// without.
 TEST_CASE("ASC: a file as python-can writes it", "[replay][asc]") {
   std::istringstream in(kPythonCanAsc);
   std::vector<LoggedFrame> f;
@@ -77,7 +81,8 @@ TEST_CASE("ASC: format detection", "[replay][asc]") {
   sftc::sil::LogFormat format{};
   REQUIRE(sftc::sil::read_can_text(kPythonCanAsc, "t.asc", f, error, &format));
   CHECK(format == sftc::sil::LogFormat::kAsc);
-  CHECK(sftc::sil::detect_log_format("\n(1.000000) vcan0 100#00\n") == sftc::sil::LogFormat::kCandump);
+  CHECK(sftc::sil::detect_log_format("\n(1.000000) vcan0 100#00\n") ==
+        sftc::sil::LogFormat::kCandump);
   CHECK(sftc::sil::detect_log_format("# comment\n") == sftc::sil::LogFormat::kCandump);
   CHECK(sftc::sil::detect_log_format("// comment\n") == sftc::sil::LogFormat::kAsc);
   CHECK(sftc::sil::detect_log_format("   0.000100 1  100 Rx d 0\n") == sftc::sil::LogFormat::kAsc);
@@ -99,16 +104,21 @@ TEST_CASE("ASC: decimal base", "[replay][asc]") {
 // Property: the exact reason for each kind of malformed line.
 TEST_CASE("ASC: malformed lines get their exact reason", "[replay][asc]") {
   CHECK(reason("base oct") == "base must be hex or dec, got 'oct'");
-  CHECK(reason("base hex timestamps sometimes") == "expected 'base hex|dec [timestamps absolute|relative]'");
-  CHECK(reason("hello world") == "expected a header line, a comment or 'TIMESTAMP ...': timestamp 'hello' has no '.'");
+  CHECK(reason("base hex timestamps sometimes") ==
+        "expected 'base hex|dec [timestamps absolute|relative]'");
+  CHECK(reason("hello world") ==
+        "expected a header line, a comment or 'TIMESTAMP ...': timestamp 'hello' has no '.'");
   CHECK(reason(" 1.0000000000 1 100 Rx d 0") ==
-        "expected a header line, a comment or 'TIMESTAMP ...': timestamp '1.0000000000' needs 1 to 9 fractional "
+        "expected a header line, a comment or 'TIMESTAMP ...': timestamp '1.0000000000' needs 1 to "
+        "9 fractional "
         "digits, has 10");
   CHECK(reason(" 1.000000") == "nothing after the timestamp");
-  CHECK(reason(" 1.000000 1  Statistic: D 0 R 0") == "id 'Statistic:' is not a hex number (with 'x' if extended)");
+  CHECK(reason(" 1.000000 1  Statistic: D 0 R 0") ==
+        "id 'Statistic:' is not a hex number (with 'x' if extended)");
   CHECK(reason(" 1.000000 Statistic: D 0") == "unsupported ASC event 'Statistic:'");
   CHECK(reason(" 1.000000 1  ErrorFrame ECC: 10100010") == "unexpected 'ECC:' after ErrorFrame");
-  CHECK(reason(" 1.000000 1  100") == "expected 'CHANNEL ID Rx|Tx d|r DLC [BYTES]' after the timestamp");
+  CHECK(reason(" 1.000000 1  100") ==
+        "expected 'CHANNEL ID Rx|Tx d|r DLC [BYTES]' after the timestamp");
   CHECK(reason(" 1.000000 1  10G Rx d 0") == "id '10G' is not a hex number (with 'x' if extended)");
   CHECK(reason(" 1.000000 1  800 Rx d 0") == "standard id '800' is out of range");
   CHECK(reason(" 1.000000 1  20000000x Rx d 0") == "extended id '20000000x' is out of range");
@@ -116,19 +126,25 @@ TEST_CASE("ASC: malformed lines get their exact reason", "[replay][asc]") {
   CHECK(reason(" 1.000000 1  100 Rx q 0") == "frame type must be d (data) or r (remote), got 'q'");
   CHECK(reason(" 1.000000 1  100 Rx d") == "data frame lacks its DLC");
   CHECK(reason(" 1.000000 1  100 Rx d G") == "DLC 'G' is not 0..15");
-  CHECK(reason(" 1.000000 1  100 Rx d 9 00 00 00 00 00 00 00 00") == "classic DLC '9' above 8 is not supported");
+  CHECK(reason(" 1.000000 1  100 Rx d 9 00 00 00 00 00 00 00 00") ==
+        "classic DLC '9' above 8 is not supported");
   CHECK(reason(" 1.000000 1  100 Rx d 3 00 01") == "expected 3 data bytes, found 2");
   CHECK(reason(" 1.000000 1  100 Rx d 2 00 1FF") == "data byte '1FF' is not a hex byte");
-  CHECK(reason(" 1.000000 1  100 Rx d 1 00 Length = 0") == "unexpected 'Length' after 1 data bytes");
+  CHECK(reason(" 1.000000 1  100 Rx d 1 00 Length = 0") ==
+        "unexpected 'Length' after 1 data bytes");
   CHECK(reason(" 1.000000 1  100 Rx r 2 00") == "unexpected '00' after the remote frame's DLC");
   CHECK(reason(" 1.000000 CANFD x Rx 100 1 0 0 0") == "CANFD channel 'x' is not a number");
-  CHECK(reason(" 1.000000 CANFD 1 Rx") == "expected 'CANFD CHANNEL Rx|Tx ID ...' after the timestamp");
-  CHECK(reason(" 1.000000 CANFD 1 Rx 100 1 0") == "expected 'BRS ESI DLC LENGTH' after the CANFD id");
+  CHECK(reason(" 1.000000 CANFD 1 Rx") ==
+        "expected 'CANFD CHANNEL Rx|Tx ID ...' after the timestamp");
+  CHECK(reason(" 1.000000 CANFD 1 Rx 100 1 0") ==
+        "expected 'BRS ESI DLC LENGTH' after the CANFD id");
   CHECK(reason(" 1.000000 CANFD 1 Rx 100 2 0 0 0") == "BRS must be 0 or 1, got '2'");
   CHECK(reason(" 1.000000 CANFD 1 Rx 100 1 x 0 0") == "ESI must be 0 or 1, got 'x'");
-  CHECK(reason(" 1.000000 CANFD 1 Rx 100 1 0 9 11") == "DLC 9 means 12 bytes, the data length says 11");
+  CHECK(reason(" 1.000000 CANFD 1 Rx 100 1 0 9 11") ==
+        "DLC 9 means 12 bytes, the data length says 11");
   CHECK(reason(" 1.000000 CANFD 1 Rx 100 1 0 1 1 00 0 0 3000 0 0 0 0 0 0") ==
-        "9 words after the 1 data bytes, at most 8 expected (duration, length, flags, CRC, bit timings)");
+        "9 words after the 1 data bytes, at most 8 expected (duration, length, flags, CRC, bit "
+        "timings)");
   CHECK(reason(" 1.000000 CANFD 1 Rx 100 1 0 1 1 00 0 zz") == "trailer word 'zz' is not a number");
   CHECK(reason(" 1.000000 CANFD 1 Rx ErrorFrame 1") == "unexpected '1' after ErrorFrame");
   CHECK(reason(" 1.000000 1  256 Rx d 1 256", 10) == "data byte '256' is not a decimal byte");
@@ -139,7 +155,8 @@ TEST_CASE("ASC: CANFD line with a symbolic name", "[replay][asc]") {
   AscState state;
   LoggedFrame f;
   bool is_frame = false;
-  REQUIRE(sftc::sil::parse_asc_line(" 2.5 CANFD 2 Tx 1ABx SENSORS 1 1 1 1 AA", state, f, is_frame).empty());
+  REQUIRE(sftc::sil::parse_asc_line(" 2.5 CANFD 2 Tx 1ABx SENSORS 1 1 1 1 AA", state, f, is_frame)
+              .empty());
   CHECK(is_frame);
   CHECK(f.iface == "2");
   CHECK(f.frame.extended);

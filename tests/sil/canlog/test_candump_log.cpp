@@ -72,10 +72,12 @@ TEST_CASE("candump reader rejects malformed lines naming file and line", "[candu
   LoggedFrame f;
   CHECK(parse_candump_line("(1.000000) vcan0 12#00", f) ==
         "id '12' must be 3 (standard) or 8 (extended) hex digits");
-  CHECK(parse_candump_line("(1.000000) vcan0 123#001", f) == "data '001' has an odd number of hex digits");
+  CHECK(parse_candump_line("(1.000000) vcan0 123#001", f) ==
+        "data '001' has an odd number of hex digits");
   CHECK(parse_candump_line("(1.000000) vcan0 123#001122334455667788", f) ==
         "payload of 9 bytes is not a valid classic CAN length");
-  CHECK(parse_candump_line("(1.0) vcan0 123#00", f) == "timestamp '1.0' needs 6 or 9 fractional digits, has 1");
+  CHECK(parse_candump_line("(1.0) vcan0 123#00", f) ==
+        "timestamp '1.0' needs 6 or 9 fractional digits, has 1");
   // Error frames (CAN_ERR_FLAG in an 8-digit id) are read; tests/sil/replay has every form.
   CHECK(parse_candump_line("(1.000000) vcan0 20000080#0000000000000000", f).empty());
   CHECK(f.frame.error);
@@ -172,26 +174,34 @@ TEST_CASE("candump: CAN FD flags", "[candump]") {
 
 // Property: the exact reason for each kind of malformed line.
 TEST_CASE("candump: malformed lines get their exact reason", "[candump]") {
-  CHECK(reason("1.000000 vcan0 123#00") == "expected '(SEC.FRAC) IFACE ID#DATA', got '1.000000 vcan0 123#00'");
+  CHECK(reason("1.000000 vcan0 123#00") ==
+        "expected '(SEC.FRAC) IFACE ID#DATA', got '1.000000 vcan0 123#00'");
   CHECK(reason("(1.000000 vcan0 123#00") == "timestamp has no closing ')'");
   CHECK(reason("(1.0) vcan0 123#00") == "timestamp '1.0' needs 6 or 9 fractional digits, has 1");
-  CHECK(reason("(1.0000000) vcan0 123#00") == "timestamp '1.0000000' needs 6 or 9 fractional digits, has 7");
+  CHECK(reason("(1.0000000) vcan0 123#00") ==
+        "timestamp '1.0000000' needs 6 or 9 fractional digits, has 7");
   CHECK(reason("(1) vcan0 123#00") == "timestamp '1' has no '.'");
-  CHECK(reason("(x.000000) vcan0 123#00") == "timestamp seconds 'x' are not a number of at most 11 digits");
+  CHECK(reason("(x.000000) vcan0 123#00") ==
+        "timestamp seconds 'x' are not a number of at most 11 digits");
   CHECK(reason("(1.00000a) vcan0 123#00") == "timestamp fraction '00000a' is not decimal");
   CHECK(reason("(1.000000)vcan0 123#00") == "expected a blank after the timestamp");
   CHECK(reason("(1.000000) vcan0") == "expected 'IFACE ID#DATA' after the timestamp");
   CHECK(reason("(1.000000) vcan0 12300") == "frame '12300' has no '#'");
-  CHECK(reason("(1.000000) vcan0 12#00") == "id '12' must be 3 (standard) or 8 (extended) hex digits");
+  CHECK(reason("(1.000000) vcan0 12#00") ==
+        "id '12' must be 3 (standard) or 8 (extended) hex digits");
   CHECK(reason("(1.000000) vcan0 XYZ#00") == "id 'XYZ' is not hexadecimal");
   CHECK(reason("(1.000000) vcan0 800#00") == "standard id '800' exceeds 7FF");
-  CHECK(reason("(1.000000) vcan0 40000000#00") == "extended id '40000000' sets bits above the 29-bit identifier");
-  CHECK(reason("(1.000000) vcan0 E0000080#00") == "error frame id 'E0000080' sets bits above the 29-bit identifier");
-  CHECK(reason("(1.000000) vcan0 20000080##100") == "error frames are classic CAN: '##' (CAN FD) is not allowed");
+  CHECK(reason("(1.000000) vcan0 40000000#00") ==
+        "extended id '40000000' sets bits above the 29-bit identifier");
+  CHECK(reason("(1.000000) vcan0 E0000080#00") ==
+        "error frame id 'E0000080' sets bits above the 29-bit identifier");
+  CHECK(reason("(1.000000) vcan0 20000080##100") ==
+        "error frames are classic CAN: '##' (CAN FD) is not allowed");
   CHECK(reason("(1.000000) vcan0 20000080#R") == "an error frame cannot be a remote frame");
   CHECK(reason("(1.000000) vcan0 100##") == "CAN FD frame lacks its flags nibble after '##'");
   CHECK(reason("(1.000000) vcan0 100##G00") == "CAN FD flags 'G' is not a hex digit");
-  CHECK(reason("(1.000000) vcan0 100##800") == "CAN FD flags '8' set an undefined bit (known: 1 BRS, 2 ESI, 4 FDF)");
+  CHECK(reason("(1.000000) vcan0 100##800") ==
+        "CAN FD flags '8' set an undefined bit (known: 1 BRS, 2 ESI, 4 FDF)");
   CHECK(reason("(1.000000) vcan0 123#R9") == "remote frame length '9' must be one digit 0..8");
   CHECK(reason("(1.000000) vcan0 123#R12") == "remote frame length '12' must be one digit 0..8");
   CHECK(reason("(1.000000) vcan0 123#001") == "data '001' has an odd number of hex digits");
@@ -199,16 +209,21 @@ TEST_CASE("candump: malformed lines get their exact reason", "[candump]") {
   CHECK(reason("(1.000000) vcan0 123#00GG") == "data '00GG' is not hex");
   CHECK(reason("(1.000000) vcan0 123#001122334455667788") ==
         "payload of 9 bytes is not a valid classic CAN length");
-  CHECK(reason("(1.000000) vcan0 123##1" + std::string(26, '0')) == "payload of 13 bytes is not a valid CAN FD length");
+  CHECK(reason("(1.000000) vcan0 123##1" + std::string(26, '0')) ==
+        "payload of 13 bytes is not a valid CAN FD length");
   CHECK(reason("(1.000000) vcan0 123##1" + std::string(130, '0')) ==
         "data '" + std::string(130, '0') + "' is longer than 64 bytes");
-  CHECK(reason("(1.000000) vcan0 123#00 X") == "unexpected 'X' after the frame (only the direction R or T may follow)");
-  CHECK(reason("(1.000000) vcan0 123#00 R T") == "unexpected 'R' after the frame (only the direction R or T may follow)");
+  CHECK(reason("(1.000000) vcan0 123#00 X") ==
+        "unexpected 'X' after the frame (only the direction R or T may follow)");
+  CHECK(reason("(1.000000) vcan0 123#00 R T") ==
+        "unexpected 'R' after the frame (only the direction R or T may follow)");
 }
 
 // Property: comments and blank lines are the only lines skipped; the reader names file and line.
 TEST_CASE("candump: reader skips only comments and blank lines", "[candump]") {
-  std::istringstream log("# comment\n\n   \n  # indented comment\n(1.000000) vcan0 123#00\r\n(2.000000) vcan0 XYZ#00\n");
+  std::istringstream log(
+      "# comment\n\n   \n  # indented comment\n(1.000000) vcan0 123#00\r\n(2.000000) vcan0 "
+      "XYZ#00\n");
   std::vector<LoggedFrame> frames;
   std::string error;
   CHECK_FALSE(sftc::sil::read_candump_log(log, "bus.log", frames, error));
@@ -232,14 +247,39 @@ TEST_CASE("candump: writer output round-trips through the reader", "[candump]") 
     CanFrame& c = f.frame;
     c.id = 0x100U + static_cast<std::uint32_t>(kind);
     switch (kind) {
-      case 0: c.len = 8; break;
-      case 1: c.extended = true; c.id = 0x1ABCDEF0; c.len = 3; break;
-      case 2: c.fd = true; c.brs = true; c.esi = true; c.len = 64; break;
-      case 3: c.rtr = true; c.len = 5; break;
-      case 4: c.error = true; c.extended = true; c.id = 0x4; c.len = 8; break;
-      default: c.fd = true; c.len = 0; f.time_digits = 9; f.time_ns += 7; break;
+      case 0:
+        c.len = 8;
+        break;
+      case 1:
+        c.extended = true;
+        c.id = 0x1ABCDEF0;
+        c.len = 3;
+        break;
+      case 2:
+        c.fd = true;
+        c.brs = true;
+        c.esi = true;
+        c.len = 64;
+        break;
+      case 3:
+        c.rtr = true;
+        c.len = 5;
+        break;
+      case 4:
+        c.error = true;
+        c.extended = true;
+        c.id = 0x4;
+        c.len = 8;
+        break;
+      default:
+        c.fd = true;
+        c.len = 0;
+        f.time_digits = 9;
+        f.time_ns += 7;
+        break;
     }
-    for (std::uint8_t i = 0; i < c.len && !c.rtr; ++i) c.data[i] = static_cast<std::uint8_t>(31 * i + kind);
+    for (std::uint8_t i = 0; i < c.len && !c.rtr; ++i)
+      c.data[i] = static_cast<std::uint8_t>(31 * i + kind);
     c.timestamp_us = f.time_ns / 1000U;
     frames.push_back(f);
   }

@@ -1,5 +1,5 @@
-// The run-time DBC reader (canlog/dbc.hpp) against tests/firmware/protocol/dbc_reader.py (JSON made at build
-// time from the same files), its decoding against the firmware codec, and its errors.
+// The run-time DBC reader (canlog/dbc.hpp) against tests/firmware/protocol/dbc_reader.py (JSON made
+// at build time from the same files), its decoding against the firmware codec, and its errors.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "app/frame_builder.hpp"
-#include "protocol/messages.hpp"
 #include "canlog/dbc.hpp"
+#include "protocol/messages.hpp"
 
 namespace {
 using sftc::sil::Dbc;
@@ -29,7 +29,9 @@ Dbc load_dbc(const std::string& path) {
   return dbc;
 }
 
-bool close(double a, double b) { return std::fabs(a - b) <= 1e-12 * std::max(1.0, std::fabs(b)); }
+bool close(double a, double b) {
+  return std::fabs(a - b) <= 1e-12 * std::max(1.0, std::fabs(b));
+}
 
 void check_same_as_python(const Dbc& dbc, const nlohmann::json& py) {
   REQUIRE(py.at("messages").size() == dbc.messages.size());
@@ -123,11 +125,12 @@ TEST_CASE("DBC decoding agrees with the firmware codec", "[replay][dbc]") {
     s.pitch_rate_radps = v(rng);
     s.roll_rate_radps = v(rng);
     auto frame = sftc::app::frame_for(protocol::dbc::kSensors);
-    REQUIRE(protocol::encode(s, static_cast<std::uint8_t>(k), frame.data.data(), frame.data.size()) ==
-            protocol::CodecStatus::kOk);
+    REQUIRE(protocol::encode(s, static_cast<std::uint8_t>(k), frame.data.data(),
+                             frame.data.size()) == protocol::CodecStatus::kOk);
     protocol::SensorFrame back;
     std::uint8_t alive = 0;
-    REQUIRE(protocol::decode(frame.data.data(), frame.len, back, alive) == protocol::CodecStatus::kOk);
+    REQUIRE(protocol::decode(frame.data.data(), frame.len, back, alive) ==
+            protocol::CodecStatus::kOk);
     const auto& m = *dbc.find(protocol::dbc::kSensors.can_id, false);
     const float codec[12] = {0,
                              static_cast<float>(alive),
@@ -143,8 +146,9 @@ TEST_CASE("DBC decoding agrees with the firmware codec", "[replay][dbc]") {
                              back.roll_rate_radps};
     for (std::size_t i = 1; i < 12; ++i) {
       INFO(m.signals[i].name);
-      CHECK(static_cast<float>(sftc::sil::dbc_physical(m.signals[i], frame.data.data(), frame.len)) ==
-            Approx(codec[i]).epsilon(1e-6).margin(1e-9));
+      CHECK(
+          static_cast<float>(sftc::sil::dbc_physical(m.signals[i], frame.data.data(), frame.len)) ==
+          Approx(codec[i]).epsilon(1e-6).margin(1e-9));
     }
   }
 }
@@ -157,12 +161,14 @@ TEST_CASE("DBC reader errors name file, line and reason", "[replay][dbc]") {
         "t.dbc:2: signal S (start bit 60, 8 bits) does not fit the 8-byte message M");
   CHECK(parse_error("BO_ 1 M: 8 A\n SG_ S : 0|8@2+ (1,0) [0|1] \"\" B\n") ==
         "t.dbc:2: byte order must be @0 (Motorola) or @1 (Intel), got '2'");
-  CHECK(parse_error("BO_ 1 M: 8 A\n SG_ S : 0|8@1+ (1;0) [0|1] \"\" B\n") == "t.dbc:2: expected ',', got ';'");
+  CHECK(parse_error("BO_ 1 M: 8 A\n SG_ S : 0|8@1+ (1;0) [0|1] \"\" B\n") ==
+        "t.dbc:2: expected ',', got ';'");
   CHECK(parse_error("BO_ 1 M: 8 A\n SG_ S : 0|0@1+ (1,0) [0|1] \"\" B\n") ==
         "t.dbc:2: signal S is 0 bits, expected 1..64");
   CHECK(parse_error("SG_ S : 0|8@1+ (1,0) [0|1] \"\" B\n") == "t.dbc:1: SG_ before any BO_");
   CHECK(parse_error("BO_ 1 M: 8 A\nBO_ 1 N: 8 A\n") == "t.dbc:2: message id 1 is defined twice");
-  CHECK(parse_error("BO_ 2048 M: 8 A\n") == "t.dbc:1: message id 2048 is out of range for a standard id");
+  CHECK(parse_error("BO_ 2048 M: 8 A\n") ==
+        "t.dbc:1: message id 2048 is out of range for a standard id");
   CHECK(parse_error("BO_ 1 M: 65 A\n") == "t.dbc:1: message M is 65 bytes, at most 64 allowed");
   CHECK(parse_error("FOO_ 1;\n") == "t.dbc:1: unknown DBC keyword 'FOO_'");
   CHECK(parse_error("CM_ \"never closed;\n") == "t.dbc:1: string opened here is never closed");

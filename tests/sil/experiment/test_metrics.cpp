@@ -1,4 +1,5 @@
-// Scenario metrics (experiment/metrics.hpp, README "Metrics"): RMS and peak per axis, recovery time.
+// Scenario metrics (experiment/metrics.hpp, README "Metrics"): RMS and peak per axis, recovery
+// time.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <stdexcept>

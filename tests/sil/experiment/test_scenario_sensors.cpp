@@ -23,25 +23,31 @@ TEST_CASE("A scenario's [sensors] preset and channel tables set the sensor model
 
 TEST_CASE("Bad [sensors] entries are refused with file, line and the expected form", "[scenario]") {
   // Property: each mistake names file:line:column, the key and what was expected.
-  REQUIRE_THROWS_WITH(sil::parse_scenario_text("[sensors]\npreset = \"noisy\"\n", "s.toml"),
-                      "s.toml:2:10: 'sensors.preset' must be \"off\" or \"datasheet\", got 'noisy'");
   REQUIRE_THROWS_WITH(
-      sil::parse_scenario_text("[sensors.roll]\nnoise_sigma = -1.0\n", "s.toml"),
-      "s.toml:2:15: 'sensors.roll.noise_sigma' must be a number >= 0 (SI unit of the channel), got -1");
-  REQUIRE_THROWS_WITH(sil::parse_scenario_text("[sensors.heave]\ndelay_samples = 99\n", "s.toml"),
-                      "s.toml:2:17: 'sensors.heave.delay_samples' must be an integer in [0, 16], got 99");
+      sil::parse_scenario_text("[sensors]\npreset = \"noisy\"\n", "s.toml"),
+      "s.toml:2:10: 'sensors.preset' must be \"off\" or \"datasheet\", got 'noisy'");
+  REQUIRE_THROWS_WITH(sil::parse_scenario_text("[sensors.roll]\nnoise_sigma = -1.0\n", "s.toml"),
+                      "s.toml:2:15: 'sensors.roll.noise_sigma' must be a number >= 0 (SI unit of "
+                      "the channel), got -1");
+  REQUIRE_THROWS_WITH(
+      sil::parse_scenario_text("[sensors.heave]\ndelay_samples = 99\n", "s.toml"),
+      "s.toml:2:17: 'sensors.heave.delay_samples' must be an integer in [0, 16], got 99");
   REQUIRE_THROWS_WITH(sil::parse_scenario_text("[sensors.heave]\ngain = 1.0\n", "s.toml"),
                       Catch::StartsWith("s.toml:2:1: unknown key 'sensors.heave.gain'"));
   REQUIRE_THROWS_WITH(sil::parse_scenario_text("[sensors.yaw_rate]\nbias = 1.0\n", "s.toml"),
                       Catch::StartsWith("s.toml:1:10: unknown key 'sensors.yaw_rate'"));
 }
 
-TEST_CASE("The passive-term observer refuses a bandwidth its discretization cannot hold", "[scenario]") {
+TEST_CASE("The passive-term observer refuses a bandwidth its discretization cannot hold",
+          "[scenario]") {
   // Property: negative or ω·T ≥ 0.8 is an input error naming the key and the limit; 40 Hz is fine.
   double period_s = 1e-3;
-  CHECK_NOTHROW(sil::make_controller_params("apid-smc", 1.0 / 30.0, period_s, {{"passive_observer", "40"}}));
-  REQUIRE_THROWS_WITH(sil::make_controller_params("apid-smc", 1.0 / 30.0, period_s, {{"passive_observer", "200"}}),
-                      Catch::StartsWith("'passive_observer' must be >= 0 Hz and below 0.8/(2*pi*period) = 127.3"));
-  REQUIRE_THROWS_WITH(sil::make_controller_params("apid-smc", 1.0 / 30.0, period_s, {{"passive_observer", "-1"}}),
-                      Catch::EndsWith("got -1"));
+  CHECK_NOTHROW(
+      sil::make_controller_params("apid-smc", 1.0 / 30.0, period_s, {{"passive_observer", "40"}}));
+  REQUIRE_THROWS_WITH(
+      sil::make_controller_params("apid-smc", 1.0 / 30.0, period_s, {{"passive_observer", "200"}}),
+      Catch::StartsWith("'passive_observer' must be >= 0 Hz and below 0.8/(2*pi*period) = 127.3"));
+  REQUIRE_THROWS_WITH(
+      sil::make_controller_params("apid-smc", 1.0 / 30.0, period_s, {{"passive_observer", "-1"}}),
+      Catch::EndsWith("got -1"));
 }

@@ -3,9 +3,9 @@
 
 #include <sstream>
 
+#include "canlog/candump_log.hpp"
 #include "replay/decode.hpp"
 #include "replay/play.hpp"
-#include "canlog/candump_log.hpp"
 
 using namespace sftc;
 
@@ -21,7 +21,8 @@ std::vector<sil::LoggedFrame> frames(const std::string& text) {
 
 sil::Dbc small_dbc() {
   std::istringstream in(
-      "BO_ 256 A: 2 X\n SG_ A_Lo : 0|8@1+ (0.5,0) [0|127.5] \"\" Y\n SG_ Shared : 8|8@1- (1,-1) [-129|126] \"\" Y\n"
+      "BO_ 256 A: 2 X\n SG_ A_Lo : 0|8@1+ (0.5,0) [0|127.5] \"\" Y\n SG_ Shared : 8|8@1- (1,-1) "
+      "[-129|126] \"\" Y\n"
       "BO_ 512 B: 1 X\n SG_ Shared : 0|8@1+ (1,0) [0|255] \"\" Y\n");
   sil::Dbc dbc;
   REQUIRE(sil::parse_dbc(in, "small.dbc", dbc).empty());
@@ -51,7 +52,8 @@ TEST_CASE("decode: wide CSV", "[replay][decode]") {
   CHECK(stats.too_short == 1);
   CHECK(stats.error_or_remote == 1);
   CHECK(replay::describe_skipped(stats) ==
-        "1 frames with ids not in the DBC (0x300: 1); 1 frames shorter than their DBC message; 1 error/remote frames");
+        "1 frames with ids not in the DBC (0x300: 1); 1 frames shorter than their DBC message; 1 "
+        "error/remote frames");
 }
 
 // Property: long CSV, t,id,message,signal,value with the DBC's names; absolute time on request.
@@ -83,8 +85,10 @@ TEST_CASE("play: id filters", "[replay][play]") {
   REQUIRE(m.size() == 3);
   CHECK(m[1].id == 0x110);
   CHECK(m[2].mask == 0x7F0);
-  CHECK(replay::parse_id_list("10G", m) == "'10G' is not a hex id or ID:MASK (e.g. 100, 0x110, 100:7F0)");
-  CHECK(replay::parse_id_list("100,", m) == "'' is not a hex id or ID:MASK (e.g. 100, 0x110, 100:7F0)");
+  CHECK(replay::parse_id_list("10G", m) ==
+        "'10G' is not a hex id or ID:MASK (e.g. 100, 0x110, 100:7F0)");
+  CHECK(replay::parse_id_list("100,", m) ==
+        "'' is not a hex id or ID:MASK (e.g. 100, 0x110, 100:7F0)");
   replay::IdFilter f;
   REQUIRE(replay::parse_id_list("300:7F0", f.include).empty());
   REQUIRE(replay::parse_id_list("30F", f.exclude).empty());
@@ -138,4 +142,3 @@ TEST_CASE("play: schedule", "[replay][play]") {
   CHECK(s.unmapped_ifaces.at("b") == 1);
   CHECK(s.filtered == 1);
 }
-

@@ -5,11 +5,11 @@
 #include <sstream>
 
 #include "app/frame_builder.hpp"
+#include "bus/plant_link.hpp"
+#include "experiment/experiment.hpp"
+#include "experiment/scenario.hpp"
 #include "protocol/messages.hpp"
 #include "replay/resim.hpp"
-#include "experiment/experiment.hpp"
-#include "bus/plant_link.hpp"
-#include "experiment/scenario.hpp"
 
 using namespace sftc;
 
@@ -76,7 +76,8 @@ TEST_CASE("resim finds a changed VALVE_CMD signal at its time", "[replay][resim]
   const std::size_t i = nth(log, protocol::dbc::kValveCommand.can_id, 500);
   protocol::ValveCommandFrame cmd;
   std::uint8_t alive = 0;
-  REQUIRE(protocol::decode(log[i].frame.data.data(), log[i].frame.len, cmd, alive) == protocol::CodecStatus::kOk);
+  REQUIRE(protocol::decode(log[i].frame.data.data(), log[i].frame.len, cmd, alive) ==
+          protocol::CodecStatus::kOk);
   cmd.spool_cmd_m[2] += 3 * 5e-6F;  // three steps of the 5 um resolution
   protocol::encode(cmd, alive, log[i].frame.data.data(), log[i].frame.data.size());
   const double t = static_cast<double>(log[i].time_ns - log.front().time_ns) * 1e-9;
@@ -107,7 +108,8 @@ TEST_CASE("resim finds a changed VALVE_CMD signal at its time", "[replay][resim]
 TEST_CASE("resim reports a missing ECU_STATUS frame", "[replay][resim]") {
   const auto e = experiment("nominal", 1.0);
   auto log = lockstep_log(e);
-  log.erase(log.begin() + static_cast<std::ptrdiff_t>(nth(log, protocol::dbc::kEcuStatus.can_id, 99)));
+  log.erase(log.begin() +
+            static_cast<std::ptrdiff_t>(nth(log, protocol::dbc::kEcuStatus.can_id, 99)));
   replay::ResimOptions o;
   o.tolerance_lsb = 1e9;
   const auto r = replay::resimulate(log, e.params, o);

@@ -10,11 +10,11 @@
 
 #include "app/ecu_app.hpp"
 #include "control/gain_sets.hpp"
-#include "golden_format.hpp"
-#include "golden_frames.hpp"
 #include "experiment/scenario.hpp"
 #include "experiment/sensor_link.hpp"
 #include "experiment/simulation.hpp"
+#include "golden_format.hpp"
+#include "golden_frames.hpp"
 
 using namespace sftc;
 

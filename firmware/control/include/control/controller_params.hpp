@@ -28,8 +28,8 @@ struct ApidGains {
   Real kd0 = to_real(13.78);           ///< initial derivative gain (dimensionless)
   Real lambda_per_s = to_real(11.42);  ///< APID sliding surface S = ė + λ e
   Vec3 adapt_rate{to_real(0.945), to_real(6.64e4), to_real(1.9e-4)};  ///< Γ = diag(γp, γI, γd)
-  Real gain_floor = to_real(0.5);            ///< projection box lower bound, × initial gain
-  Real gain_ceiling = to_real(2.08);         ///< projection box upper bound, × initial gain
+  Real gain_floor = to_real(0.5);             ///< projection box lower bound, × initial gain
+  Real gain_ceiling = to_real(2.08);          ///< projection box upper bound, × initial gain
   Real integral_limit_mpa_s = to_real(0.05);  ///< |∫e| bound [MPa·s]
   /// Flow-function floor: f_f = √max(P_s − sgn(ū)P, floor·P_s) (eq. 42 with a floor).
   Real flow_floor = to_real(0.04);

@@ -6,9 +6,9 @@ namespace sftc::fw {
 
 /// Pressures in MPa, rates in MPa/s.
 struct CornerSignals {
-  Real ref_mpa = 0;         ///< P_d
+  Real ref_mpa = 0;              ///< P_d
   Real ref_rate_mpa_per_s = 0;   ///< Ṗ_d
-  Real meas_mpa = 0;        ///< P
+  Real meas_mpa = 0;             ///< P
   Real meas_rate_mpa_per_s = 0;  ///< Ṗ
 };
 

@@ -1,7 +1,8 @@
 #pragma once
 // A DBC signal as data: where it sits in the payload and how raw maps to physical
 // (physical = raw · scale + offset, valid within [min, max]). One constexpr table per frame in
-// protocol/suspension_dbc.hpp mirrors sil/protocol/suspension.dbc; tests/firmware/protocol compares them.
+// protocol/suspension_dbc.hpp mirrors sil/protocol/suspension.dbc; tests/firmware/protocol compares
+// them.
 #include <cstddef>
 #include <cstdint>
 

@@ -1,7 +1,8 @@
 #pragma once
 // sil/protocol/suspension.dbc as constexpr tables: one signal table per frame, in DBC order, and
-// one frame descriptor per frame. Written by hand; tests/firmware/protocol checks every field against the
-// parsed DBC, so an edit to either side that is not made to both fails the build's tests.
+// one frame descriptor per frame. Written by hand; tests/firmware/protocol checks every field
+// against the parsed DBC, so an edit to either side that is not made to both fails the build's
+// tests.
 #include <array>
 #include <cstddef>
 #include <cstdint>

@@ -6,11 +6,11 @@
 #include <cstdint>
 #include <functional>
 
+#include "experiment/simulation.hpp"
 #include "hal/can_port.hpp"
 #include "plant/plant.hpp"
 #include "protocol/e2e.hpp"
 #include "protocol/messages.hpp"
-#include "experiment/simulation.hpp"
 
 namespace sftc::sil {
 

@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "app/ecu_app.hpp"
+#include "experiment/simulation.hpp"
 #include "hal/linux/pollable_can_port.hpp"
 #include "hal/linux/realtime.hpp"
-#include "experiment/simulation.hpp"
 
 namespace sftc::sil {
 
@@ -19,7 +19,7 @@ struct EcuRealtimeOptions {
   std::uint64_t period_us = 1000;
   /// After the deadline, wait (spinning) this long for the cycle's SENSORS frame before running
   /// on the held one (the supervisor counts it as missed).
-  std::uint64_t sensor_window_us = 500;  ///< capped at period − spin − 100 us
+  std::uint64_t sensor_window_us = 500;   ///< capped at period − spin − 100 us
   std::uint64_t idle_timeout_us = 50000;  ///< no frame for this long after the start: stop
   /// The deadlines fall this long before the SENSORS frames' earliest arrival phase, so that the
   /// loop is awake when the frame comes.
@@ -41,8 +41,9 @@ struct EcuRealtimeReport {
 /// The ECU's real-time loop: its schedule starts at the first SENSORS frame's arrival; at each
 /// deadline it takes the cycle's SENSORS frame (waiting up to the window), runs one control
 /// cycle and sends the command. Stops on `stop` or when the plant goes quiet.
-void run_ecu_realtime(app::EcuApp& ecu, hal::PollableCanPort& port, const EcuRealtimeOptions& options,
-                      const volatile std::sig_atomic_t& stop, EcuRealtimeReport& report);
+void run_ecu_realtime(app::EcuApp& ecu, hal::PollableCanPort& port,
+                      const EcuRealtimeOptions& options, const volatile std::sig_atomic_t& stop,
+                      EcuRealtimeReport& report);
 
 struct PlantRealtimeOptions {
   std::uint32_t hold_cycles = 3;  ///< periods a missing command is held before the spools close
@@ -62,7 +63,7 @@ struct PlantRealtimeReport {
 /// the commands that arrived in it, each from its receive time on (zero-order hold at the RK4
 /// step), then publishes y(t_k) as SENSORS.
 RunResult run_plant_realtime(const RunConfig& config, hal::CanPort& port,
-                             const PlantRealtimeOptions& options, const volatile std::sig_atomic_t& stop,
-                             PlantRealtimeReport& report);
+                             const PlantRealtimeOptions& options,
+                             const volatile std::sig_atomic_t& stop, PlantRealtimeReport& report);
 
 }  // namespace sftc::sil

@@ -39,13 +39,14 @@ struct AscState {
 
 /// One line. Returns an empty string on success, else the reason; `is_frame` says whether `out`
 /// now holds a frame (false for header, trigger-block, event and comment lines).
-std::string parse_asc_line(std::string_view line, AscState& state, LoggedFrame& out, bool& is_frame);
+std::string parse_asc_line(std::string_view line, AscState& state, LoggedFrame& out,
+                           bool& is_frame);
 
 /// Read a whole ASC file; errors as "FILE:LINE: what", reading stops there.
 bool read_asc_log(std::istream& in, const std::string& file_name, std::vector<LoggedFrame>& out,
                   std::string& error);
 /// The same over text already in memory.
-bool read_asc_text(std::string_view text, const std::string& file_name, std::vector<LoggedFrame>& out,
-                   std::string& error);
+bool read_asc_text(std::string_view text, const std::string& file_name,
+                   std::vector<LoggedFrame>& out, std::string& error);
 
 }  // namespace sftc::sil

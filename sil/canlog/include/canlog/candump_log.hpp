@@ -27,12 +27,12 @@ enum class Direction : std::uint8_t { kNone, kRx, kTx };
 
 /// One frame of a log (candump or ASC), with where and when it was seen.
 struct LoggedFrame {
-  std::uint64_t time_ns = 0;       ///< log timestamp [ns]
-  std::uint8_t time_digits = 6;    ///< fractional digits it was written with: 6 (us) or 9 (ns)
-  std::string iface;               ///< candump interface name; ASC: the channel number
+  std::uint64_t time_ns = 0;     ///< log timestamp [ns]
+  std::uint8_t time_digits = 6;  ///< fractional digits it was written with: 6 (us) or 9 (ns)
+  std::string iface;             ///< candump interface name; ASC: the channel number
   Direction direction = Direction::kNone;
-  hal::CanFrame frame{};           ///< frame.timestamp_us = time_ns / 1000
-  std::uint8_t raw_dlc = 0;        ///< classic 8-byte frame's raw DLC 9..15 (len8_dlc), else 0
+  hal::CanFrame frame{};     ///< frame.timestamp_us = time_ns / 1000
+  std::uint8_t raw_dlc = 0;  ///< classic 8-byte frame's raw DLC 9..15 (len8_dlc), else 0
   std::uint64_t time_us() const { return time_ns / 1000U; }
 };
 

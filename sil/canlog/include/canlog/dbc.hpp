@@ -19,10 +19,10 @@ enum class DbcValueType : std::uint8_t { kInteger, kFloat32, kFloat64 };
 
 struct DbcSignal {
   std::string name;
-  unsigned start_bit = 0;      ///< DBC start bit: LSB for @1 (Intel), MSB for @0 (Motorola)
-  unsigned length = 0;         ///< [bit], 1..64
-  bool little_endian = true;   ///< @1
-  bool is_signed = false;      ///< '-'
+  unsigned start_bit = 0;     ///< DBC start bit: LSB for @1 (Intel), MSB for @0 (Motorola)
+  unsigned length = 0;        ///< [bit], 1..64
+  bool little_endian = true;  ///< @1
+  bool is_signed = false;     ///< '-'
   double scale = 1.0, offset = 0.0, min = 0.0, max = 0.0;
   std::string unit;
   std::vector<std::string> receivers;
@@ -41,7 +41,7 @@ struct DbcMessage {
 };
 
 struct Dbc {
-  std::vector<DbcMessage> messages;  ///< in file order
+  std::vector<DbcMessage> messages;   ///< in file order
   std::vector<std::string> warnings;  ///< "FILE:LINE: what" for statements ignored (dangling VAL_)
   const DbcMessage* find(std::uint32_t id, bool extended) const;
 };

@@ -1,7 +1,7 @@
 #pragma once
 // Log writers behind one interface, for `sftc-replay convert`: candump -L (canlog/candump_log.hpp),
-// Vector ASC as python-can's ASCWriter writes it (canlog/asc_log.hpp), BLF (canlog/blf_log.hpp). Frames
-// go out one at a time; nothing is held but the current BLF container.
+// Vector ASC as python-can's ASCWriter writes it (canlog/asc_log.hpp), BLF (canlog/blf_log.hpp).
+// Frames go out one at a time; nothing is held but the current BLF container.
 #include <memory>
 #include <string>
 

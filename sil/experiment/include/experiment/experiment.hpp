@@ -23,16 +23,16 @@ using ParamOverrides = std::vector<std::pair<std::string, std::string>>;
 struct Experiment {
   Scenario scenario{};
   std::string controller = "apid-smc";  ///< a controller_variant name
-  fw::ControllerParams params{};        ///< what the controller runs with (see make_controller_params)
-  std::uint64_t seed = 1;               ///< used only if scenario.uncertain
-  double tau_s = 1.0 / 30.0;            ///< nominal spool time constant (plant nominal and controller)
-  double period_s = 1e-3;               ///< control period, as requested (params.period_s is a Real)
+  fw::ControllerParams params{};  ///< what the controller runs with (see make_controller_params)
+  std::uint64_t seed = 1;         ///< used only if scenario.uncertain
+  double tau_s = 1.0 / 30.0;      ///< nominal spool time constant (plant nominal and controller)
+  double period_s = 1e-3;         ///< control period, as requested (params.period_s is a Real)
 };
 
 /// Variant defaults at `tau_s`, the control period, then `overrides` in order ("period" among them
 /// also updates `period_s`). Throws std::invalid_argument naming the key and the expected form.
-fw::ControllerParams make_controller_params(const std::string& variant, double tau_s, double& period_s,
-                                            const ParamOverrides& overrides);
+fw::ControllerParams make_controller_params(const std::string& variant, double tau_s,
+                                            double& period_s, const ParamOverrides& overrides);
 /// Build a complete experiment (same rules as make_controller_params).
 Experiment make_experiment(const Scenario& scenario, const std::string& variant, std::uint64_t seed,
                            double tau_s, double period_s, const ParamOverrides& overrides);
@@ -57,8 +57,8 @@ struct RunRecord {
   fw::ControllerParams params{};
 };
 
-/// Fold a run and its references into a record. `nominal` is needed only if the scenario has faults;
-/// a non-finite run or reference (traces of unequal length) gives "never recovered".
+/// Fold a run and its references into a record. `nominal` is needed only if the scenario has
+/// faults; a non-finite run or reference (traces of unequal length) gives "never recovered".
 RunRecord make_record(const Experiment& e, const RunResult& run, const Metrics& passive,
                       const RunResult* nominal);
 

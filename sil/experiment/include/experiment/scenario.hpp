@@ -24,7 +24,8 @@ struct Scenario {
   plant::SensorSpec sensors{};  ///< noise, bias, delay per measured output; off by default
 };
 
-/// Built-in scenarios: nominal, uncertain, fault-fr, fault-fl, fault-rr, fault-rl, synchronous-faults.
+/// Built-in scenarios: nominal, uncertain, fault-fr, fault-fl, fault-rr, fault-rl,
+/// synchronous-faults.
 std::optional<Scenario> builtin_scenario(const std::string& name);
 const char* const* builtin_scenario_names();  ///< null-terminated list
 

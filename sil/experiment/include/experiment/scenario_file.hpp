@@ -19,8 +19,8 @@ class ScenarioFileError : public std::runtime_error {
 };
 
 struct ScenarioFile {
-  Scenario scenario;                    ///< name defaults to the file's stem
-  std::optional<std::uint64_t> seed;    ///< [uncertainty] seed
+  Scenario scenario;                      ///< name defaults to the file's stem
+  std::optional<std::uint64_t> seed;      ///< [uncertainty] seed
   std::optional<std::string> controller;  ///< a controller_variant name the file pins
   /// [gains] as set_controller_param key/value pairs, in file order; checked against the keys.
   std::vector<std::pair<std::string, std::string>> gains;

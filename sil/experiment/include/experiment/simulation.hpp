@@ -36,7 +36,8 @@ struct ControlSample {
   Eigen::Vector4d rho_hat = Eigen::Vector4d::Ones();
 };
 /// y(t_k) and t_k [us] in, this period's command out; called once per control period.
-using ControlFn = std::function<void(const plant::Outputs& y, std::uint64_t t_us, ControlSample& out)>;
+using ControlFn =
+    std::function<void(const plant::Outputs& y, std::uint64_t t_us, ControlSample& out)>;
 
 /// One trace row of the plant at t_s with the command applied (spool_cmd_m, before ρ).
 TraceRow trace_row(double t_s, const plant::Plant& plant, const Eigen::Vector4d& spool_cmd_m,

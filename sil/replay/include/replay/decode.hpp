@@ -28,14 +28,14 @@ struct DecodeOptions {
 
 struct DecodeStats {
   std::size_t decoded = 0;
-  std::size_t not_in_dbc = 0;      ///< data frames whose id the DBC does not define
-  std::size_t too_short = 0;       ///< shorter than the DBC message
-  std::size_t error_or_remote = 0; ///< no payload to decode
+  std::size_t not_in_dbc = 0;       ///< data frames whose id the DBC does not define
+  std::size_t too_short = 0;        ///< shorter than the DBC message
+  std::size_t error_or_remote = 0;  ///< no payload to decode
   std::map<std::uint32_t, std::size_t> unknown_ids;
 };
 
-DecodeStats decode_log(const std::vector<sil::LoggedFrame>& log, const sil::Dbc& dbc, const DecodeOptions& options,
-                       std::ostream& csv);
+DecodeStats decode_log(const std::vector<sil::LoggedFrame>& log, const sil::Dbc& dbc,
+                       const DecodeOptions& options, std::ostream& csv);
 
 /// The same streaming from a source (t from its first frame, with that frame's 6 or 9 digits).
 DecodeStats decode_source(sil::FrameSource& source, const sil::Dbc& dbc,

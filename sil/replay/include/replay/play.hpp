@@ -12,8 +12,8 @@
 #include <string_view>
 #include <vector>
 
-#include "hal/can_frame.hpp"
 #include "canlog/candump_log.hpp"
+#include "hal/can_frame.hpp"
 
 namespace sftc::replay {
 
@@ -33,12 +33,12 @@ struct IdFilter {
 };
 
 struct PlayOptions {
-  std::string bus;                              ///< default target ("" = only mapped interfaces)
-  std::map<std::string, std::string> map;       ///< log interface -> bus argument
-  double speed = 1.0;                           ///< > 0; 2 = twice as fast
-  unsigned loops = 1;                           ///< 0 = until interrupted
-  std::optional<double> skip_gaps_s;            ///< gaps longer than this are cut to it [s]
-  double loop_gap_s = 0.0;                      ///< pause between loops [s of log time]
+  std::string bus;                         ///< default target ("" = only mapped interfaces)
+  std::map<std::string, std::string> map;  ///< log interface -> bus argument
+  double speed = 1.0;                      ///< > 0; 2 = twice as fast
+  unsigned loops = 1;                      ///< 0 = until interrupted
+  std::optional<double> skip_gaps_s;       ///< gaps longer than this are cut to it [s]
+  double loop_gap_s = 0.0;                 ///< pause between loops [s of log time]
   IdFilter filter;
   double spin_s = 0.0;    ///< wake this early and busy-wait the rest (hides wake-up latency)
   bool realtime = false;  ///< SCHED_FIFO (priority 50) and locked memory, when permitted
@@ -53,7 +53,7 @@ struct ScheduledFrame {
 struct PlaySchedule {
   std::vector<std::string> buses;  ///< distinct bus arguments to open
   std::vector<ScheduledFrame> frames;
-  std::uint64_t loop_length_ns = 0;  ///< one loop's span plus the loop gap
+  std::uint64_t loop_length_ns = 0;                          ///< one loop's span plus the loop gap
   std::size_t filtered = 0, unmapped = 0, not_sendable = 0;  ///< per loop
   std::map<std::string, std::size_t> unmapped_ifaces;
 };

@@ -22,7 +22,7 @@ struct CampaignInfo {
 };
 
 /// Markdown for `records`; scenarios in built-in order, controllers in controller_variant order.
-std::string campaign_report_markdown(const std::vector<RunRecord>& records, const CampaignInfo& info,
-                                     const PlotOutcome& plots);
+std::string campaign_report_markdown(const std::vector<RunRecord>& records,
+                                     const CampaignInfo& info, const PlotOutcome& plots);
 
 }  // namespace sftc::sil

@@ -32,7 +32,7 @@ struct BusPortOptions {
 };
 
 /// Opens a port on the bus; nullptr and the reason in error on failure.
-std::unique_ptr<PollableCanPort> open_bus_port(const BusArgument& bus, const BusPortOptions& options,
-                                       std::string& error);
+std::unique_ptr<PollableCanPort> open_bus_port(const BusArgument& bus,
+                                               const BusPortOptions& options, std::string& error);
 
 }  // namespace sftc::hal

@@ -14,7 +14,9 @@ namespace sftc::hal::rt {
 /// A Linux clock [ns].
 std::uint64_t clock_ns(clockid_t clock);
 /// CLOCK_MONOTONIC [ns].
-inline std::uint64_t monotonic_ns() { return clock_ns(CLOCK_MONOTONIC); }
+inline std::uint64_t monotonic_ns() {
+  return clock_ns(CLOCK_MONOTONIC);
+}
 timespec to_timespec(std::uint64_t ns);
 
 /// Sleeps on an absolute CLOCK_MONOTONIC deadline (clock_nanosleep TIMER_ABSTIME, so neither
