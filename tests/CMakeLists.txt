@@ -31,13 +31,15 @@ catch_discover_tests(sftc_closed_loop_tests PROPERTIES LABELS closed-loop)
 add_executable(sftc_bench_in_process bench/bench_in_process.cpp)
 target_link_libraries(sftc_bench_in_process PRIVATE sftc_experiment sftc_warnings)
 
-# The firmware follows the top-level .clang-format and .clang-tidy.
+# All C++ follows the top-level .clang-format; clang-tidy runs on every translation unit with the
+# top-level .clang-tidy (firmware) or its host folder's (tools/lint.sh).
 find_program(CLANG_FORMAT clang-format)
 find_program(CLANG_TIDY clang-tidy)
 if(CLANG_FORMAT AND CLANG_TIDY)
-  add_test(NAME firmware_passes_clang_format_and_clang_tidy
+  add_test(NAME all_cpp_passes_clang_format_and_clang_tidy
     COMMAND ${PROJECT_SOURCE_DIR}/tools/lint.sh ${PROJECT_BINARY_DIR})
-  set_tests_properties(firmware_passes_clang_format_and_clang_tidy PROPERTIES LABELS lint)
+  set_tests_properties(all_cpp_passes_clang_format_and_clang_tidy PROPERTIES LABELS lint
+    TIMEOUT 1800)
 else()
   message(STATUS "clang-format/clang-tidy not found: the lint test is not registered")
 endif()

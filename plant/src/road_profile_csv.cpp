@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <vector>
 
 namespace sftc::plant {
@@ -60,7 +61,7 @@ TrackTable parse_road_profile_csv(std::istream& in, const std::string& name, dou
          std::string("expected the header '") + kHeader + "', got '" + trimmed(text) + "'");
   }
   Samples s;
-  double min_step_m = INFINITY;
+  double min_step_m = std::numeric_limits<double>::infinity();
   while (std::getline(in, text)) {
     ++line;
     if (trimmed(text).empty()) continue;

@@ -70,6 +70,8 @@ void* checked(void* p) {
 }  // namespace
 
 // ---- 2. the C allocator, wrapped at link time ---------------------------------------------------
+// The linker's --wrap names __wrap_X and __real_X: reserved identifiers by necessity.
+// NOLINTBEGIN(bugprone-reserved-identifier)
 extern "C" {
 void* __real_malloc(std::size_t size);
 void* __real_calloc(std::size_t count, std::size_t size);
@@ -108,6 +110,7 @@ void* __wrap_memalign(std::size_t alignment, std::size_t size) {
   return __real_memalign(alignment, size);
 }
 }  // extern "C"
+// NOLINTEND(bugprone-reserved-identifier)
 
 // ---- 1. the global operator new / delete, replaced --------------------------------------------
 namespace {

@@ -25,7 +25,7 @@ constexpr std::size_t kSensorValues = 10;
 /// Quantization is at most half a step; float arithmetic in encode/decode adds a few ulp of the
 /// value (4 ulp allowed: one each for the division, the product, and the two conversions).
 double tolerance(const SignalDescriptor& signal, double value) {
-  return 0.5 * signal.scale + 4.0 * double{FLT_EPSILON} * std::fabs(value);
+  return 0.5 * signal.scale + 4.0 * static_cast<double>(FLT_EPSILON) * std::fabs(value);
 }
 
 std::array<float, kSensorValues> sensor_values(const proto::SensorFrame& frame) {
@@ -61,8 +61,8 @@ void check_sensor_round_trip(const std::array<float, kSensorValues>& values, std
   const auto out = sensor_values(decoded);
   for (std::size_t i = 0; i < kSensorValues; ++i) {
     INFO(sensor_signal(i).name << " = " << values[i]);
-    CHECK(std::fabs(double{out[i]} - double{values[i]}) <=
-          tolerance(sensor_signal(i), double{values[i]}));
+    CHECK(std::fabs(static_cast<double>(out[i]) - static_cast<double>(values[i])) <=
+          tolerance(sensor_signal(i), static_cast<double>(values[i])));
   }
 }
 
@@ -116,8 +116,9 @@ TEST_CASE("valve command frame round-trips min, max, zero and random spools with
     for (std::size_t corner = 0; corner < proto::kCorners; ++corner) {
       const SignalDescriptor& signal =
           dbc::kValveCommandSignals[dbc::command_signal::kSpoolFr + corner];
-      CHECK(std::fabs(double{decoded.spool_cmd_m[corner]} - double{spools[corner]}) <=
-            tolerance(signal, double{spools[corner]}));
+      CHECK(std::fabs(static_cast<double>(decoded.spool_cmd_m[corner]) -
+                      static_cast<double>(spools[corner])) <=
+            tolerance(signal, static_cast<double>(spools[corner])));
     }
   }
 }
@@ -147,9 +148,9 @@ TEST_CASE(
     CHECK(decoded.fault_flags == status.fault_flags);
     CHECK(decoded.rejected_frames == status.rejected_frames);
     for (std::size_t corner = 0; corner < proto::kCorners; ++corner) {
-      CHECK(
-          std::fabs(double{decoded.effectiveness[corner]} - double{status.effectiveness[corner]}) <=
-          tolerance(rho, double{status.effectiveness[corner]}));
+      CHECK(std::fabs(static_cast<double>(decoded.effectiveness[corner]) -
+                      static_cast<double>(status.effectiveness[corner])) <=
+            tolerance(rho, static_cast<double>(status.effectiveness[corner])));
     }
   }
 }

@@ -41,9 +41,7 @@ class CapturePort final : public hal::CanPort {
   hal::CanCounters counters_{};
 };
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App cli{"sftc-golden-vectors: record a host run for the target golden-vector tests"};
   std::string out_path;
   std::string scenario_name = "synchronous-faults";
@@ -85,9 +83,9 @@ int main(int argc, char** argv) {
         golden::Record r;
         r.t_us = t_us;
         for (int i = 0; i < 4; ++i) r.y[static_cast<std::size_t>(i)] = s.pressure_pa[i];
-        for (int i = 0; i < 3; ++i) {
-          r.y[static_cast<std::size_t>(4 + i)] = s.pose[i];
-          r.y[static_cast<std::size_t>(7 + i)] = s.rate[i];
+        for (std::size_t i = 0; i < 3; ++i) {
+          r.y[4 + i] = s.pose[static_cast<Eigen::Index>(i)];
+          r.y[7 + i] = s.rate[static_cast<Eigen::Index>(i)];
         }
         const fw::ControlOutput& o = controller.step(golden::sample_of(r), t_us);
         golden::store_outputs(o, r);
@@ -135,4 +133,15 @@ int main(int argc, char** argv) {
   std::cout << "sftc-golden-vectors: " << records.size() << " periods of " << scenario_name
             << " (seed " << seed << ", " << seconds << " s) -> " << out_path << "\n";
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {  // the command-line layer: nothing escapes main
+    std::cerr << "sftc-golden-vectors: " << e.what() << "\n";
+    return 1;
+  }
 }
