@@ -126,7 +126,7 @@ TEST_CASE("Conventional car heave mode has the frequency and damping of k_s, c_s
 // Property: the static tyre loads carry the whole car, M·g + Σm_u·g, front more than rear (b > a).
 TEST_CASE("Static tyre loads split the car's weight by the lever arms", "[plant][tyre]") {
   const Plant plant(kNominalVehicle, flat());
-  const Eigen::Vector4d load = plant.static_tyre_load_n();
+  const Eigen::Vector4d& load = plant.static_tyre_load_n();
   const double total = (kNominalVehicle.body_mass_kg + 4.0 * 59.0) * sftc::plant::kGravity_mps2;
   CHECK(load.sum() == Approx(total).epsilon(1e-12));
   CHECK(load[0] == Approx((1500.0 * 1.7 / 3.1 / 2.0 + 59.0) * sftc::plant::kGravity_mps2));

@@ -16,7 +16,7 @@ using sftc::plant::RoadType;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kGrid_m = 1.0 / 64.0;  // the table's grid: exact table values, one period
-constexpr std::size_t kPeriodSamples = 4096 * 64;
+constexpr std::size_t kPeriodSamples = std::size_t{4096} * 64;
 // The PSD is estimated off the grid (0.02 m), so it includes the linear interpolation's loss.
 constexpr double kSample_m = 0.02;
 constexpr std::size_t kPsdSamples = 204800;  // 4096 m

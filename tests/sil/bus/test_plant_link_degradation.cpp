@@ -103,7 +103,7 @@ TEST_CASE("PlantLink holds the last command for 3 missing cycles, then closes th
 
   for (std::uint32_t step = 0; step < kAnsweredCycles + kSilentCycles; ++step) {
     sil::ControlSample out;
-    link(y, step * 1000U, out);
+    link(y, std::uint64_t{step} * 1000U, out);
     if (step < kAnsweredCycles + kHoldCycles) {
       CHECK(out.spool_cmd_m == commanded);
     } else {
@@ -133,7 +133,7 @@ TEST_CASE("PlantLink does not apply a command with a wrong alive counter", "[bus
 
   for (std::uint32_t step = 0; step <= kLateStep + 1U; ++step) {
     sil::ControlSample out;
-    link(y, step * 1000U, out);
+    link(y, std::uint64_t{step} * 1000U, out);
     CHECK(out.spool_cmd_m == commanded);
     CHECK(link.counters().missing_commands == (step >= kLateStep ? 1U : 0U));
   }
