@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -76,13 +75,13 @@ bool wait_readable_until_ns(int fd, std::uint64_t until_ns) {
 }
 
 bool wait_readable_spin_then_block(int fd, int timeout_ms) {
-  constexpr auto kSpin = std::chrono::microseconds(500);
+  constexpr std::uint64_t kSpin_ns = 500000;
+  const std::uint64_t start_ns = monotonic_ns();
   pollfd pfd{fd, POLLIN, 0};
-  const auto until = std::chrono::steady_clock::now() + kSpin;
   do {
     if (poll(&pfd, 1, 0) > 0) return true;
-  } while (std::chrono::steady_clock::now() < until);
-  return poll(&pfd, 1, timeout_ms) > 0;
+  } while (monotonic_ns() - start_ns < kSpin_ns);
+  return wait_readable_until_ns(fd, start_ns + static_cast<std::uint64_t>(timeout_ms) * 1000000ULL);
 }
 
 TimingStats::TimingStats(double resolution_us, double range_us)
