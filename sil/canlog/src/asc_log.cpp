@@ -79,11 +79,37 @@ std::string parse_bytes(const Tokens& t, std::size_t first, std::size_t count, i
   return {};
 }
 
+/// CANoe's trailer after a classic frame's bytes: "Length = NS BitCount = N ID = DEC[x]" (message
+/// duration [ns], bits on the wire, the id in decimal), in any order, any subset. The ID must be
+/// the frame's own. Returns an empty string or what is wrong; `first` is the first trailer token.
+std::string parse_canoe_trailer(const Tokens& t, std::size_t first, const hal::CanFrame& f,
+                                const std::string& after) {
+  for (std::size_t k = first; k < t.size(); k += 3) {
+    const std::string_view key = t[k];
+    if ((key != "Length" && key != "BitCount" && key != "ID") || k + 1 >= t.size() ||
+        t[k + 1] != "=") {
+      return "unexpected " + quoted(key) + " after " + after;
+    }
+    if (k + 2 >= t.size()) return "trailer " + std::string(key) + " = lacks its value";
+    std::string_view value = t[k + 2];
+    const bool x = key == "ID" && !value.empty() && (value.back() == 'x' || value.back() == 'X');
+    if (x) value.remove_suffix(1);
+    std::uint64_t v = 0;
+    if (!detail::parse_unsigned(value, 10, 20, v))
+      return "trailer " + std::string(key) + " = " + quoted(t[k + 2]) + " is not a decimal number";
+    if (key == "ID" && (v != f.id || x != f.extended)) {
+      return "trailer ID = " + std::string(t[k + 2]) + " is not the frame's id (" +
+             std::to_string(f.id) + (f.extended ? "x" : "") + ")";
+    }
+  }
+  return {};
+}
+
 /// After the timestamp: CHANNEL ErrorFrame, or CHANNEL ID DIR d DLC BYTES / CHANNEL ID DIR r [DLC].
 std::string parse_classic(const Tokens& t, int base, LoggedFrame& out) {
   hal::CanFrame& f = out.frame;
   if (t.size() >= 2 && t[1] == "ErrorFrame") {
-    if (t.size() > 2) return "unexpected " + quoted(t[2]) + " after ErrorFrame";
+    // CANoe may add its error details (ECC: ..., Flags = ... Code = ... Position = ...): not kept.
     f.error = true;
     f.extended = true;
     f.id = 0x80U;  // CAN_ERR_BUSERROR, as python-can writes an ASC error frame to candump
@@ -107,16 +133,12 @@ std::string parse_classic(const Tokens& t, int base, LoggedFrame& out) {
     return "DLC " + quoted(t[4]) + " is not 0..15";
   if (dlc > hal::kMaxClassicLen) return "classic DLC " + quoted(t[4]) + " above 8 is not supported";
   if (remote) {
-    if (t.size() > 5) return "unexpected " + quoted(t[5]) + " after the remote frame's DLC";
     f.rtr = true;
     f.len = static_cast<std::uint8_t>(dlc);
-    return {};
+    return parse_canoe_trailer(t, 5, f, "the remote frame's DLC");
   }
   if (std::string what = parse_bytes(t, 5, dlc, base, f); !what.empty()) return what;
-  if (t.size() > 5 + dlc) {
-    return "unexpected " + quoted(t[5 + dlc]) + " after " + std::to_string(dlc) + " data bytes";
-  }
-  return {};
+  return parse_canoe_trailer(t, 5 + dlc, f, std::to_string(dlc) + " data bytes");
 }
 
 /// After the timestamp: CANFD CHANNEL DIR ID [NAME] BRS ESI DLC LEN BYTES [8 trailer words].
@@ -127,8 +149,7 @@ std::string parse_fd(const Tokens& t, int base, LoggedFrame& out) {
   if (!all_digits(t[1])) return "CANFD channel " + quoted(t[1]) + " is not a number";
   out.iface.assign(t[1].data(), t[1].size());
   if (std::string what = parse_direction(t[2], out); !what.empty()) return what;
-  if (t[3] == "ErrorFrame") {
-    if (t.size() > 4) return "unexpected " + quoted(t[4]) + " after ErrorFrame";
+  if (t[3] == "ErrorFrame") {  // CANoe's details after it (error text, flags, ...) are not kept
     f.error = true;
     f.extended = true;
     f.id = 0x80U;
@@ -204,7 +225,10 @@ std::string parse_asc_line(std::string_view line, AscState& state, LoggedFrame& 
   if (s.empty() || s.substr(0, 2) == "//") return {};
   thread_local Tokens t;  // reused: no allocation per line
   split_tokens(s, t);
-  if (iequals(t[0], "date")) return {};
+  if (iequals(t[0], "date")) {  // the measurement's start, kept as written (LogStats::start_date)
+    state.date.assign(detail::trim(s.substr(t[0].size())));
+    return {};
+  }
   if (iequals(t[0], "base")) {
     if (t.size() < 2 || (t[1] != "hex" && t[1] != "dec")) {
       return "base must be hex or dec, got " + quoted(t.size() < 2 ? "" : t[1]);
@@ -240,13 +264,27 @@ std::string parse_asc_line(std::string_view line, AscState& state, LoggedFrame& 
   thread_local Tokens rest;
   rest.assign(t.begin() + 1, t.end());
   std::string what;
-  if (rest[0] == "CANFD") {
+  // Event lines CANoe writes between the frames are skipped and counted: "CAN 1 Status:chip status
+  // error active", "1 Statistic: D 0 R 0 ...", "1 SV: ...", "Log trigger event", LIN/FlexRay
+  // lines, transmit requests ("1 123 TxRq d 8 ...", "CANFD 1 TxRq ..."): anything whose first word
+  // is neither a channel number nor CANFD, or whose channel is followed by a "WORD:" event name.
+  const bool fd_line = rest[0] == "CANFD";
+  const bool channel_line = all_digits(rest[0]);
+  const bool event =
+      (!fd_line && !channel_line) ||
+      (channel_line && rest.size() >= 2 && rest[1].size() > 1 && rest[1].back() == ':') ||
+      (rest.size() >= 3 && rest[2] == "TxRq") ||
+      (fd_line && rest.size() >= 2 && all_digits(rest[1]) && rest.size() >= 3 && rest[2] != "Rx" &&
+       rest[2] != "Tx");
+  if (event) {
+    ++state.skipped_events;
+    return {};
+  }
+  if (fd_line) {
     what = parse_fd(rest, state.base, out);
-  } else if (all_digits(rest[0])) {
+  } else {
     out.iface.assign(rest[0].data(), rest[0].size());
     what = parse_classic(rest, state.base, out);
-  } else {
-    return "unsupported ASC event " + quoted(rest[0]);
   }
   if (!what.empty()) return what;
   out.frame.timestamp_us = out.time_us();

@@ -67,7 +67,7 @@ class AscSink final : public FileSink {
   bool write(const LoggedFrame& f) override {
     if (!started_) {
       started_ = true;
-      const std::string date = asc_date(f.time_ns);
+      const std::string date = start_date_.empty() ? asc_date(f.time_ns) : start_date_;
       char t[48];
       std::snprintf(t, sizeof t, "%llu.%06llu",
                     static_cast<unsigned long long>(f.time_ns / 1000000000ULL),
@@ -82,13 +82,16 @@ class AscSink final : public FileSink {
     return put(format_asc_line(f));
   }
   bool finish() override {
-    if (!started_ && (!put("date " + asc_date(0)) || !put("base hex  timestamps absolute")))
+    if (!started_ && (!put("date " + (start_date_.empty() ? asc_date(0) : start_date_)) ||
+                      !put("base hex  timestamps absolute")))
       return false;
     return put("End TriggerBlock") && close();
   }
+  void set_start_date(const std::string& date) override { start_date_ = date; }
 
  private:
   bool started_ = false;
+  std::string start_date_;
 };
 
 class BlfSink final : public FileSink {

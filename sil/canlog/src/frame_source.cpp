@@ -66,8 +66,9 @@ class AscSource final : public LineSource {
       const std::string what = parse_asc_line(line, state_, out, is_frame);
       if (!what.empty()) return fail(what);
       if (is_frame) return true;
+      stats_.skipped_events = state_.skipped_events;  // only on the rare lines without a frame
+      if (state_.date != stats_.start_date) stats_.start_date = state_.date;
     }
-    stats_.skipped_events = state_.skipped_events;
     return end();
   }
 

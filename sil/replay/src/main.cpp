@@ -216,7 +216,17 @@ int resim_command(ResimCli& c) {
 }
 
 int convert_command(const std::string& in_path, const std::string& out_path,
-                    const std::string& format) {
+                    const std::string& format, const std::vector<std::string>& maps) {
+  std::map<std::string, std::string> rename;  // --map: a log's channel "1" -> interface "can0"
+  for (const auto& m : maps) {
+    std::string key, value;
+    if (!split_key_value(m, key, value)) {
+      std::cerr << "sftc-replay convert: --map " << m
+                << ": expected CHANNEL=IFACE (e.g. 1=can0, or vcan0=2)\n";
+      return 2;
+    }
+    rename[key] = value;
+  }
   std::string error;
   auto source = sil::open_frame_source(in_path, error);
   if (!source) {
@@ -234,8 +244,17 @@ int convert_command(const std::string& in_path, const std::string& out_path,
   }
   Progress progress(*source);
   sil::LoggedFrame f;
+  bool first = true;
   while (source->next(f)) {
     progress.tick();
+    if (first) {  // the header (ASC date, TRC start) is read by the time the first frame is
+      first = false;
+      sink->set_start_date(source->stats().start_date);
+    }
+    if (!rename.empty()) {
+      const auto it = rename.find(f.iface);
+      if (it != rename.end()) f.iface = it->second;
+    }
     if (!sink->write(f)) {
       std::cerr << "sftc-replay convert: " << out_path << ": " << sink->error() << "\n";
       return 2;
@@ -246,6 +265,7 @@ int convert_command(const std::string& in_path, const std::string& out_path,
     std::cerr << "sftc-replay: " << source->error() << "\n";
     return 2;
   }
+  if (first) sink->set_start_date(source->stats().start_date);
   if (!sink->finish()) {
     std::cerr << "sftc-replay convert: " << out_path << ": " << sink->error() << "\n";
     return 2;
@@ -294,6 +314,8 @@ int info_command(const std::string& path) {
   for (const auto& [name, n] : ifaces)
     list += (list.empty() ? "" : ", ") + name + " " + std::to_string(n);
   std::printf("  interfaces/channels: %s\n", list.c_str());
+  if (!source->stats().start_date.empty())
+    std::printf("  start: %s\n", source->stats().start_date.c_str());
   report_skipped(*source, "info");
   return 0;
 }
@@ -376,6 +398,10 @@ int main(int argc, char** argv) {
       ->required();
   cv->add_option("--to", convert_format, "output format regardless of the name")
       ->check(CLI::IsMember({"candump", "asc", "blf"}));
+  std::vector<std::string> convert_maps;
+  cv->add_option("--map", convert_maps,
+                 "CHANNEL=IFACE, repeatable: rename a log's channel or interface (ASC/BLF/TRC "
+                 "channel 1=can0 for candump; can0=1 for ASC/BLF)");
 
   std::string info_log;
   auto* in = app.add_subcommand(
@@ -461,5 +487,5 @@ int main(int argc, char** argv) {
   }
 
   if (*in) return info_command(info_log);
-  return convert_command(convert_in, convert_out, convert_format);
+  return convert_command(convert_in, convert_out, convert_format, convert_maps);
 }

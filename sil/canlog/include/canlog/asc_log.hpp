@@ -17,9 +17,13 @@
 // it a classic frame, as log2asc -f and CANoe write them), 0x2000 BRS, 0x4000 ESI, 0x10 remote.
 // "timestamps relative" makes each time the gap since the previous timed line. Ids end in 'x' when
 // extended; "base dec" makes ids, DLCs and bytes decimal. The channel number becomes
-// LoggedFrame::iface ("1"). Accepted without a frame: the header lines, Begin/End TriggerBlock,
-// "Start of measurement", blank lines and "//" comments; any other line is an error naming file,
-// line and reason.
+// LoggedFrame::iface ("1"). As CANoe writes them, classic lines may end in "Length = NS
+// BitCount = N ID = DEC[x]" (checked: the ID must be the frame's), error frames in their details.
+// Accepted without a frame: the header lines (the "date" text is kept: AscState::date,
+// LogStats::start_date), Begin/End TriggerBlock, "Start of measurement", blank lines and "//"
+// comments. Event lines (CAN n Status:..., n Statistic: ..., n SV: ..., TxRq transmit requests,
+// Log trigger event, other buses) are skipped and counted (AscState::skipped_events). Any other
+// line is an error naming file, line and reason.
 #include <iosfwd>
 #include <string>
 #include <string_view>
@@ -35,6 +39,7 @@ struct AscState {
   bool relative = false;      ///< "timestamps relative": each line's time is the gap since the last
   std::uint64_t last_ns = 0;  ///< the previous timed line's absolute time [ns]
   std::size_t skipped_events = 0;  ///< event lines read without a frame (Status, Statistic, ...)
+  std::string date;                ///< the "date" line's text: "Mon Jan 01 12:00:00.000 PM 2024"
 };
 
 /// One line. Returns an empty string on success, else the reason; `is_frame` says whether `out`

@@ -42,6 +42,7 @@ struct LogStats {
   std::uint64_t dropped_frames = 0;  ///< the frames those lines say the recorder lost
   std::size_t skipped_events = 0;  ///< ASC/TRC event lines (Status, Statistic, ...) without a frame
   std::size_t unknown_objects = 0;  ///< BLF objects of a type this reader does not turn into frames
+  std::string start_date;  ///< the header's start as written: ASC "date" line, TRC $STARTTIME/Start
 };
 
 /// CAN_ERR_FLAG of SocketCAN: in an 8-digit candump id it marks an error frame.

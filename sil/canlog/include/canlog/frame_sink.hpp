@@ -18,6 +18,10 @@ class FrameSink {
   /// Completes the file (BLF: last container and header) and closes it.
   virtual bool finish() = 0;
   const std::string& error() const { return error_; }
+  /// The source's start as its header wrote it (LogStats::start_date, e.g. ASC's "Mon Jan 01
+  /// 12:00:00.000 PM 2024"); the ASC writer puts it in its date and Begin Triggerblock lines
+  /// instead of the first frame's time. Call before the first write().
+  virtual void set_start_date(const std::string& /*date*/) {}
 
  protected:
   std::string error_;
