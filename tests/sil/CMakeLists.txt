@@ -15,7 +15,8 @@ add_executable(sftc_canlog_tests
   canlog/test_candump_log.cpp
   canlog/test_asc_reader.cpp
   canlog/test_dbc.cpp
-  canlog/test_blf_gzip.cpp)
+  canlog/test_blf_gzip.cpp
+  canlog/test_trc_log.cpp)
 add_dependencies(sftc_canlog_tests sftc_canlog_fixture_json sftc_protocol_dbc_json)
 target_compile_definitions(sftc_canlog_tests PRIVATE
   SFTC_SUSPENSION_DBC="${sftc_dbc}"

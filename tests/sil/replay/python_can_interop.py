@@ -6,6 +6,8 @@
   3. python-can reads our output and must get the same frames it gets from its own files.
   4. python-can's BLFWriter file through our BLF reader, and our BLF and ASC writers (from
      python-can's .log) through python-can's BLFReader and ASCReader: the same frames.
+  5. python-can's TRCWriter files (TRC 2.1 and 1.0) through our TRC reader: the frames python-can's
+     TRCReader reads from them.
 Also a hand-written candump file with the forms python-can does not write (9 fractional digits,
 '.' separators, FD flags with FDF, remote frames with a length) goes through our writer and is read
 by python-can as the same frames. Exit 0 ok, 1 mismatch, 77 python-can missing."""
@@ -116,6 +118,24 @@ def main():
         subprocess.run([args.replay, "convert", pc_log, ours], check=True)
         mine = list(reader(ours))  # our ASC times are the log's own (absolute), as python-can reads them
         ok = same("our " + suffix[1:] + " of python-can.log", theirs, mine, False) and ok
+
+    # TRC: python-can's TRCWriter (versions 2.1 and 1.0; it writes classic data frames only and
+    # skips the rest) through our reader must give the frames python-can's TRCReader gets.
+    for version in ("V2_1", "V1_0"):
+        pc_trc = os.path.join(args.work, f"python-can-{version}.trc")
+        w = can.TRCWriter(pc_trc)
+        w.file_version = can.io.trc.TRCFileVersion[version]
+        for m in messages():
+            w.on_message_received(m)
+        w.stop()
+        ours = pc_trc + ".ours.log"
+        subprocess.run([args.replay, "convert", pc_trc, ours], check=True)
+        theirs = list(can.TRCReader(pc_trc))
+        if len(theirs) < 4:
+            print(f"{pc_trc}: python-can reads only {len(theirs)} frames back")
+            ok = False
+        # TRC has bus numbers, not interface names: compare without channel.
+        ok = same(os.path.basename(pc_trc), theirs, list(can.CanutilsLogReader(ours)), False) and ok
 
     # The candump forms python-can does not write, through our writer.
     hand = os.path.join(args.work, "forms.log")
