@@ -2,8 +2,10 @@
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <cstring>
 #include <ctime>
+#include <memory>
 #include <vector>
 
 #include "frame_sources.hpp"
@@ -79,6 +81,35 @@ void put_systemtime(char* p, std::uint64_t ns) {
 }
 
 enum class Parsed : std::uint8_t { kFrame, kSkipped, kNeedMore, kError };
+
+/// Bytes without the zero-fill of std::vector::resize (each container's 128 KiB is written by
+/// inflate right after).
+class ByteBuffer {
+ public:
+  const char* data() const { return p_.get(); }
+  std::size_t size() const { return size_; }
+  /// n more bytes at the end, uninitialised; returns where they start.
+  char* grow(std::size_t n) {
+    if (size_ + n > cap_) {
+      const std::size_t cap = std::max(size_ + n, 2 * cap_);
+      std::unique_ptr<char[]> q(new char[cap]);
+      if (size_ > 0) std::memcpy(q.get(), p_.get(), size_);
+      p_ = std::move(q);
+      cap_ = cap;
+    }
+    char* at = p_.get() + size_;
+    size_ += n;
+    return at;
+  }
+  void erase_front(std::size_t n) {
+    if (n < size_) std::memmove(p_.get(), p_.get() + n, size_ - n);
+    size_ = n < size_ ? size_ - n : 0;
+  }
+
+ private:
+  std::unique_ptr<char[]> p_;
+  std::size_t size_ = 0, cap_ = 0;
+};
 
 class BlfSource final : public FrameSource {
  public:
@@ -199,25 +230,19 @@ class BlfSource final : public FrameSource {
     container_offset_ = at;
     // Keep the unparsed tail (an object continuing here), then append this container's data.
     inner_base_ += inner_pos_;
-    inner_.erase(inner_.begin(), inner_.begin() + static_cast<std::ptrdiff_t>(inner_pos_));
+    inner_.erase_front(inner_pos_);
     inner_pos_ = 0;
-    const std::size_t old = inner_.size();
     if (method == 0) {
-      inner_.insert(inner_.end(), data, data + data_size);
+      std::memcpy(inner_.grow(data_size), data, data_size);
     } else if (method == 2) {
       if (plain > kMaxObject) {
         return fail_top(at,
                         "log container claims " + std::to_string(plain) + " uncompressed bytes");
       }
-      inner_.resize(old + plain);
-      uLongf got = plain;
-      const int rc =
-          uncompress(reinterpret_cast<Bytef*>(inner_.data() + old), &got,
-                     reinterpret_cast<const Bytef*>(data), static_cast<uLong>(data_size));
-      if (rc != Z_OK || got != plain) {
+      const std::string what = inflate_container(data, data_size, inner_.grow(plain), plain);
+      if (!what.empty()) {
         return fail_top(at, "log container does not inflate to its " + std::to_string(plain) +
-                                " bytes (zlib: " + (rc == Z_OK ? "size differs" : zError(rc)) +
-                                ")");
+                                " bytes (zlib: " + what + ")");
       }
     } else {
       return fail_top(at, "log container compression method " + std::to_string(method) +
@@ -227,6 +252,42 @@ class BlfSource final : public FrameSource {
     return 2;
   }
 
+  /// A container's zlib stream into exactly `plain` bytes at dst. For speed the stream is inflated
+  /// raw (windowBits -15, one z_stream reset per container instead of uncompress()'s init and end)
+  /// after checking the 2-byte zlib header by hand, and the adler32 trailer is NOT checked: the
+  /// deflate data must end exactly at the container's declared uncompressed size instead (a
+  /// corrupt stream nearly always fails inflate itself or that size).
+  std::string inflate_container(const char* data, std::size_t size, char* dst, std::size_t plain) {
+    if (size < 2) return "no zlib header";
+    const auto cmf = static_cast<unsigned char>(data[0]), flg = static_cast<unsigned char>(data[1]);
+    if ((cmf & 0x0FU) != 8U || (cmf >> 4U) > 7U || (cmf * 256U + flg) % 31U != 0U ||
+        (flg & 0x20U) != 0U)
+      return "incorrect header check";
+    if (!z_ready_) {
+      if (inflateInit2(&z_, -15) != Z_OK) return "cannot initialise";
+      z_ready_ = true;
+    } else if (inflateReset(&z_) != Z_OK) {
+      return "cannot reset";
+    }
+    z_.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data + 2));
+    z_.avail_in = static_cast<uInt>(size - 2);
+    z_.next_out = reinterpret_cast<Bytef*>(dst);
+    z_.avail_out = static_cast<uInt>(plain);
+    const int rc = inflate(&z_, Z_FINISH);
+    if (rc == Z_STREAM_END) return z_.total_out == plain ? std::string() : "size differs";
+    if (rc == Z_BUF_ERROR && z_.avail_out == 0) return "more data than the size";
+    if (rc == Z_BUF_ERROR) return "the stream ends early";
+    return z_.msg != nullptr ? z_.msg : zError(rc);
+  }
+
+ public:
+  ~BlfSource() override {
+    if (z_ready_) inflateEnd(&z_);
+  }
+  BlfSource(const BlfSource&) = delete;
+  BlfSource& operator=(const BlfSource&) = delete;
+
+ private:
   bool all_zero_tail() {
     const char* p = nullptr;
     const std::size_t n = in_->got();
@@ -256,9 +317,10 @@ class BlfSource final : public FrameSource {
     };
     if (avail < kBaseHeader) return Parsed::kNeedMore;
     std::size_t skip = 0;  // python-can's reader looks up to 8 bytes ahead for the signature
-    while (skip < 8 && skip + 4 <= avail && std::memcmp(p + skip, "LOBJ", 4) != 0) ++skip;
+    constexpr std::uint32_t kLobj = 0x4A424F4CU;  // "LOBJ" little-endian
+    while (skip < 8 && skip + 4 <= avail && u32(p + skip) != kLobj) ++skip;
     if (skip + kBaseHeader > avail) return Parsed::kNeedMore;
-    if (std::memcmp(p + skip, "LOBJ", 4) != 0) return bad("no object signature 'LOBJ'");
+    if (u32(p + skip) != kLobj) return bad("no object signature 'LOBJ'");
     p += skip;
     at += skip;
     const std::uint16_t header_size = u16(p + 4);
@@ -399,11 +461,13 @@ class BlfSource final : public FrameSource {
   std::unique_ptr<detail::BufferedInput> in_;
   bool started_ = false;
   std::uint64_t start_ns_ = 0;
-  std::vector<char> inner_;  ///< containers' uncompressed data not yet parsed (from inner_pos_)
+  ByteBuffer inner_;  ///< containers' uncompressed data not yet parsed (from inner_pos_)
   std::size_t inner_pos_ = 0;
   std::uint64_t inner_base_ = 0;  ///< offset of inner_[0] in all containers' data
   std::uint64_t container_offset_ = 0;
   std::string error_detail_;
+  z_stream z_{};  ///< reused for every container (inflateReset)
+  bool z_ready_ = false;
 };
 
 std::size_t put_u16(std::uint8_t* p, std::uint16_t v) {

@@ -284,6 +284,8 @@ int info_command(const std::string& path) {
   std::size_t frames = 0, classic = 0, fd = 0, remote = 0, errors = 0;
   std::uint64_t first = 0, last = 0;
   std::map<std::string, std::size_t> ifaces;
+  std::string last_iface;
+  std::size_t* last_count = nullptr;
   sil::LoggedFrame f;
   Progress progress(*source);
   while (source->next(f)) {
@@ -299,7 +301,12 @@ int info_command(const std::string& path) {
     } else {
       ++classic;
     }
-    if (ifaces.size() < 64 || ifaces.count(f.iface) != 0) ++ifaces[f.iface];
+    if (last_count != nullptr && f.iface == last_iface) {  // the usual case: one map lookup less
+      ++*last_count;
+    } else if (ifaces.size() < 64 || ifaces.count(f.iface) != 0) {
+      last_count = &++ifaces[f.iface];
+      last_iface = f.iface;
+    }
   }
   progress.done();
   if (!source->error().empty()) {

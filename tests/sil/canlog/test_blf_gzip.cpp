@@ -224,3 +224,37 @@ TEST_CASE("gzip input reads as the plain log", "[replay][gzip]") {
   read_all(gz.substr(0, gz.size() - 12), error);
   CHECK(error == "t.blf: gzip: the compressed data ends early (truncated file)");
 }
+
+// Property: without the adler32 check (raw inflate for speed) a corrupt container is still an
+// error at its byte offset: a bad zlib header, and a stream shorter or longer than the container's
+// declared uncompressed size.
+TEST_CASE("BLF: corrupt container caught without adler32", "[replay][blf]") {
+  std::vector<LoggedFrame> frames;
+  for (int i = 0; i < 50; ++i) frames.push_back(frame(1000000 + i * 1000, 0x100 + i, 8));
+  const std::string good = blf_of(frames);
+  constexpr std::size_t kContainer = 144, kPlain = kContainer + 16 + 8,
+                        kZlib = kContainer + 16 + 16;
+  REQUIRE(good.compare(kContainer, 4, "LOBJ") == 0);
+  std::string error;
+  REQUIRE(read_all(good, error).size() == frames.size());
+  REQUIRE(error.empty());
+
+  std::string bad_header = good;
+  bad_header[kZlib + 1] = static_cast<char>(bad_header[kZlib + 1] ^ 0x01);
+  read_all(bad_header, error);
+  CHECK(error.find("t.blf: byte 144: log container does not inflate") == 0);
+  CHECK(error.find("incorrect header check") != std::string::npos);
+
+  std::uint32_t plain = 0;
+  std::memcpy(&plain, &good[kPlain], 4);
+  std::string longer = good;
+  put32(longer, kPlain, plain + 1);  // the stream ends before the declared size
+  read_all(longer, error);
+  CHECK(error.find("t.blf: byte 144: log container does not inflate to its " +
+                   std::to_string(plain + 1)) == 0);
+  std::string shorter = good;
+  put32(shorter, kPlain, plain - 1);  // more data than declared
+  read_all(shorter, error);
+  CHECK(error.find("t.blf: byte 144: log container does not inflate to its " +
+                   std::to_string(plain - 1)) == 0);
+}
