@@ -112,6 +112,7 @@ class Parser {
     try {
       while (peek().kind != Kind::kEnd) statement();
       apply_frame_format();
+      check_multiplexing();
     } catch (const std::string& what) {
       return what;
     }
@@ -214,6 +215,7 @@ class Parser {
 
   void message(const Token& key) {
     DbcMessage m;
+    m.line = key.line;
     const std::uint64_t raw_id = integer("the message id");
     m.name = ident("the message name");
     skipping_ = raw_id == kIndependentSignalsId || m.name == kIndependentSignalsName;
@@ -250,8 +252,22 @@ class Parser {
     DbcMessage& m = skipping_ ? skipped : out_.messages.back();
     DbcSignal s;
     s.name = ident("the signal name");
-    if (peek().kind == Kind::kIdent)
-      fail(peek(), "multiplexed signal " + s.name + " is not supported");
+    if (peek().kind == Kind::kIdent) {  // simple multiplexing: M (the switch) or mN
+      const std::string& mux = next().text;
+      if (mux == "M") {
+        s.multiplexer = true;
+      } else if (mux.size() >= 2 && mux[0] == 'm' &&
+                 mux.find_first_not_of("0123456789", 1) == std::string::npos && mux.size() <= 10) {
+        s.multiplexed = true;
+        s.multiplex_value = std::stoull(mux.substr(1));
+      } else if (mux.size() >= 3 && mux[0] == 'm' && mux.back() == 'M') {
+        fail(key, "signal " + s.name + " is " + mux +
+                      ": extended multiplexing (a multiplexed multiplexer, SG_MUL_VAL_) is not "
+                      "supported");
+      } else {
+        fail(key, "signal " + s.name + ": expected M or mN (multiplexing) or ':', got " + mux);
+      }
+    }
     expect_punct(":");
     const std::uint64_t start = integer("the start bit");
     expect_punct("|");
@@ -298,7 +314,30 @@ class Parser {
     for (const auto& other : m.signals) {
       if (other.name == s.name) fail(key, "signal " + s.name + " is defined twice in " + m.name);
     }
+    if (s.multiplexer) {
+      for (const auto& other : m.signals) {
+        if (other.multiplexer) {
+          fail(key, "message " + m.name + " has two multiplexer signals (" + other.name + ", " +
+                        s.name + "): extended multiplexing (SG_MUL_VAL_) is not supported");
+        }
+      }
+    }
     m.signals.push_back(std::move(s));
+  }
+
+  /// Every message with mN signals has its M signal.
+  void check_multiplexing() const {
+    for (const auto& m : out_.messages) {
+      bool has_m = false, has_n = false;
+      for (const auto& s : m.signals) {
+        has_m = has_m || s.multiplexer;
+        has_n = has_n || s.multiplexed;
+      }
+      if (has_n && !has_m) {
+        throw std::to_string(m.line) + ": message " + m.name +
+            " has multiplexed (mN) signals but no multiplexer (M) signal";
+      }
+    }
   }
 
   static bool fits(const DbcSignal& s, unsigned message_length) {
@@ -444,6 +483,22 @@ const DbcMessage* Dbc::find(std::uint32_t id, bool extended) const {
     if (m.id == id && m.extended == extended) return &m;
   }
   return nullptr;
+}
+
+const DbcSignal* DbcMessage::multiplexer() const {
+  for (const auto& s : signals) {
+    if (s.multiplexer) return &s;
+  }
+  return nullptr;
+}
+
+bool DbcMessage::carries(const DbcSignal& s, const std::uint8_t* data, std::size_t size) const {
+  if (!s.multiplexed) return true;
+  const DbcSignal* m = multiplexer();
+  if (m == nullptr) return false;
+  std::uint64_t raw = dbc_raw_bits(*m, data, size);
+  if (m->length < 64) raw &= (std::uint64_t{1} << m->length) - 1U;  // a signed switch as unsigned
+  return raw == s.multiplex_value;
 }
 
 std::string parse_dbc(std::istream& in, const std::string& file_name, Dbc& out) {

@@ -45,6 +45,29 @@ std::string format_value(double v) {
 
 namespace {
 
+/// A CSV field: as is, or in double quotes (quotes doubled) when it holds ',', '"' or a line end.
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + '"';
+}
+
+/// One signal's value: the physical number, or with choices its VAL_ name when the raw value has
+/// one (as `cantools decode` prints it; a raw value without a name stays a number).
+std::string cell(const sil::DbcSignal& s, const std::uint8_t* data, std::size_t size,
+                 bool choices) {
+  if (choices && !s.choices.empty() && s.value_type == sil::DbcValueType::kInteger) {
+    const auto raw = static_cast<std::int64_t>(sil::dbc_raw_bits(s, data, size));
+    const auto it = s.choices.find(raw);
+    if (it != s.choices.end()) return csv_field(it->second);
+  }
+  return format_value(sil::dbc_physical(s, data, size));
+}
+
 /// The decoder over any frame supply: next(frame) false at the end. digits 0: the first frame's.
 template <class Next>
 DecodeStats decode_frames(Next&& next, std::uint8_t digits, const sil::Dbc& dbc,
@@ -102,7 +125,8 @@ DecodeStats decode_frames(Next&& next, std::uint8_t digits, const sil::Dbc& dbc,
       for (std::size_t c = 0; c < first_column[index]; ++c) row += ',';
       for (const auto& s : m->signals) {
         row += ',';
-        row += format_value(sil::dbc_physical(s, f.frame.data.data(), f.frame.len));
+        if (m->carries(s, f.frame.data.data(), f.frame.len))
+          row += cell(s, f.frame.data.data(), f.frame.len, options.choices);
       }
       for (std::size_t c = first_column[index] + m->signals.size(); c < columns.size(); ++c)
         row += ',';
@@ -110,8 +134,9 @@ DecodeStats decode_frames(Next&& next, std::uint8_t digits, const sil::Dbc& dbc,
     } else {
       const std::string id = hex_id(*m);
       for (const auto& s : m->signals) {
+        if (!m->carries(s, f.frame.data.data(), f.frame.len)) continue;
         csv << t << ',' << id << ',' << m->name << ',' << s.name << ','
-            << format_value(sil::dbc_physical(s, f.frame.data.data(), f.frame.len)) << '\n';
+            << cell(s, f.frame.data.data(), f.frame.len, options.choices) << '\n';
       }
     }
   }

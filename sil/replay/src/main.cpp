@@ -381,7 +381,7 @@ int main(int argc, char** argv) {
 
   std::string decode_log, dbc_path = std::string(SFTC_SOURCE_DIR) + "/sil/protocol/suspension.dbc",
                           format = "wide", decode_out;
-  bool absolute = false, strict = false;
+  bool absolute = false, strict = false, choices = false;
   auto* d = app.add_subcommand(
       "decode", "physical signal values through the DBC, as CSV (like cantools decode)");
   d->add_option("LOG", decode_log, "candump -L or ASC log (- = stdin)")->required();
@@ -390,6 +390,9 @@ int main(int argc, char** argv) {
                 "wide: t + a column per signal (default); long: t,id,message,signal,value")
       ->check(CLI::IsMember({"wide", "long"}));
   d->add_option("--out", decode_out, "CSV file (default stdout)");
+  d->add_flag("--choices", choices,
+              "a value's VAL_ name instead of the number where the DBC gives one (as cantools "
+              "decode)");
   d->add_flag("--absolute-time", absolute,
               "t as in the log instead of seconds since its first frame");
   d->add_flag("--strict", strict, "exit 1 if any frame could not be decoded");
@@ -472,6 +475,7 @@ int main(int argc, char** argv) {
     replay::DecodeOptions o;
     o.format = format == "long" ? replay::CsvFormat::kLong : replay::CsvFormat::kWide;
     o.absolute_time = absolute;
+    o.choices = choices;
     std::ofstream file;
     if (!decode_out.empty()) {
       file.open(decode_out);

@@ -156,7 +156,17 @@ TEST_CASE("DBC decoding agrees with the firmware codec", "[replay][dbc]") {
 // Property: the exact error for each unsupported or malformed statement, with its line.
 TEST_CASE("DBC reader errors name file, line and reason", "[replay][dbc]") {
   CHECK(parse_error("BO_ 1 M: 8 A\n SG_ S m0 : 0|8@1+ (1,0) [0|1] \"\" B\n") ==
-        "t.dbc:2: multiplexed signal S is not supported");
+        "t.dbc:1: message M has multiplexed (mN) signals but no multiplexer (M) signal");
+  CHECK(parse_error("BO_ 1 M: 8 A\n SG_ K M : 0|8@1+ (1,0) [0|1] \"\" B\n SG_ S m0M : 8|8@1+ "
+                    "(1,0) [0|1] \"\" B\n") ==
+        "t.dbc:3: signal S is m0M: extended multiplexing (a multiplexed multiplexer, SG_MUL_VAL_) "
+        "is not supported");
+  CHECK(parse_error("BO_ 1 M: 8 A\n SG_ K M : 0|8@1+ (1,0) [0|1] \"\" B\n SG_ L M : 8|8@1+ "
+                    "(1,0) [0|1] \"\" B\n") ==
+        "t.dbc:3: message M has two multiplexer signals (K, L): extended multiplexing "
+        "(SG_MUL_VAL_) is not supported");
+  CHECK(parse_error("BO_ 1 M: 8 A\n SG_ S x1 : 0|8@1+ (1,0) [0|1] \"\" B\n") ==
+        "t.dbc:2: signal S: expected M or mN (multiplexing) or ':', got x1");
   CHECK(parse_error("BO_ 1 M: 8 A\n SG_ S : 60|8@1+ (1,0) [0|1] \"\" B\n") ==
         "t.dbc:2: signal S (start bit 60, 8 bits) does not fit the 8-byte message M");
   CHECK(parse_error("BO_ 1 M: 8 A\n SG_ S : 0|8@2+ (1,0) [0|1] \"\" B\n") ==

@@ -79,6 +79,63 @@ TEST_CASE("decode: value formatting", "[replay][decode]") {
 }
 
 // Property: id lists with masks, as candump's filters; exact errors.
+namespace {
+// A multiplexed message as vehicle DBCs have them: the switch in byte 0, two pages of signals
+// sharing byte 1, one signal in every frame; Mode has a value table.
+sil::Dbc mux_dbc() {
+  std::istringstream in(
+      "BO_ 1024 Page: 3 X\n"
+      " SG_ Sel M : 0|8@1+ (1,0) [0|255] \"\" Y\n"
+      " SG_ Temp m0 : 8|8@1+ (1,-40) [-40|215] \"degC\" Y\n"
+      " SG_ Mode m1 : 8|8@1+ (1,0) [0|255] \"\" Y\n"
+      " SG_ Always : 16|8@1+ (1,0) [0|255] \"\" Y\n"
+      "VAL_ 1024 Mode 0 \"Off\" 1 \"Eco, quiet\" 2 \"Sport\" ;\n");
+  sil::Dbc dbc;
+  REQUIRE(sil::parse_dbc(in, "mux.dbc", dbc).empty());
+  return dbc;
+}
+const char* const kMuxLog =
+    "(1.000000) vcan0 400#003C07\n"   // page 0: Temp 20 degC
+    "(1.001000) vcan0 400#010108\n"   // page 1: Mode 1 "Eco, quiet"
+    "(1.002000) vcan0 400#010509\n"   // page 1: Mode 5, no name
+    "(1.003000) vcan0 400#07FF0A\n";  // page 7: neither
+}  // namespace
+
+// Property: an mN signal is decoded only in frames whose multiplexer is N (wide: empty cell).
+TEST_CASE("decode: simple multiplexing, wide", "[replay][decode]") {
+  std::ostringstream csv;
+  replay::decode_log(frames(kMuxLog), mux_dbc(), {}, csv);
+  CHECK(csv.str() ==
+        "t,Sel,Temp,Mode,Always\n"
+        "0.000000,0,20,,7\n"
+        "0.001000,1,,1,8\n"
+        "0.002000,1,,5,9\n"
+        "0.003000,7,,,10\n");
+}
+
+// Property: long CSV has a row only for the signals the frame carries; --choices names values
+// that have a VAL_ name (CSV-quoted) and leaves the others numbers.
+TEST_CASE("decode: multiplexing in long CSV, choices by name", "[replay][decode]") {
+  std::ostringstream csv;
+  replay::DecodeOptions o;
+  o.format = replay::CsvFormat::kLong;
+  o.choices = true;
+  replay::decode_log(frames(kMuxLog), mux_dbc(), o, csv);
+  CHECK(csv.str() ==
+        "t,id,message,signal,value\n"
+        "0.000000,0x400,Page,Sel,0\n"
+        "0.000000,0x400,Page,Temp,20\n"
+        "0.000000,0x400,Page,Always,7\n"
+        "0.001000,0x400,Page,Sel,1\n"
+        "0.001000,0x400,Page,Mode,\"Eco, quiet\"\n"
+        "0.001000,0x400,Page,Always,8\n"
+        "0.002000,0x400,Page,Sel,1\n"
+        "0.002000,0x400,Page,Mode,5\n"
+        "0.002000,0x400,Page,Always,9\n"
+        "0.003000,0x400,Page,Sel,7\n"
+        "0.003000,0x400,Page,Always,10\n");
+}
+
 TEST_CASE("play: id filters", "[replay][play]") {
   std::vector<replay::IdMatch> m;
   REQUIRE(replay::parse_id_list("100,0x110,300:7F0", m).empty());

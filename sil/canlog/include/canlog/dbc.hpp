@@ -3,8 +3,10 @@
 // their signals (SG_: start|length@order sign (scale,offset) [min|max] "unit" receivers), value
 // tables (VAL_), float signals (SIG_VALTYPE_) and the VFrameFormat attribute (CAN FD). Every other
 // DBC statement (VERSION, NS_, BS_, BU_, CM_, BA_DEF_, BA_, ...) is read and ignored, since it
-// does not change a decoded value. Multiplexed signals are rejected with an error: their values
-// depend on another signal, which this decoder does not do. Checked against
+// does not change a decoded value. Simple multiplexing is decoded: a signal marked M is the
+// multiplexer, one marked mN is in the frame only when the multiplexer's raw value is N
+// (DbcMessage::carries). Extended multiplexing (mNM, SG_MUL_VAL_, two M signals) is refused with an
+// error naming it. Checked against
 // tests/firmware/protocol/dbc_reader.py by tests/replay.
 #include <cstddef>
 #include <cstdint>
@@ -28,6 +30,9 @@ struct DbcSignal {
   std::vector<std::string> receivers;
   DbcValueType value_type = DbcValueType::kInteger;
   std::map<std::int64_t, std::string> choices;  ///< VAL_
+  bool multiplexer = false;  ///< M: its raw value says which mN signals the frame carries
+  bool multiplexed = false;  ///< mN: present only when the multiplexer's raw value is N
+  std::uint64_t multiplex_value = 0;
 };
 
 struct DbcMessage {
@@ -38,6 +43,12 @@ struct DbcMessage {
   std::string sender;
   bool fd = false;  ///< VFrameFormat StandardCAN_FD / ExtendedCAN_FD
   std::vector<DbcSignal> signals;
+  std::size_t line = 0;  ///< of its BO_, for messages
+  /// The multiplexer (M) signal, nullptr when the message is not multiplexed.
+  const DbcSignal* multiplexer() const;
+  /// Whether the frame `data` carries signal `s`: always, unless s is mN and the multiplexer's raw
+  /// value is not N.
+  bool carries(const DbcSignal& s, const std::uint8_t* data, std::size_t size) const;
 };
 
 struct Dbc {

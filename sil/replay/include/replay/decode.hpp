@@ -7,6 +7,9 @@
 // t is in seconds since the log's first frame (or the log's own time with absolute_time), with
 // the log's 6 or 9 fractional digits; values in the shortest form that reads back exactly.
 // Column names are the DBC's signal names (MESSAGE.SIGNAL where a name occurs in two messages).
+// Multiplexed (mN) signals appear only in frames whose multiplexer is N (wide: an empty cell,
+// long: no row otherwise). With choices, a value that has a VAL_ name is that name (CSV-quoted
+// when needed), as `cantools decode` prints it.
 #include <cstdint>
 #include <iosfwd>
 #include <map>
@@ -24,6 +27,7 @@ enum class CsvFormat : std::uint8_t { kWide, kLong };
 struct DecodeOptions {
   CsvFormat format = CsvFormat::kWide;
   bool absolute_time = false;
+  bool choices = false;  ///< a value's VAL_ name instead of the number where it has one
 };
 
 struct DecodeStats {
