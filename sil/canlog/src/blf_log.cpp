@@ -137,8 +137,9 @@ class BlfSource final : public FrameSource {
       if (top == 0) {  // the end of the file
         if (inner_pos_ < inner_.size() &&
             !all_zero(inner_.data() + inner_pos_, inner_.size() - inner_pos_)) {
-          return fail_top(container_offset_,
-                          "the last container ends inside an object (truncated file)");
+          // fail_at, not fail_top: this function returns bool (fail_top's -1 would read as true)
+          return fail_at(container_offset_,
+                         "the last container ends inside an object (truncated file)");
         }
         return false;
       }
@@ -188,7 +189,7 @@ class BlfSource final : public FrameSource {
     const std::uint64_t at = in_->offset();
     const char* b = nullptr;
     if (!in_->take(kBaseHeader, b)) {
-      if (!in_->error().empty()) return fail_at(at, in_->error());
+      if (!in_->error().empty()) return fail_top(at, in_->error());
       if (in_->got() == 0 || all_zero_tail()) return 0;
       return fail_top(at, "object header of " + std::to_string(in_->got()) +
                               " bytes, 16 expected (truncated file)");

@@ -258,3 +258,17 @@ TEST_CASE("BLF: corrupt container caught without adler32", "[replay][blf]") {
   CHECK(error.find("t.blf: byte 144: log container does not inflate to its " +
                    std::to_string(plain - 1)) == 0);
 }
+
+// Property: a last container that ends inside an object yields no frame, only the error (a fuzz
+// find: the error path returned -1 from a bool function, i.e. "a frame", an empty one).
+TEST_CASE("BLF: object cut by the end of the last container is an error and no frame",
+          "[replay][blf]") {
+  std::string body(16, '\0');
+  put32(body, 4, 0x123);
+  body[3] = 8;
+  const std::string whole = object(1, 2, 1000, body + std::string(8, '\x55'));
+  std::string error;
+  const auto frames = read_all(stored_blf(whole.substr(0, 40)), error);
+  CHECK(frames.empty());
+  CHECK(error == "t.blf: byte 144: the last container ends inside an object (truncated file)");
+}
