@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-20}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(fuzz_candump_line fuzz_asc_line fuzz_dbc fuzz_frame_decoders fuzz_blf fuzz_gzip)
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_candump_line fuzz_asc_line fuzz_dbc fuzz_frame_decoders fuzz_blf fuzz_gzip fuzz_trc)
 command -v clang++-14 >/dev/null || { echo "tools/fuzz.sh: clang++-14 is missing (tools/ensure-deps.sh installs it)" >&2; exit 1; }
 echo "== configure + build: fuzz" >&2
 cmake --preset fuzz >/dev/null
@@ -22,7 +22,9 @@ for t in "${targets[@]}"; do
   mkdir -p "$work"
   echo "== fuzz: $t for ${seconds}s" >&2
   # New inputs go to the build tree's corpus; the checked-in seeds are read only.
-  if ! build/fuzz/tests/fuzz/"$t" "$work" "tests/fuzz/corpus/$t" -max_total_time="$seconds" -timeout=10 \
+  seeds=()
+  [ -d "tests/fuzz/corpus/$t" ] && seeds=("tests/fuzz/corpus/$t")
+  if ! build/fuzz/tests/fuzz/"$t" "$work" "${seeds[@]}" -max_total_time="$seconds" -timeout=10 \
       -rss_limit_mb=2048 -max_len=4096 -print_final_stats=1 -artifact_prefix="build/fuzz/artifacts/$t-" \
       >"build/fuzz/$t.log" 2>&1; then
     echo "tools/fuzz: $t FAILED (build/fuzz/$t.log, artifacts in build/fuzz/artifacts/):" >&2
@@ -30,7 +32,8 @@ for t in "${targets[@]}"; do
     failed=1
   else
     runs=$(grep -Eo 'stat::number_of_executed_units: *[0-9]+' "build/fuzz/$t.log" | grep -Eo '[0-9]+$' || echo "?")
-    echo "$t: no crash, no sanitizer report in $runs runs (${seconds}s)"
+    rate=$(grep -Eo 'stat::average_exec_per_sec: *[0-9]+' "build/fuzz/$t.log" | grep -Eo '[0-9]+$' || echo "?")
+    echo "$t: no crash, no sanitizer report in $runs runs (${seconds}s, $rate/s)"
   fi
 done
 exit $failed

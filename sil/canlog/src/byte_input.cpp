@@ -3,6 +3,7 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -36,6 +37,7 @@ class FdInput final : public RawInput {
 class MemoryInput final : public RawInput {
  public:
   explicit MemoryInput(std::string_view data) : data_(data) {}
+  std::size_t size_hint() const override { return data_.size() + 1; }
   long read(char* dst, std::size_t n) override {
     const std::size_t k = std::min(n, data_.size() - pos_);
     std::memcpy(dst, data_.data() + pos_, k);
@@ -51,7 +53,8 @@ class MemoryInput final : public RawInput {
 /// gzip (one or more members, as `cat a.gz b.gz` makes) decompressed on the fly.
 class GzipInput final : public RawInput {
  public:
-  GzipInput(std::unique_ptr<RawInput> raw, std::string head) : raw_(std::move(raw)), in_(1U << 18) {
+  GzipInput(std::unique_ptr<RawInput> raw, std::string head)
+      : raw_(std::move(raw)), in_(in_size(raw_->size_hint())) {
     std::memcpy(in_.data(), head.data(), head.size());
     z_.next_in = reinterpret_cast<Bytef*>(in_.data());
     z_.avail_in = static_cast<uInt>(head.size());
@@ -59,6 +62,11 @@ class GzipInput final : public RawInput {
     if (!ok_) error_ = "gzip: cannot initialise zlib";
   }
   ~GzipInput() override { inflateEnd(&z_); }
+  /// Unknown: the output of a short input may still be long (deflate reaches ~1000:1).
+  std::size_t size_hint() const override {
+    const std::size_t raw = raw_->size_hint();
+    return raw == 0 ? 0 : std::max<std::size_t>(raw * 8, 4096);
+  }
   GzipInput(const GzipInput&) = delete;
   GzipInput& operator=(const GzipInput&) = delete;
 
@@ -109,6 +117,10 @@ class GzipInput final : public RawInput {
   }
 
  private:
+  static std::size_t in_size(std::size_t hint) {
+    constexpr std::size_t kMax = std::size_t{1} << 18;
+    return hint == 0 || hint > kMax ? kMax : std::max<std::size_t>(hint, 64);
+  }
   std::unique_ptr<RawInput> raw_;
   std::vector<char> in_;
   z_stream z_{};
@@ -120,6 +132,7 @@ class PrefixedInput final : public RawInput {
  public:
   PrefixedInput(std::unique_ptr<RawInput> raw, std::string head)
       : raw_(std::move(raw)), head_(std::move(head)) {}
+  std::size_t size_hint() const override { return raw_->size_hint(); }
   long read(char* dst, std::size_t n) override {
     if (pos_ < head_.size()) {
       const std::size_t k = std::min(n, head_.size() - pos_);
@@ -165,13 +178,13 @@ std::unique_ptr<RawInput> open_maybe_gzip(std::unique_ptr<RawInput> raw) {
 
 bool BufferedInput::fill(std::size_t want) {
   while (end_ - pos_ < want && !eof_) {
-    if (pos_ > 0 && (end_ - pos_ + kChunk > buf_.size() || pos_ >= kChunk)) {
+    if (pos_ > 0 && (end_ - pos_ + chunk_ > buf_.size() || pos_ >= chunk_)) {
       std::memmove(buf_.data(), buf_.data() + pos_, end_ - pos_);
       end_ -= pos_;
       consumed_ += pos_;
       pos_ = 0;
     }
-    if (buf_.size() - end_ < kChunk / 2) buf_.resize(end_ + kChunk);
+    if (buf_.size() - end_ < chunk_ / 2) buf_.resize(end_ + chunk_);
     const long got = in_->read(buf_.data() + end_, buf_.size() - end_);
     if (got < 0) {
       error_ = in_->error();

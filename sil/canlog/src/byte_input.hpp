@@ -17,6 +17,9 @@ class RawInput {
  public:
   virtual ~RawInput() = default;
   virtual long read(char* dst, std::size_t n) = 0;
+  /// How many bytes this input will give at most, when known (memory), else 0: buffers are sized
+  /// to it, so a reader of a short input allocates little (the fuzz targets' inputs are tiny).
+  virtual std::size_t size_hint() const { return 0; }
   const std::string& error() const { return error_; }
 
  protected:
@@ -34,7 +37,8 @@ class BufferedInput {
   static constexpr std::size_t kChunk = std::size_t{1} << 20;
   static constexpr std::size_t kMaxLine = std::size_t{1} << 20;
 
-  explicit BufferedInput(std::unique_ptr<RawInput> in) : in_(std::move(in)), buf_(2 * kChunk) {}
+  explicit BufferedInput(std::unique_ptr<RawInput> in)
+      : in_(std::move(in)), chunk_(chunk_for(in_->size_hint())), buf_(2 * chunk_) {}
 
   /// The first bytes of the (decompressed) data, at most n, without consuming them.
   std::string_view peek(std::size_t n);
@@ -49,8 +53,13 @@ class BufferedInput {
 
  private:
   bool fill(std::size_t want);  ///< at least want bytes at pos_ unless the input ends
+  static std::size_t chunk_for(std::size_t hint) {
+    if (hint == 0 || hint >= kChunk) return kChunk;
+    return hint < 256 ? 256 : hint;  // one read gives it all and a second sees the end
+  }
 
   std::unique_ptr<RawInput> in_;
+  std::size_t chunk_;  ///< bytes per read: kChunk, or less for a short input
   std::vector<char> buf_;
   std::size_t pos_ = 0, end_ = 0;
   std::uint64_t consumed_ = 0;  ///< bytes dropped from the front of buf_ so far
