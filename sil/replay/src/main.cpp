@@ -30,15 +30,6 @@ constexpr const char* kExit =
     "with "
     "--strict (decode), 2 usage or input error (the message names file and line).";
 
-bool read_log(const std::string& path, std::vector<sil::LoggedFrame>& frames) {
-  std::string error;
-  if (!sil::read_can_log(path, frames, error)) {
-    std::cerr << "sftc-replay: " << error << "\n";
-    return false;
-  }
-  return true;
-}
-
 /// A progress line on stderr for long logs, only when stderr is a terminal.
 class Progress {
  public:
@@ -454,9 +445,13 @@ int main(int argc, char** argv) {
     if (skip_gaps >= 0) play.skip_gaps_s = skip_gaps;
     play.spin_s = spin_us * 1e-6;
     play.realtime = !no_realtime;
-    std::vector<sil::LoggedFrame> frames;
-    if (!read_log(play_log, frames)) return 2;
-    return replay::play(frames, play);
+    if (play_log == "-" && play.loops != 1) {
+      std::cerr << "sftc-replay play: --loop needs a log file (standard input cannot be read "
+                   "again)\n";
+      return 2;
+    }
+    return replay::play_stream(
+        [&](std::string& error) { return sil::open_frame_source(play_log, error); }, play);
   }
 
   if (*d) {

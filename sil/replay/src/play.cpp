@@ -8,6 +8,8 @@
 #include <iostream>
 #include <memory>
 
+#include "canlog/frame_source.hpp"
+
 #include "hal/linux/bus_factory.hpp"
 #include "hal/linux/realtime.hpp"
 
@@ -70,52 +72,114 @@ bool IdFilter::passes(const hal::CanFrame& frame) const {
   return !hit(exclude);
 }
 
+namespace {
+
+/// build_schedule frame by frame: the offset of each frame and its bus, counting what is not sent.
+class ScheduleBuilder {
+ public:
+  ScheduleBuilder(const PlayOptions& o, PlaySchedule& s, std::map<std::string, std::size_t>& index)
+      : o_(o), s_(s), index_(index) {}
+  std::size_t target_of(const std::string& bus) {
+    const auto [it, added] = index_.emplace(bus, s_.buses.size());
+    if (added) s_.buses.push_back(bus);
+    return it->second;
+  }
+  /// true when f is to be sent: its offset and target in out.
+  bool add(const sil::LoggedFrame& f, ScheduledFrame& out) {
+    if (started_) {
+      std::uint64_t gap = f.time_ns > prev_ns_ ? f.time_ns - prev_ns_ : 0;  // a step back: at once
+      if (o_.skip_gaps_s) {
+        const auto cap = static_cast<std::uint64_t>(std::llround(*o_.skip_gaps_s * 1e9));
+        if (gap > cap) gap = cap;
+      }
+      offset_ += gap;
+    }
+    started_ = true;
+    prev_ns_ = f.time_ns;
+    if (!o_.filter.passes(f.frame)) {
+      ++s_.filtered;
+      return false;
+    }
+    if (f.frame.error || f.frame.rtr) {
+      ++s_.not_sendable;
+      return false;
+    }
+    const std::string* bus = nullptr;
+    if (const auto it = o_.map.find(f.iface); it != o_.map.end()) {
+      bus = &it->second;
+    } else if (!o_.bus.empty()) {
+      bus = &o_.bus;
+    } else {
+      ++s_.unmapped;
+      ++s_.unmapped_ifaces[f.iface];
+      return false;
+    }
+    out.offset_ns = offset_;
+    out.target = target_of(*bus);
+    return true;
+  }
+  /// One loop's length once every frame was added.
+  std::uint64_t loop_length_ns() const {
+    return offset_ + static_cast<std::uint64_t>(std::llround(o_.loop_gap_s * 1e9));
+  }
+
+ private:
+  const PlayOptions& o_;
+  PlaySchedule& s_;
+  std::map<std::string, std::size_t>& index_;
+  bool started_ = false;
+  std::uint64_t prev_ns_ = 0, offset_ = 0;
+};
+
+}  // namespace
+
 PlaySchedule build_schedule(const std::vector<sil::LoggedFrame>& log, const PlayOptions& o) {
   PlaySchedule s;
   std::map<std::string, std::size_t> bus_index;
-  const auto target_of = [&](const std::string& bus) {
-    const auto [it, added] = bus_index.emplace(bus, s.buses.size());
-    if (added) s.buses.push_back(bus);
-    return it->second;
-  };
-  std::uint64_t offset = 0;
+  ScheduleBuilder builder(o, s, bus_index);
   for (std::size_t k = 0; k < log.size(); ++k) {
-    if (k > 0) {
-      const std::uint64_t a = log[k - 1].time_ns, b = log[k].time_ns;
-      std::uint64_t gap = b > a ? b - a : 0;  // a step back in the log is played at once
-      if (o.skip_gaps_s) {
-        const auto cap = static_cast<std::uint64_t>(std::llround(*o.skip_gaps_s * 1e9));
-        if (gap > cap) gap = cap;
-      }
-      offset += gap;
-    }
-    const sil::LoggedFrame& f = log[k];
-    if (!o.filter.passes(f.frame)) {
-      ++s.filtered;
-      continue;
-    }
-    if (f.frame.error || f.frame.rtr) {
-      ++s.not_sendable;
-      continue;
-    }
-    std::string bus;
-    if (const auto it = o.map.find(f.iface); it != o.map.end()) {
-      bus = it->second;
-    } else if (!o.bus.empty()) {
-      bus = o.bus;
-    } else {
-      ++s.unmapped;
-      ++s.unmapped_ifaces[f.iface];
-      continue;
-    }
-    s.frames.push_back({offset, k, target_of(bus)});
+    ScheduledFrame sf;
+    if (!builder.add(log[k], sf)) continue;
+    sf.index = k;
+    s.frames.push_back(sf);
   }
-  s.loop_length_ns = offset + static_cast<std::uint64_t>(std::llround(o.loop_gap_s * 1e9));
+  s.loop_length_ns = builder.loop_length_ns();
   return s;
 }
 
 int play(const std::vector<sil::LoggedFrame>& log, const PlayOptions& o) {
-  const PlaySchedule schedule = build_schedule(log, o);
+  return play_stream(
+      [&](std::string& /*error*/) {
+        class VectorSource final : public sil::FrameSource {
+         public:
+          explicit VectorSource(const std::vector<sil::LoggedFrame>& frames)
+              : FrameSource("<frames>", sil::LogFormat::kCandump), frames_(frames) {}
+          bool next(sil::LoggedFrame& out) override {
+            if (k_ == frames_.size()) return false;
+            out = frames_[k_++];
+            return true;
+          }
+          std::uint64_t offset() const override { return k_; }
+
+         private:
+          const std::vector<sil::LoggedFrame>& frames_;
+          std::size_t k_ = 0;
+        };
+        return std::unique_ptr<sil::FrameSource>(std::make_unique<VectorSource>(log));
+      },
+      o);
+}
+
+int play_stream(const OpenLog& open, const PlayOptions& o) {
+  // Every bus a frame may go to is opened first (the default and the --map targets), so no frame
+  // waits for a port to open; the log is then read as it is played, once per loop.
+  PlaySchedule schedule;
+  std::map<std::string, std::size_t> bus_index;
+  {
+    ScheduleBuilder registrar(o, schedule, bus_index);
+    if (!o.bus.empty()) registrar.target_of(o.bus);
+    for (const auto& [iface, bus] : o.map) registrar.target_of(bus);
+  }
   std::vector<std::unique_ptr<hal::CanPort>> ports;
   for (const auto& b : schedule.buses) {
     std::string error;
@@ -140,29 +204,50 @@ int play(const std::vector<sil::LoggedFrame>& log, const PlayOptions& o) {
   const auto spin_ns = static_cast<std::uint64_t>(std::llround(o.spin_s * 1e9));
 
   hal::rt::TimingStats timing(1.0, 1e6);  // 1 us bins up to 1 s
-  std::size_t sent = 0, refused = 0, loops_done = 0;
+  std::size_t sent = 0, refused = 0, loops_done = 0, scheduled = 0;
   constexpr std::uint64_t kLead_ns = 2000000;  // the first frame 2 ms after start: nothing is late
   const std::uint64_t start = monotonic_ns() + kLead_ns;
   const double per_ns = 1.0 / o.speed;
-  for (unsigned loop = 0;
-       (o.loops == 0 || loop < o.loops) && g_stop == 0 && !schedule.frames.empty(); ++loop) {
+  std::string read_error;
+  for (unsigned loop = 0; (o.loops == 0 || loop < o.loops) && g_stop == 0; ++loop) {
+    std::string error;
+    std::unique_ptr<sil::FrameSource> source = open(error);
+    if (!source) {
+      read_error = error;
+      break;
+    }
+    // Loop 0 counts what is not sent; later loops count into a scratch schedule (same log).
+    PlaySchedule scratch;
+    std::map<std::string, std::size_t> scratch_index = bus_index;
+    scratch.buses = schedule.buses;
+    ScheduleBuilder builder(o, loop == 0 ? schedule : scratch,
+                            loop == 0 ? bus_index : scratch_index);
     const double loop_base =
         static_cast<double>(loop) * static_cast<double>(schedule.loop_length_ns);
-    for (const auto& sf : schedule.frames) {
-      if (g_stop != 0) break;
+    sil::LoggedFrame f;
+    ScheduledFrame sf;
+    while (g_stop == 0 && source->next(f)) {
+      if (!builder.add(f, sf)) continue;
+      if (loop == 0) ++scheduled;
       const std::uint64_t due =
           start + static_cast<std::uint64_t>(
                       std::llround((loop_base + static_cast<double>(sf.offset_ns)) * per_ns));
       if (!hal::rt::sleep_until_ns(due, spin_ns, &g_stop)) break;
       // The send time is when the frame is handed to the bus (the write begins).
       timing.add((static_cast<double>(monotonic_ns()) - static_cast<double>(due)) * 1e-3);
-      const hal::ErrorCode rc = ports[sf.target]->send(log[sf.index].frame);
+      const hal::ErrorCode rc = ports[sf.target]->send(f.frame);
       if (rc == hal::ErrorCode::kOk)
         ++sent;
       else
         ++refused;
     }
+    if (!source->error().empty()) {
+      read_error = source->error();
+      break;
+    }
+    if (loop == 0) schedule.loop_length_ns = builder.loop_length_ns();
     if (g_stop == 0) ++loops_done;
+    if (scheduled == 0) break;  // nothing to send: no point in looping
   }
   const double wall_s = static_cast<double>(monotonic_ns() - start) * 1e-9;
   std::signal(SIGINT, SIG_DFL);
@@ -191,6 +276,10 @@ int play(const std::vector<sil::LoggedFrame>& log, const PlayOptions& o) {
   if (refused > 0) std::cout << "; " << refused << " refused by the bus";
   if (g_stop != 0) std::cout << "; interrupted";
   std::cout << "\n";
+  if (!read_error.empty()) {
+    std::cerr << "sftc-replay: " << read_error << "\n";
+    return 2;
+  }
   return refused > 0 ? 1 : 0;
 }
 

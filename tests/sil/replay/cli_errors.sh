@@ -22,6 +22,10 @@ expect 2 "sftc-replay: $work/bad.log:3: data '0' has an odd number of hex digits
 expect 2 "sftc-replay: $work/bad.asc:3: classic DLC '9' above 8 is not supported" -- "$replay" resim "$work/bad.asc"
 expect 2 "sftc-replay: $work/missing.log: cannot open" -- "$replay" play "$work/missing.log" --bus udp:47990
 expect 2 "sftc-replay play: give --bus or at least one --map" -- "$replay" play "$work/good.log"
+expect 2 "sftc-replay play: --loop needs a log file (standard input cannot be read again)" -- \
+  "$replay" play - --bus udp:47990 --loop 2
+expect 2 "sftc-replay convert: --map 1: expected CHANNEL=IFACE (e.g. 1=can0, or vcan0=2)" -- \
+  "$replay" convert "$work/good.log" "$work/out.log" --map 1
 expect 2 "sftc-replay play: --map vcan0: expected LOGIFACE=BUS (e.g. vcan0=udp:47310)" -- \
   "$replay" play "$work/good.log" --map vcan0
 expect 2 "sftc-replay play: 'xyz' is not a hex id or ID:MASK (e.g. 100, 0x110, 100:7F0)" -- \
@@ -37,3 +41,9 @@ expect 2 "sftc-replay resim: $work/good.log: no SYNC frame the ECU accepted, not
   "$replay" resim "$work/good.log"
 expect 2 "sftc-replay decode: $work/nosuch.dbc: cannot open" -- "$replay" decode "$work/good.log" --dbc "$work/nosuch.dbc"
 echo "sftc-replay: every input and usage error exits 2 with its exact message"
+# convert --map renames channels: ASC channel 2 becomes can1 in candump, the others stay.
+printf 'date Wed Jun 15 02:17:52.129 pm 2022\nbase hex  timestamps absolute\n 0.1 1 100 Rx d 1 00\n 0.2 2 101 Rx d 1 01\n' >"$work/two.asc"
+"$replay" convert "$work/two.asc" "$work/two.log" --map 2=can1
+printf '(0000000000.100000) 1 100#00 R\n(0000000000.200000) can1 101#01 R\n' | diff - "$work/two.log"
+"$replay" info "$work/two.asc" | grep -qxF '  start: Wed Jun 15 02:17:52.129 pm 2022'
+echo "sftc-replay convert --map: channel 2 -> can1; info shows the ASC start date"

@@ -42,4 +42,9 @@ grep -q 'not sent per loop: 330 filtered by id' <<<"$out"
 grep -q '^sftc-replay play: 600 frames sent, 1 loop' <<<"$out"
 out=$(run "$work/selected.log" -- --map "vcan0=udp:$port")
 grep -q '330 of unmapped interfaces (vcan1)' <<<"$out"
-echo "play onto udp: every frame arrived in order (plain, mapped, 3x speed, id-filtered, unmapped skipped)"
+# --loop 2: the log is re-opened and streamed again (play_stream); every frame arrives twice.
+cat "$log" "$log" >"$work/twice.log"
+out=$(run "$work/twice.log" -- --bus "udp:$port" --loop 2 --speed 3)
+echo "$out"
+grep -q '^sftc-replay play: 1860 frames sent, 2 loops' <<<"$out"
+echo "play onto udp: every frame arrived in order (plain, mapped, 3x speed, id-filtered, unmapped skipped, 2 loops)"

@@ -6,13 +6,16 @@
 // and start is one clock reading taken before the first frame: every frame is scheduled on that
 // absolute time (clock_nanosleep TIMER_ABSTIME, CLOCK_MONOTONIC), so lateness never accumulates.
 #include <cstdint>
+#include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "canlog/candump_log.hpp"
+#include "canlog/frame_source.hpp"
 #include "hal/can_frame.hpp"
 
 namespace sftc::replay {
@@ -62,7 +65,14 @@ struct PlaySchedule {
 PlaySchedule build_schedule(const std::vector<sil::LoggedFrame>& log, const PlayOptions& options);
 
 /// Plays the log; prints the summary line to stdout. Exit status: 0 ok, 1 a bus refused frames,
-/// 2 usage or bus error.
+/// 2 usage, bus or log error.
 int play(const std::vector<sil::LoggedFrame>& log, const PlayOptions& options);
+
+/// Opens the log once per loop (nullptr and error when it cannot).
+using OpenLog = std::function<std::unique_ptr<sil::FrameSource>(std::string& error)>;
+/// The same, streaming: the log is read as it is played and re-opened for each loop, so memory
+/// stays flat whatever its length (the loop length is known after the first loop). Every bus a
+/// frame may go to (--bus and the --map targets) is opened before the first frame.
+int play_stream(const OpenLog& open, const PlayOptions& options);
 
 }  // namespace sftc::replay
