@@ -353,7 +353,12 @@ class BlfSource final : public FrameSource {
     const char* d = p + header_size;
     const std::size_t n = size - header_size;
     out = LoggedFrame{};
-    out.time_ns = start_ns_ + (flags == kTimeTenMics ? stamp * 10000ULL : stamp);
+    // The largest time a text log can say (candump's and ASC's seconds have at most 11 digits).
+    constexpr std::uint64_t kMaxTime_ns = 18446744072ULL * 1000000000ULL + 999999999ULL;
+    const std::uint64_t unit = flags == kTimeTenMics ? 10000U : 1U;
+    if (stamp > kMaxTime_ns / unit || stamp * unit > kMaxTime_ns - start_ns_)
+      return bad("timestamp " + std::to_string(stamp) + " is beyond year 2554 (not a time)");
+    out.time_ns = start_ns_ + stamp * unit;
     out.time_digits = flags == kTimeTenMics ? 6 : 9;
     hal::CanFrame& f = out.frame;
     const auto need = [&](std::size_t bytes) { return n >= bytes; };

@@ -272,3 +272,19 @@ TEST_CASE("BLF: object cut by the end of the last container is an error and no f
   CHECK(frames.empty());
   CHECK(error == "t.blf: byte 144: the last container ends inside an object (truncated file)");
 }
+
+// Property: a timestamp beyond what a 64-bit ns time (and a text log) can hold is an error, not a
+// wrapped-around time (a fuzz find: 2^64 - 1537 ns read as a time no candump line can say).
+TEST_CASE("BLF: a timestamp beyond 64-bit ns is an error", "[replay][blf]") {
+  std::string body(16, '\0');
+  put32(body, 4, 0x123);
+  std::string error;
+  read_all(stored_blf(object(1, 2, 18446744073709550079ULL, body)), error);
+  CHECK(error ==
+        "t.blf: object at byte 0 of the containers' data (container at file byte 144): timestamp "
+        "18446744073709550079 is beyond year 2554 (not a time)");
+  read_all(stored_blf(object(1, 1, 1844674407370955ULL, body)), error);  // 10 us units
+  CHECK(error.find("timestamp 1844674407370955 is beyond year 2554") != std::string::npos);
+  CHECK(read_all(stored_blf(object(1, 1, 184467440729ULL, body)), error).size() == 1);
+  CHECK(error.empty());
+}
