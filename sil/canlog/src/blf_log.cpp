@@ -234,7 +234,7 @@ class BlfSource final : public FrameSource {
     inner_.erase_front(inner_pos_);
     inner_pos_ = 0;
     if (method == 0) {
-      std::memcpy(inner_.grow(data_size), data, data_size);
+      if (data_size > 0) std::memcpy(inner_.grow(data_size), data, data_size);  // grow(0): null
     } else if (method == 2) {
       if (plain > kMaxObject) {
         return fail_top(at,
