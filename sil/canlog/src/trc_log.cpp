@@ -1,6 +1,7 @@
 // PEAK TRC (PCAN-View, PCAN-Explorer; PEAK's "PCAN-Trace file format" description), versions 1.0 to
 // 2.1, read line by line:
-//   ;$FILEVERSION=1.1            header lines start with ';' ($STARTTIME: days since 1899-12-30)
+//   ;$FILEVERSION=1.1            header lines start with ';' ($STARTTIME: days since 1899-12-30,
+//                                kept as an ASC-style date in LogStats::start_date)
 //   1.0   "     1)      1841    0001    8  00 11 ..."            N) O ID DLC DATA
 //   1.1   "     1)      1841.4  Rx         0001  8  00 11 ..."    N) O TYPE ID DLC DATA
 //   1.2   "     1)      1841.365 1  Rx     0001  8  00 11 ..."    N) O BUS TYPE ID DLC DATA
@@ -15,6 +16,10 @@
 // frame. Other records (1.x Warng, bus-info id FFFFFFFF; 2.x ST, EC, EV, ...) are skipped and
 // counted in LogStats::skipped_events. Anything else is an error "FILE:LINE: what".
 #include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
 
 #include "frame_sources.hpp"
 #include "log_text.hpp"
@@ -144,7 +149,7 @@ class TrcSource final : public FrameSource {
       return "TRC file version " + quoted(v) + " is not 1.0 .. 2.1";
     }
     if (const std::string_view v = value(";$STARTTIME="); !v.empty()) {
-      stats_.start_date.assign(v);  // days since 1899-12-30 (fractional), as written
+      stats_.start_date = start_date(v);
       return {};
     }
     if (const std::string_view v = value(";$COLUMNS="); !v.empty()) {
@@ -171,6 +176,27 @@ class TrcSource final : public FrameSource {
       return {};
     }
     return {};  // comments
+  }
+
+  /// $STARTTIME (days since 1899-12-30, fractional, the recorder's wall clock) as an ASC date line
+  /// says it ("Thu Jan 02 02:07:01.289 PM 2003"), so convert to ASC writes it back; "" when it is
+  /// not a number of days after 1970.
+  static std::string start_date(std::string_view v) {
+    const std::string text(v);
+    char* end = nullptr;
+    const double days = std::strtod(text.c_str(), &end);
+    constexpr double kUnixEpochDays = 25569.0;  // 1970-01-01
+    if (end == text.c_str() || *end != '\0' || !(days >= kUnixEpochDays && days < 2958466.0))
+      return {};
+    const long long ms = std::llround((days - kUnixEpochDays) * 86400000.0);
+    const std::time_t s = static_cast<std::time_t>(ms / 1000);
+    std::tm t{};
+    gmtime_r(&s, &t);
+    char head[64], tail[16], out[96];
+    std::strftime(head, sizeof head, "%a %b %d %I:%M:%S", &t);
+    std::strftime(tail, sizeof tail, "%p %Y", &t);
+    std::snprintf(out, sizeof out, "%s.%03lld %s", head, ms % 1000, tail);
+    return out;
   }
 
   const std::string_view* column(Column c) const {
