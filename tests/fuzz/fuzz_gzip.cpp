@@ -27,7 +27,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string plain(reinterpret_cast<const char*>(data), size);
   std::string gz(compressBound(static_cast<uLong>(size)) + 32, '\0');
   z_stream z{};
-  if (deflateInit2(&z, 1, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK) return 0;
+  // A 512-byte window and the smallest hash (memLevel 1): ~4 KB of deflate state instead of
+  // ~270 KB per run (allocation was most of a run's time); any window is valid gzip to inflate.
+  if (deflateInit2(&z, 1, Z_DEFLATED, 9 + 16, 1, Z_DEFAULT_STRATEGY) != Z_OK) return 0;
   z.next_in = const_cast<Bytef*>(data);
   z.avail_in = static_cast<uInt>(size);
   z.next_out = reinterpret_cast<Bytef*>(&gz[0]);
