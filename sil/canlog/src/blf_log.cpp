@@ -352,7 +352,11 @@ class BlfSource final : public FrameSource {
     const std::uint64_t stamp = u64(p + 24);
     const char* d = p + header_size;
     const std::size_t n = size - header_size;
-    out = LoggedFrame{};
+    // Field by field rather than out = LoggedFrame{}: iface keeps its buffer (no temporary string
+    // per frame).
+    out.direction = Direction::kNone;
+    out.frame = hal::CanFrame{};
+    out.raw_dlc = 0;
     // The largest time a text log can say (candump's and ASC's seconds have at most 11 digits).
     constexpr std::uint64_t kMaxTime_ns = 18446744072ULL * 1000000000ULL + 999999999ULL;
     const std::uint64_t unit = flags == kTimeTenMics ? 10000U : 1U;
@@ -433,7 +437,14 @@ class BlfSource final : public FrameSource {
         break;
       }
     }
-    out.iface = std::to_string(channel);
+    char digits[8];
+    std::size_t n_digits = 0;
+    do {  // the channel in decimal, without a std::string temporary
+      digits[n_digits++] = static_cast<char>('0' + channel % 10U);
+      channel /= 10U;
+    } while (channel != 0U);
+    out.iface.resize(n_digits);
+    for (std::size_t i = 0; i < n_digits; ++i) out.iface[i] = digits[n_digits - 1 - i];
     f.timestamp_us = out.time_us();
     return Parsed::kFrame;
   }
