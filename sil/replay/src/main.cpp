@@ -30,15 +30,6 @@ constexpr const char* kExit =
     "with "
     "--strict (decode), 2 usage or input error (the message names file and line).";
 
-bool read_log(const std::string& path, std::vector<sil::LoggedFrame>& frames) {
-  std::string error;
-  if (!sil::read_can_log(path, frames, error)) {
-    std::cerr << "sftc-replay: " << error << "\n";
-    return false;
-  }
-  return true;
-}
-
 /// A progress line on stderr for long logs, only when stderr is a terminal.
 class Progress {
  public:
@@ -216,7 +207,17 @@ int resim_command(ResimCli& c) {
 }
 
 int convert_command(const std::string& in_path, const std::string& out_path,
-                    const std::string& format) {
+                    const std::string& format, const std::vector<std::string>& maps) {
+  std::map<std::string, std::string> rename;  // --map: a log's channel "1" -> interface "can0"
+  for (const auto& m : maps) {
+    std::string key, value;
+    if (!split_key_value(m, key, value)) {
+      std::cerr << "sftc-replay convert: --map " << m
+                << ": expected CHANNEL=IFACE (e.g. 1=can0, or vcan0=2)\n";
+      return 2;
+    }
+    rename[key] = value;
+  }
   std::string error;
   auto source = sil::open_frame_source(in_path, error);
   if (!source) {
@@ -234,8 +235,17 @@ int convert_command(const std::string& in_path, const std::string& out_path,
   }
   Progress progress(*source);
   sil::LoggedFrame f;
+  bool first = true;
   while (source->next(f)) {
     progress.tick();
+    if (first) {  // the header (ASC date, TRC start) is read by the time the first frame is
+      first = false;
+      sink->set_start_date(source->stats().start_date);
+    }
+    if (!rename.empty()) {
+      const auto it = rename.find(f.iface);
+      if (it != rename.end()) f.iface = it->second;
+    }
     if (!sink->write(f)) {
       std::cerr << "sftc-replay convert: " << out_path << ": " << sink->error() << "\n";
       return 2;
@@ -246,6 +256,7 @@ int convert_command(const std::string& in_path, const std::string& out_path,
     std::cerr << "sftc-replay: " << source->error() << "\n";
     return 2;
   }
+  if (first) sink->set_start_date(source->stats().start_date);
   if (!sink->finish()) {
     std::cerr << "sftc-replay convert: " << out_path << ": " << sink->error() << "\n";
     return 2;
@@ -264,6 +275,8 @@ int info_command(const std::string& path) {
   std::size_t frames = 0, classic = 0, fd = 0, remote = 0, errors = 0;
   std::uint64_t first = 0, last = 0;
   std::map<std::string, std::size_t> ifaces;
+  std::string last_iface;
+  std::size_t* last_count = nullptr;
   sil::LoggedFrame f;
   Progress progress(*source);
   while (source->next(f)) {
@@ -279,7 +292,12 @@ int info_command(const std::string& path) {
     } else {
       ++classic;
     }
-    if (ifaces.size() < 64 || ifaces.count(f.iface) != 0) ++ifaces[f.iface];
+    if (last_count != nullptr && f.iface == last_iface) {  // the usual case: one map lookup less
+      ++*last_count;
+    } else if (ifaces.size() < 64 || ifaces.count(f.iface) != 0) {
+      last_count = &++ifaces[f.iface];
+      last_iface = f.iface;
+    }
   }
   progress.done();
   if (!source->error().empty()) {
@@ -294,6 +312,8 @@ int info_command(const std::string& path) {
   for (const auto& [name, n] : ifaces)
     list += (list.empty() ? "" : ", ") + name + " " + std::to_string(n);
   std::printf("  interfaces/channels: %s\n", list.c_str());
+  if (!source->stats().start_date.empty())
+    std::printf("  start: %s\n", source->stats().start_date.c_str());
   report_skipped(*source, "info");
   return 0;
 }
@@ -352,7 +372,7 @@ int main(int argc, char** argv) {
 
   std::string decode_log, dbc_path = std::string(SFTC_SOURCE_DIR) + "/sil/protocol/suspension.dbc",
                           format = "wide", decode_out;
-  bool absolute = false, strict = false;
+  bool absolute = false, strict = false, choices = false;
   auto* d = app.add_subcommand(
       "decode", "physical signal values through the DBC, as CSV (like cantools decode)");
   d->add_option("LOG", decode_log, "candump -L or ASC log (- = stdin)")->required();
@@ -361,6 +381,9 @@ int main(int argc, char** argv) {
                 "wide: t + a column per signal (default); long: t,id,message,signal,value")
       ->check(CLI::IsMember({"wide", "long"}));
   d->add_option("--out", decode_out, "CSV file (default stdout)");
+  d->add_flag("--choices", choices,
+              "a value's VAL_ name instead of the number where the DBC gives one (as cantools "
+              "decode)");
   d->add_flag("--absolute-time", absolute,
               "t as in the log instead of seconds since its first frame");
   d->add_flag("--strict", strict, "exit 1 if any frame could not be decoded");
@@ -376,6 +399,10 @@ int main(int argc, char** argv) {
       ->required();
   cv->add_option("--to", convert_format, "output format regardless of the name")
       ->check(CLI::IsMember({"candump", "asc", "blf"}));
+  std::vector<std::string> convert_maps;
+  cv->add_option("--map", convert_maps,
+                 "CHANNEL=IFACE, repeatable: rename a log's channel or interface (ASC/BLF/TRC "
+                 "channel 1=can0 for candump; can0=1 for ASC/BLF)");
 
   std::string info_log;
   auto* in = app.add_subcommand(
@@ -418,9 +445,13 @@ int main(int argc, char** argv) {
     if (skip_gaps >= 0) play.skip_gaps_s = skip_gaps;
     play.spin_s = spin_us * 1e-6;
     play.realtime = !no_realtime;
-    std::vector<sil::LoggedFrame> frames;
-    if (!read_log(play_log, frames)) return 2;
-    return replay::play(frames, play);
+    if (play_log == "-" && play.loops != 1) {
+      std::cerr << "sftc-replay play: --loop needs a log file (standard input cannot be read "
+                   "again)\n";
+      return 2;
+    }
+    return replay::play_stream(
+        [&](std::string& error) { return sil::open_frame_source(play_log, error); }, play);
   }
 
   if (*d) {
@@ -439,6 +470,7 @@ int main(int argc, char** argv) {
     replay::DecodeOptions o;
     o.format = format == "long" ? replay::CsvFormat::kLong : replay::CsvFormat::kWide;
     o.absolute_time = absolute;
+    o.choices = choices;
     std::ofstream file;
     if (!decode_out.empty()) {
       file.open(decode_out);
@@ -461,5 +493,5 @@ int main(int argc, char** argv) {
   }
 
   if (*in) return info_command(info_log);
-  return convert_command(convert_in, convert_out, convert_format);
+  return convert_command(convert_in, convert_out, convert_format, convert_maps);
 }

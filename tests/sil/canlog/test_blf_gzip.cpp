@@ -224,3 +224,67 @@ TEST_CASE("gzip input reads as the plain log", "[replay][gzip]") {
   read_all(gz.substr(0, gz.size() - 12), error);
   CHECK(error == "t.blf: gzip: the compressed data ends early (truncated file)");
 }
+
+// Property: without the adler32 check (raw inflate for speed) a corrupt container is still an
+// error at its byte offset: a bad zlib header, and a stream shorter or longer than the container's
+// declared uncompressed size.
+TEST_CASE("BLF: corrupt container caught without adler32", "[replay][blf]") {
+  std::vector<LoggedFrame> frames;
+  for (int i = 0; i < 50; ++i) frames.push_back(frame(1000000 + i * 1000, 0x100 + i, 8));
+  const std::string good = blf_of(frames);
+  constexpr std::size_t kContainer = 144, kPlain = kContainer + 16 + 8,
+                        kZlib = kContainer + 16 + 16;
+  REQUIRE(good.compare(kContainer, 4, "LOBJ") == 0);
+  std::string error;
+  REQUIRE(read_all(good, error).size() == frames.size());
+  REQUIRE(error.empty());
+
+  std::string bad_header = good;
+  bad_header[kZlib + 1] = static_cast<char>(bad_header[kZlib + 1] ^ 0x01);
+  read_all(bad_header, error);
+  CHECK(error.find("t.blf: byte 144: log container does not inflate") == 0);
+  CHECK(error.find("incorrect header check") != std::string::npos);
+
+  std::uint32_t plain = 0;
+  std::memcpy(&plain, &good[kPlain], 4);
+  std::string longer = good;
+  put32(longer, kPlain, plain + 1);  // the stream ends before the declared size
+  read_all(longer, error);
+  CHECK(error.find("t.blf: byte 144: log container does not inflate to its " +
+                   std::to_string(plain + 1)) == 0);
+  std::string shorter = good;
+  put32(shorter, kPlain, plain - 1);  // more data than declared
+  read_all(shorter, error);
+  CHECK(error.find("t.blf: byte 144: log container does not inflate to its " +
+                   std::to_string(plain - 1)) == 0);
+}
+
+// Property: a last container that ends inside an object yields no frame, only the error (a fuzz
+// find: the error path returned -1 from a bool function, i.e. "a frame", an empty one).
+TEST_CASE("BLF: object cut by the end of the last container is an error and no frame",
+          "[replay][blf]") {
+  std::string body(16, '\0');
+  put32(body, 4, 0x123);
+  body[3] = 8;
+  const std::string whole = object(1, 2, 1000, body + std::string(8, '\x55'));
+  std::string error;
+  const auto frames = read_all(stored_blf(whole.substr(0, 40)), error);
+  CHECK(frames.empty());
+  CHECK(error == "t.blf: byte 144: the last container ends inside an object (truncated file)");
+}
+
+// Property: a timestamp beyond what a 64-bit ns time (and a text log) can hold is an error, not a
+// wrapped-around time (a fuzz find: 2^64 - 1537 ns read as a time no candump line can say).
+TEST_CASE("BLF: a timestamp beyond 64-bit ns is an error", "[replay][blf]") {
+  std::string body(16, '\0');
+  put32(body, 4, 0x123);
+  std::string error;
+  read_all(stored_blf(object(1, 2, 18446744073709550079ULL, body)), error);
+  CHECK(error ==
+        "t.blf: object at byte 0 of the containers' data (container at file byte 144): timestamp "
+        "18446744073709550079 is beyond year 2554 (not a time)");
+  read_all(stored_blf(object(1, 1, 1844674407370955ULL, body)), error);  // 10 us units
+  CHECK(error.find("timestamp 1844674407370955 is beyond year 2554") != std::string::npos);
+  CHECK(read_all(stored_blf(object(1, 1, 184467440729ULL, body)), error).size() == 1);
+  CHECK(error.empty());
+}
