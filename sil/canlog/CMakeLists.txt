@@ -1,7 +1,9 @@
 # CAN log files and DBC files: host code about files, on the HAL's frame type only (also built alone
 # by tests/fuzz). Every format streams (frame_source: candump -L, Vector ASC and BLF, PEAK TRC,
 # gzip underneath); frame_sink writes candump, ASC and BLF.
-find_package(ZLIB REQUIRED)
+find_package(ZLIB REQUIRED)  # gzip input, BLF writing
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)  # BLF reading
 add_library(sftc_canlog
   src/candump_log.cpp
   src/asc_log.cpp
@@ -13,4 +15,4 @@ add_library(sftc_canlog
   src/trc_log.cpp
   src/frame_sink.cpp)
 target_include_directories(sftc_canlog PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sftc_canlog PUBLIC sftc_hal PRIVATE ZLIB::ZLIB sftc_warnings)
+target_link_libraries(sftc_canlog PUBLIC sftc_hal PRIVATE ZLIB::ZLIB PkgConfig::LIBDEFLATE sftc_warnings)

@@ -1,5 +1,6 @@
 #include "canlog/blf_log.hpp"
 
+#include <libdeflate.h>
 #include <zlib.h>
 
 #include <algorithm>
@@ -253,37 +254,23 @@ class BlfSource final : public FrameSource {
     return 2;
   }
 
-  /// A container's zlib stream into exactly `plain` bytes at dst. For speed the stream is inflated
-  /// raw (windowBits -15, one z_stream reset per container instead of uncompress()'s init and end)
-  /// after checking the 2-byte zlib header by hand, and the adler32 trailer is NOT checked: the
-  /// deflate data must end exactly at the container's declared uncompressed size instead (a
-  /// corrupt stream nearly always fails inflate itself or that size).
+  /// A container's zlib stream into exactly `plain` bytes at dst, with libdeflate (whole-buffer
+  /// decompression, 2-3x zlib's inflate; the zlib header and the adler32 trailer are checked), and
+  /// the data must fill the container's declared uncompressed size exactly.
   std::string inflate_container(const char* data, std::size_t size, char* dst, std::size_t plain) {
-    if (size < 2) return "no zlib header";
-    const auto cmf = static_cast<unsigned char>(data[0]), flg = static_cast<unsigned char>(data[1]);
-    if ((cmf & 0x0FU) != 8U || (cmf >> 4U) > 7U || (cmf * 256U + flg) % 31U != 0U ||
-        (flg & 0x20U) != 0U)
-      return "incorrect header check";
-    if (!z_ready_) {
-      if (inflateInit2(&z_, -15) != Z_OK) return "cannot initialise";
-      z_ready_ = true;
-    } else if (inflateReset(&z_) != Z_OK) {
-      return "cannot reset";
-    }
-    z_.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data + 2));
-    z_.avail_in = static_cast<uInt>(size - 2);
-    z_.next_out = reinterpret_cast<Bytef*>(dst);
-    z_.avail_out = static_cast<uInt>(plain);
-    const int rc = inflate(&z_, Z_FINISH);
-    if (rc == Z_STREAM_END) return z_.total_out == plain ? std::string() : "size differs";
-    if (rc == Z_BUF_ERROR && z_.avail_out == 0) return "more data than the size";
-    if (rc == Z_BUF_ERROR) return "the stream ends early";
-    return z_.msg != nullptr ? z_.msg : zError(rc);
+    if (inflater_ == nullptr) inflater_ = libdeflate_alloc_decompressor();
+    if (inflater_ == nullptr) return "cannot allocate the decompressor";
+    std::size_t produced = 0;
+    const libdeflate_result rc =
+        libdeflate_zlib_decompress(inflater_, data, size, dst, plain, &produced);
+    if (rc == LIBDEFLATE_INSUFFICIENT_SPACE) return "more data than the size";
+    if (rc != LIBDEFLATE_SUCCESS) return "corrupt zlib stream (bad header, data or checksum)";
+    return produced == plain ? std::string() : "size differs";
   }
 
  public:
   ~BlfSource() override {
-    if (z_ready_) inflateEnd(&z_);
+    if (inflater_ != nullptr) libdeflate_free_decompressor(inflater_);
   }
   BlfSource(const BlfSource&) = delete;
   BlfSource& operator=(const BlfSource&) = delete;
@@ -483,8 +470,7 @@ class BlfSource final : public FrameSource {
   std::uint64_t inner_base_ = 0;  ///< offset of inner_[0] in all containers' data
   std::uint64_t container_offset_ = 0;
   std::string error_detail_;
-  z_stream z_{};  ///< reused for every container (inflateReset)
-  bool z_ready_ = false;
+  libdeflate_decompressor* inflater_ = nullptr;  ///< reused for every container
 };
 
 std::size_t put_u16(std::uint8_t* p, std::uint16_t v) {

@@ -225,10 +225,9 @@ TEST_CASE("gzip input reads as the plain log", "[replay][gzip]") {
   CHECK(error == "t.blf: gzip: the compressed data ends early (truncated file)");
 }
 
-// Property: without the adler32 check (raw inflate for speed) a corrupt container is still an
-// error at its byte offset: a bad zlib header, and a stream shorter or longer than the container's
-// declared uncompressed size.
-TEST_CASE("BLF: corrupt container caught without adler32", "[replay][blf]") {
+// Property: a corrupt container is an error at its byte offset: a bad zlib header, and a stream
+// shorter or longer than the container's declared uncompressed size.
+TEST_CASE("BLF: corrupt container is an error at its byte offset", "[replay][blf]") {
   std::vector<LoggedFrame> frames;
   for (int i = 0; i < 50; ++i) frames.push_back(frame(1000000 + i * 1000, 0x100 + i, 8));
   const std::string good = blf_of(frames);
@@ -243,7 +242,7 @@ TEST_CASE("BLF: corrupt container caught without adler32", "[replay][blf]") {
   bad_header[kZlib + 1] = static_cast<char>(bad_header[kZlib + 1] ^ 0x01);
   read_all(bad_header, error);
   CHECK(error.find("t.blf: byte 144: log container does not inflate") == 0);
-  CHECK(error.find("incorrect header check") != std::string::npos);
+  CHECK(error.find("corrupt zlib stream") != std::string::npos);
 
   std::uint32_t plain = 0;
   std::memcpy(&plain, &good[kPlain], 4);
