@@ -135,6 +135,7 @@ int campaign_command(const CampaignOptions& o) {
   const auto seeds_for = [&](const std::string& scenario) -> int {
     if (o.quick) return 3;
     if (o.seeds) return *o.seeds;
+    if (builtin_scenario(scenario)->road_seeded) return 3;  // three road seeds
     return scenario == "synchronous-faults" ? 50 : 10;
   };
 
@@ -157,21 +158,35 @@ int campaign_command(const CampaignOptions& o) {
     }
   }
 
-  std::vector<Job> phase1, phase2, phase3;
+  std::vector<Job> phase1, phase2, phase2b, phase3;
   std::map<std::string, Scenario> scenarios;
-  for (const char* const* n = builtin_scenario_names(); *n != nullptr; ++n) {
-    if (!wanted(o.scenarios, *n, "nominal")) continue;
-    const Scenario sc = *builtin_scenario(*n);
-    scenarios[*n] = sc;
+  std::vector<std::string> names;
+  for (const char* const* n = builtin_scenario_names(); *n != nullptr; ++n) names.emplace_back(*n);
+  for (const char* const* n = builtin_road_scenario_names(); *n != nullptr; ++n)
+    names.emplace_back(*n);
+  const auto road_wanted = [&](const std::string& n) {
+    return std::find(o.scenarios.begin(), o.scenarios.end(), n) != o.scenarios.end() ||
+           (o.roads && std::find(names.begin(), names.end(), n) != names.end());
+  };
+  for (const std::string& n : names) {
+    const Scenario sc = *builtin_scenario(n);
+    const bool road = is_road_scenario(sc);
+    if (road ? !road_wanted(n) : !wanted(o.scenarios, n, "nominal")) continue;
+    // --roads alone keeps the paper's scenarios; --roads with --scenarios adds the roads to them.
+    scenarios[n] = sc;
     std::vector<std::uint64_t> seeds{0};
-    if (sc.uncertain) {
+    if (is_seeded(sc)) {
       seeds.clear();
-      for (int s = 1; s <= seeds_for(*n); ++s) seeds.push_back(static_cast<std::uint64_t>(s));
+      for (int s = 1; s <= seeds_for(n); ++s) seeds.push_back(static_cast<std::uint64_t>(s));
     }
     for (const std::string& c : controller_variant_names()) {
-      if (!wanted(o.controllers, c, "passive")) continue;
+      if (!wanted(o.controllers, c, "passive") && !(road && c == kConventional)) continue;
       for (std::uint64_t s : seeds) {
-        auto& phase = sc.name == "nominal" ? phase1 : (c == "passive" ? phase2 : phase3);
+        // A road scenario's conventional run is a reference too (the ride criteria's ratios).
+        auto& phase = sc.name == "nominal"           ? phase1
+                      : c == "passive"               ? phase2
+                      : (road && c == kConventional) ? phase2b
+                                                     : phase3;
         phase.push_back({c, sc.name, s});
       }
     }
@@ -189,7 +204,7 @@ int campaign_command(const CampaignOptions& o) {
               << ": cannot clear: " << ec.message() << "\n";
     return 2;
   }
-  const std::size_t total = phase1.size() + phase2.size() + phase3.size();
+  const std::size_t total = phase1.size() + phase2.size() + phase2b.size() + phase3.size();
   std::fprintf(stderr, "campaign: %zu runs on %u threads -> %s\n", total, jobs, o.out_dir.c_str());
   Progress progress(total);
   std::mutex mutex;
@@ -197,16 +212,30 @@ int campaign_command(const CampaignOptions& o) {
   std::vector<std::string> errors;
   std::map<std::string, RunResult> nominal_runs;                     // by controller
   std::map<std::pair<std::string, std::uint64_t>, Metrics> passive;  // by scenario, seed
+  using RideMap = std::map<std::pair<std::string, std::uint64_t>, RideResults>;
+  RideMap locked_ride, conventional_ride;  // the road scenarios' reference cars
+  const auto ride_refs = [&](const Job& j) {
+    RideReferences refs;
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (const auto it = locked_ride.find({j.scenario, j.seed}); it != locked_ride.end())
+      refs.locked = it->second;
+    if (const auto it = conventional_ride.find({j.scenario, j.seed}); it != conventional_ride.end())
+      refs.conventional = it->second;
+    return refs;
+  };
 
   const auto experiment = [&](const Job& j) {
     return make_experiment(scenarios.at(j.scenario), j.controller, j.seed == 0 ? 1 : j.seed,
                            o.tau_s, o.period_s, {});
   };
+  const auto run_dir = [&](const Job& j) {
+    return fs::path(o.out_dir) / "runs" / j.controller / j.scenario /
+           ("seed-" + std::to_string(j.seed));
+  };
   const auto finish = [&](const Job& j, const Experiment& e, const RunResult& run,
                           const Metrics& pm, const RunResult* nominal) {
-    const RunRecord rec = make_record(e, run, pm, nominal);
-    const fs::path dir = fs::path(o.out_dir) / "runs" / j.controller / j.scenario /
-                         ("seed-" + std::to_string(j.seed));
+    const RunRecord rec = make_record(e, run, pm, nominal, ride_refs(j));
+    const fs::path dir = run_dir(j);
     write_run_files(dir.string(), rec, j.seed <= 1 ? &run.trace : nullptr);
     const std::lock_guard<std::mutex> lock(mutex);
     records.push_back(rec);
@@ -245,7 +274,8 @@ int campaign_command(const CampaignOptions& o) {
     return 2;
   }
 
-  // Phase 2: passive everywhere else. Phase 3: the controllers.
+  // Phase 2: passive everywhere else; 2b: the conventional car on the road scenarios (the two ride
+  // references). Phase 3: the controllers.
   const auto run_phase = [&](const std::vector<Job>& phase, bool is_passive) {
     parallel_for(phase.size(), jobs, [&](std::size_t i) {
       const Job& j = phase[i];
@@ -253,6 +283,11 @@ int campaign_command(const CampaignOptions& o) {
         const Experiment e = experiment(j);
         RunResult run = run_in_process(run_config(e));
         Metrics pm;
+        if (run.ride) {
+          const std::lock_guard<std::mutex> lock(mutex);
+          if (is_passive) locked_ride[{j.scenario, j.seed}] = *run.ride;
+          if (j.controller == kConventional) conventional_ride[{j.scenario, j.seed}] = *run.ride;
+        }
         if (is_passive) {
           pm = compute_metrics(run.trace);
           const std::lock_guard<std::mutex> lock(mutex);
@@ -268,6 +303,18 @@ int campaign_command(const CampaignOptions& o) {
     });
   };
   run_phase(phase2, true);
+  run_phase(phase2b, false);
+  // The locked car's records learn their conventional reference now that it has run.
+  for (RunRecord& rec : records) {
+    if (rec.controller != "passive" || !rec.ride) continue;
+    const Job j{rec.controller, rec.scenario, rec.seed ? *rec.seed : 0};
+    rec.ride_conventional = ride_refs(j).conventional;
+    try {
+      write_run_files(run_dir(j).string(), rec, nullptr);
+    } catch (const std::exception& e) {
+      errors.push_back(j.controller + "/" + j.scenario + ": " + e.what());
+    }
+  }
   run_phase(phase3, false);
 
   CampaignInfo info;

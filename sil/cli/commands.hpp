@@ -35,6 +35,7 @@ struct CampaignOptions {
   /// Subsets (empty = all). nominal and passive always run: they are every run's references.
   std::vector<std::string> scenarios, controllers;
   bool quick = false;  ///< 3 seeds
+  bool roads = false;  ///< also every built-in road scenario
   bool plots = true;
   bool require_plots = false;
 };

@@ -18,6 +18,9 @@ std::string scenario_names() {
   std::string s;
   for (const char* const* n = builtin_scenario_names(); *n != nullptr; ++n)
     s += (s.empty() ? "" : ", ") + std::string(*n);
+  s += "; road scenarios:";
+  for (const char* const* n = builtin_road_scenario_names(); *n != nullptr; ++n)
+    s += " " + std::string(*n);
   return s;
 }
 
@@ -43,7 +46,9 @@ std::string run_footer() {
          wrapped(scenario_file_keys(), "  ") + "\n\nControllers: " + controller_variant_list() +
          " (apid-smc = the product law with fault handling; apid-smc-realloc = rho-hat "
          "re-allocation only;"
-         " apid-smc-nofa = the paper's law with the ECU guards, no fault handling).\n"
+         " apid-smc-nofa = the paper's law with the ECU guards, no fault handling; passive = "
+         "locked struts (paper's passive), u = 0 with closed spools; conventional = the same car "
+         "with its actuators removed, springs and dampers only).\n"
          "Controller parameter keys (--set key=value, [gains] in a scenario file):\n" +
          wrapped(controller_param_keys(), "  ") +
          "\n\nOutputs: DIR/trace.csv (every 1 ms), DIR/metrics.json; summary table on stdout.\n" +
@@ -93,6 +98,10 @@ int main(int argc, char** argv) {
                 "sensor emulation: off or datasheet (noise of a production sensor set, README "
                 "\"Sensor emulation\"); default: the scenario's [sensors], else off")
       ->check(CLI::IsMember({"off", "datasheet"}));
+  r->add_option("--road", run.road,
+                "replace the scenario's road: TYPE[:CLASS][,key=value...] with the [road] keys, "
+                "e.g. iso8608:C, iso8608:D,speed_mps=30, bump,height_m=0.08,track=left, "
+                "profile,file=road.csv (any road but paper turns bump stops and tyre lift-off on)");
   r->add_option("--bus", run.bus,
                 "run over CAN in lockstep: 'inproc' (in-memory bus, every signal through the DBC "
                 "codec), 'udp:PORT' (sftc-plant and sftc-ecu over the loopback transport) or a "
@@ -136,6 +145,9 @@ int main(int argc, char** argv) {
   c->add_option("--controllers", campaign.controllers,
                 "only these controllers (passive always runs)")
       ->delimiter(',');
+  c->add_flag("--roads", campaign.roads,
+              "add every built-in road scenario (iso-a-10 ... bump-left-10; 3 road seeds, "
+              "--seeds overrides) to the paper's, or to --scenarios");
   c->add_option("--jobs", campaign.jobs, "worker threads (default: hardware concurrency)");
   c->add_option("--tau", campaign.tau_s, "spool time constant [s] (default 1/30)");
   c->add_option("--period", campaign.period_s, "control period [s] (default 1e-3)");

@@ -32,6 +32,7 @@ std::vector<std::string> child_args(const RunOptions& o, const Experiment& e) {
   a.insert(a.end(), {"--period", buf});
   for (const auto& s : o.sets) a.insert(a.end(), {"--set", s});
   if (o.sensors) a.insert(a.end(), {"--sensors", *o.sensors});
+  if (o.road) a.insert(a.end(), {"--road", *o.road});
   return a;
 }
 
@@ -53,11 +54,16 @@ int run_command(const RunOptions& o) {
 
   const std::string out_dir =
       o.out_dir ? *o.out_dir : "out/run/" + e.scenario.name + "-" + e.controller;
-  RunResult run, passive, nominal;
+  RunResult run, passive, nominal, conventional;
   const bool faults = e.scenario.faults.any_fault();
+  // A road scenario's ride criteria are also given as ratios to the conventional car.
+  const bool road = is_road_scenario(e.scenario);
   try {
     auto passive_f =
         std::async(std::launch::async, [&] { return run_in_process(passive_config(e)); });
+    auto conventional_f = std::async(road ? std::launch::async : std::launch::deferred, [&] {
+      return road ? run_in_process(conventional_config(e)) : RunResult{};
+    });
     auto nominal_f = std::async(faults ? std::launch::async : std::launch::deferred, [&] {
       return faults ? run_in_process(nominal_config(e)) : RunResult{};
     });
@@ -81,6 +87,7 @@ int run_command(const RunOptions& o) {
     }
     passive = passive_f.get();
     nominal = nominal_f.get();
+    conventional = conventional_f.get();
   } catch (
       const std::invalid_argument& err) {  // e.g. a period that is no multiple of the plant step
     std::cerr << "error: " << err.what() << "\n";
@@ -88,7 +95,8 @@ int run_command(const RunOptions& o) {
   }
 
   const RunRecord record =
-      make_record(e, run, compute_metrics(passive.trace), faults ? &nominal : nullptr);
+      make_record(e, run, compute_metrics(passive.trace), faults ? &nominal : nullptr,
+                  {passive.ride, conventional.ride});
   const std::string& dir = out_dir;
   try {
     write_run_files(dir, record, &run.trace);

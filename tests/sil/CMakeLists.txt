@@ -1,4 +1,6 @@
 # SIL tests, mirroring sil/: the CAN log readers, the experiment model, the bus, replay.
+set(SFTC_PAPER_BASELINE_TRACE /work/baseline/before/inproc/trace.csv CACHE FILEPATH
+    "trace.csv of synchronous-faults/apid-smc recorded before the road work (test skipped if absent)")
 set(sftc_dbc ${PROJECT_SOURCE_DIR}/sil/protocol/suspension.dbc)
 
 # The DBC reader against tests/firmware/protocol/dbc_reader.py on the fixture and our DBC.
@@ -30,7 +32,8 @@ catch_discover_tests(sftc_canlog_tests)
 add_executable(sftc_experiment_tests
   experiment/test_metrics.cpp
   experiment/test_scenario_sensors.cpp
-  experiment/test_ride_criteria.cpp)
+  experiment/test_ride_criteria.cpp
+  experiment/test_road_scenarios.cpp)
 target_link_libraries(sftc_experiment_tests PRIVATE sftc_experiment sftc_catch_main sftc_warnings)
 catch_discover_tests(sftc_experiment_tests)
 
@@ -50,6 +53,13 @@ add_test(NAME sil_realtime_mode_runs_the_loop_on_the_wall_clock
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bus/realtime_run.sh $<TARGET_FILE:sftc-sil>
           ${Python3_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/realtime_run)
 set_tests_properties(sil_realtime_mode_runs_the_loop_on_the_wall_clock PROPERTIES LABELS bus)
+
+# The paper's scenarios are untouched by the road work: trace.csv byte for byte as recorded before
+# it (skipped, exit 77, where the baseline is not on this machine).
+add_test(NAME sil_paper_trace_is_byte_identical_to_baseline
+  COMMAND sh -c "test -f \"$1\" || exit 77; \"$0\" run --scenario synchronous-faults --controller apid-smc --out \"$2\" >/dev/null && cmp \"$2/trace.csv\" \"$1\""
+          $<TARGET_FILE:sftc-sil> ${SFTC_PAPER_BASELINE_TRACE} ${CMAKE_CURRENT_BINARY_DIR}/paper_baseline)
+set_tests_properties(sil_paper_trace_is_byte_identical_to_baseline PROPERTIES SKIP_RETURN_CODE 77)
 
 # Degradation on the bus: plant and ECU processes with sftc-can-proxy injecting each fault.
 add_executable(sftc_bus_degradation_tests bus/test_bus_degradation.cpp)

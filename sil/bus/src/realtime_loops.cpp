@@ -101,10 +101,7 @@ RunResult run_plant_realtime(const RunConfig& config, hal::CanPort& port,
   const Scenario& sc = config.scenario;
   RunResult result;
   result.true_vehicle = true_vehicle(sc, config.seed, config.controller.vehicle.spool_tau_s);
-  plant::RoadOptions road = sc.road;
-  // The road's speed is the one source of the time base and of the rear delay.
-  road.set_kinematics(road.speed_mps, result.true_vehicle.wheelbase_m());
-  plant::Plant plant(result.true_vehicle, road, sc.plant);
+  plant::Plant plant(result.true_vehicle, run_road(sc, config.seed, result.true_vehicle), sc.plant);
   plant::SensorModel sensors(sc.sensors, config.seed,
                              static_cast<double>(config.controller.period_s));
   const bool sensed = sc.sensors.enabled();

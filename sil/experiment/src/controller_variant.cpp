@@ -5,9 +5,19 @@
 namespace sftc::sil {
 
 const std::vector<std::string>& controller_variant_names() {
-  static const std::vector<std::string> names{"passive", "smc", "apid-smc", "apid-smc-realloc",
-                                              "apid-smc-nofa"};
+  static const std::vector<std::string> names{"passive",  "conventional",     "smc",
+                                              "apid-smc", "apid-smc-realloc", "apid-smc-nofa"};
   return names;
+}
+
+bool actuators_removed(const std::string& variant) {
+  return variant == kConventional;
+}
+
+std::string controller_variant_label(const std::string& variant) {
+  if (variant == "passive") return "locked struts (paper's passive)";
+  if (variant == kConventional) return "conventional (actuators removed)";
+  return variant;
 }
 
 std::string controller_variant_list() {
@@ -30,6 +40,10 @@ std::optional<fw::ControllerParams> controller_variant(const std::string& name,
     p.faults.follow_dead_corner = false;
     p.faults.schedule_smc_gains = false;
     return p;
+  }
+  if (name == kConventional) {
+    // The plant runs without actuators (run_config); the controller underneath commands nothing.
+    return default_controller_params(fw::ControllerKind::kPassive, spool_tau_s);
   }
   fw::ControllerKind kind{};
   if (!parse_controller_kind(name, kind)) return std::nullopt;

@@ -80,6 +80,7 @@ Scenario nominal_reference(const Scenario& scenario) {
 RunConfig run_config(const Experiment& e) {
   RunConfig c;
   c.scenario = e.scenario;
+  c.scenario.plant.actuators_removed = actuators_removed(e.controller);
   c.controller = e.params;
   c.seed = e.seed;
   return c;
@@ -88,7 +89,16 @@ RunConfig run_config(const Experiment& e) {
 RunConfig passive_config(const Experiment& e) {
   RunConfig c = run_config(e);
   double period = e.period_s;
+  c.scenario.plant.actuators_removed = false;
   c.controller = make_controller_params("passive", e.tau_s, period, {});
+  return c;
+}
+
+RunConfig conventional_config(const Experiment& e) {
+  RunConfig c = run_config(e);
+  double period = e.period_s;
+  c.scenario.plant.actuators_removed = true;
+  c.controller = make_controller_params(kConventional, e.tau_s, period, {});
   return c;
 }
 
@@ -99,11 +109,14 @@ RunConfig nominal_config(const Experiment& e) {
 }
 
 RunRecord make_record(const Experiment& e, const RunResult& run, const Metrics& passive,
-                      const RunResult* nominal) {
+                      const RunResult* nominal, const RideReferences& ride_refs) {
   RunRecord r;
   r.scenario = e.scenario.name;
   r.controller = e.controller;
-  if (e.scenario.uncertain) r.seed = e.seed;
+  if (is_seeded(e.scenario)) r.seed = e.seed;
+  r.ride = run.ride;
+  r.ride_locked = ride_refs.locked;
+  r.ride_conventional = ride_refs.conventional;
   r.tau_s = e.tau_s;
   r.period_s = e.period_s;
   r.duration_s = e.scenario.duration_s;

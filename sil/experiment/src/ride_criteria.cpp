@@ -121,6 +121,10 @@ void RideCriteria::add(const RideSample& s, double dt_s) {
     if (c.tyre_force_n[e] <= 0.0) unloaded_s_[i] += dt_s;
     travel_sq_[i] += c.deflection_m[e] * c.deflection_m[e] * dt_s;
     travel_peak_[i] = std::max(travel_peak_[i], std::abs(c.deflection_m[e]));
+    const double bin = std::floor((c.deflection_m[e] + kTravelHistogramHalfRange_m) /
+                                  (2.0 * kTravelHistogramHalfRange_m) * kTravelBins);
+    const double last = static_cast<double>(kTravelBins - 1);
+    if (std::isfinite(bin)) ++histogram_[static_cast<std::size_t>(std::clamp(bin, 0.0, last))];
     force_sq_[i] += c.actuator_force_n[e] * c.actuator_force_n[e] * dt_s;
     power_w += s.supply_pressure_pa * std::abs(c.valve_flow_m3ps[e]);
   }
@@ -133,6 +137,7 @@ void RideCriteria::add(const RideSample& s, double dt_s) {
 RideResults RideCriteria::results() const {
   RideResults r;
   r.duration_s = time_s_;
+  r.travel_histogram = histogram_;
   if (time_s_ <= 0.0) return r;
   const auto rms = [&](double sq) { return std::sqrt(sq / time_s_); };
   r.wk_rms_cg_mps2 = rms(sq_cg_);
@@ -148,6 +153,7 @@ RideResults RideCriteria::results() const {
     r.actuator_force_rms_n[i] = rms(force_sq_[i]);
   }
   r.bump_stop_contacts = contacts_;
+  r.travel_histogram = histogram_;
   r.power_mean_w = energy_j_ / time_s_;
   r.power_peak_w = power_peak_w_;
   return r;
@@ -174,6 +180,17 @@ std::vector<std::pair<std::string, double>> flatten(const RideResults& r) {
   for (std::size_t i = 0; i < 4; ++i) contacts[i] = static_cast<double>(r.bump_stop_contacts[i]);
   per_corner("bump_stop_contacts", contacts);
   per_corner("actuator_force_rms_n", r.actuator_force_rms_n);
+  // The worst corner (the sum for contacts): the one-number columns of the reports.
+  const auto worst = [](const PerCornerD& v) { return *std::max_element(v.begin(), v.end()); };
+  double contacts_total = 0.0;
+  for (double c : contacts) contacts_total += c;
+  out.insert(out.end(), {{"dtl_rms_max", worst(r.dtl_rms)},
+                         {"dtl_peak_max", worst(r.dtl_peak)},
+                         {"lift_off_fraction_max", worst(r.lift_off_fraction)},
+                         {"travel_rms_max_m", worst(r.travel_rms_m)},
+                         {"travel_peak_max_m", worst(r.travel_peak_m)},
+                         {"bump_stop_contacts_total", contacts_total},
+                         {"actuator_force_rms_max_n", worst(r.actuator_force_rms_n)}});
   return out;
 }
 

@@ -82,9 +82,17 @@ Experiment resolve_experiment(const RunOptions& o) {
     else
       throw UsageError("--sensors must be off or datasheet, got '" + *o.sensors + "'");
   }
+  std::optional<std::uint64_t> road_seed;
+  if (o.road) {
+    try {
+      apply_road_spec(*o.road, scenario, road_seed);
+    } catch (const ScenarioFileError& err) {
+      throw UsageError(err.what());
+    }
+  }
   ParamOverrides overrides = sf.gains;
   for (auto& kv : parse_sets(o.sets)) overrides.push_back(std::move(kv));
-  const std::uint64_t seed = o.seed ? *o.seed : (sf.seed ? *sf.seed : 1);
+  const std::uint64_t seed = o.seed ? *o.seed : (road_seed ? *road_seed : (sf.seed ? *sf.seed : 1));
   try {
     return make_experiment(scenario, controller, seed, o.tau_s, o.period_s, overrides);
   } catch (const std::invalid_argument& err) {

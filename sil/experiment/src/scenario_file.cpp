@@ -13,6 +13,7 @@
 
 #include "experiment/controller_config.hpp"
 #include "experiment/controller_variant.hpp"
+#include "plant/road_profile_csv.hpp"
 
 namespace sftc::sil {
 namespace {
@@ -24,14 +25,19 @@ const std::map<std::string, std::vector<std::string>>& sections() {
   static const std::map<std::string, std::vector<std::string>> s{
       {"",
        {"name", "description", "duration_s", "controller", "road", "uncertainty", "faults", "plant",
-        "gains", "sensors"}},
+        "gains", "sensors", "ride"}},
       {"sensors",
        {"preset", "pressure_fr", "pressure_fl", "pressure_rr", "pressure_rl", "heave", "heave_rate",
         "pitch", "pitch_rate", "roll", "roll_rate"}},
-      {"road", {"enabled", "omega_scale"}},
+      {"road",
+       {"enabled", "omega_scale", "type", "speed_mps", "class", "gd_n0", "waviness", "seed", "band",
+        "tracks", "fade_in_m", "file", "height_m", "length_m", "start_m", "track"}},
+      {"ride", {"seat_x_m", "seat_y_m"}},
       {"uncertainty", {"enabled", "spread", "tyre_spread", "seed"}},
       {"faults", {"fr", "fl", "rr", "rl", "preset"}},
-      {"plant", {"step_s", "reverse_flow"}},
+      {"plant",
+       {"step_s", "reverse_flow", "bump_stop", "travel_limit_m", "bump_stop_stiffness_n_per_m",
+        "tyre_lift_off"}},
   };
   return s;
 }
@@ -73,6 +79,178 @@ std::string show(double v) {
 class Reader {
  public:
   explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  // [road] (README "Scenario files"): type = "paper" | "iso8608" | "bump" | "pothole" | "step" |
+  // "speed_bump" | "profile" and the keys of that type.
+  void road(const toml::table& t, Scenario& sc, ScenarioFile& sf) const {
+    plant::RoadOptions& r = sc.road;
+    if (const auto* n = t.get("enabled")) r.enabled = boolean("road.enabled", *n);
+    std::string type = "paper";
+    const toml::node* type_node = t.get("type");
+    if (type_node != nullptr) {
+      const std::string expected =
+          "\"paper\", \"iso8608\", \"bump\", \"pothole\", \"step\", \"speed_bump\" or "
+          "\"profile\"";
+      type = string("road.type", *type_node, expected);
+      if (type != "paper" && type != "iso8608" && type != "bump" && type != "pothole" &&
+          type != "step" && type != "speed_bump" && type != "profile") {
+        fail(type_node->source(), "'road.type' must be " + expected + ", got '" + type + "'");
+      }
+    }
+    const bool event =
+        type == "bump" || type == "pothole" || type == "step" || type == "speed_bump";
+    // Keys that belong to one type only.
+    const std::vector<std::pair<std::string, std::vector<std::string>>> owners{
+        {"omega_scale", {"paper"}},
+        {"class", {"iso8608"}},
+        {"gd_n0", {"iso8608"}},
+        {"waviness", {"iso8608"}},
+        {"seed", {"iso8608"}},
+        {"band", {"iso8608"}},
+        {"tracks", {"iso8608"}},
+        {"fade_in_m", {"iso8608", "profile"}},
+        {"file", {"profile"}},
+        {"height_m", {"bump", "pothole", "step", "speed_bump"}},
+        {"length_m", {"bump", "pothole", "step", "speed_bump"}},
+        {"start_m", {"bump", "pothole", "step", "speed_bump"}},
+        {"track", {"bump", "pothole", "step", "speed_bump"}},
+    };
+    for (const auto& [key, types] : owners) {
+      const toml::node* n = t.get(key);
+      if (n == nullptr || std::find(types.begin(), types.end(), type) != types.end()) continue;
+      fail(n->source(), "'road." + key + "' applies to type = " + join(types) +
+                            " only, not to type = \"" + type + "\"");
+    }
+    if (const auto* n = t.get("speed_mps")) {
+      r.speed_mps = number("road.speed_mps", *n, 0.0, 200.0, true, "a speed in m/s in (0, 200]");
+    }
+    if (const auto* n = t.get("fade_in_m")) {
+      r.fade_in_m = number("road.fade_in_m", *n, 0.0, 1e6, false, "a distance in m >= 0");
+    }
+    if (type == "paper") {
+      if (const auto* n = t.get("omega_scale")) {
+        const std::string expected = "\"pi\", \"one\" or a number > 0";
+        if (n->is_string()) {
+          const std::string s = *n->value<std::string>();
+          if (s == "pi")
+            r.omega_scale = kPi;
+          else if (s == "one")
+            r.omega_scale = 1.0;
+          else
+            fail(n->source(), "'road.omega_scale' must be " + expected + ", got '" + s + "'");
+        } else {
+          r.omega_scale = number("road.omega_scale", *n, 0.0, 1e6, true, expected);
+        }
+      }
+    } else if (type == "iso8608") {
+      r.type = plant::RoadType::kIso8608;
+      sc.road_seeded = true;
+      const toml::node* cls = t.get("class");
+      const toml::node* gd = t.get("gd_n0");
+      if (cls != nullptr && gd != nullptr) {
+        fail(gd->source(), "'road.gd_n0' and 'road.class' both give Gd(n0); give one");
+      }
+      if (cls != nullptr) {
+        const std::string c = string("road.class", *cls, "a class \"A\" … \"H\"");
+        const auto g = c.size() == 1 ? plant::iso8608_class_gd_n0(c[0]) : std::nullopt;
+        if (!g) fail(cls->source(), "'road.class' must be a class \"A\" … \"H\", got '" + c + "'");
+        r.iso8608.gd_n0_m3 = *g;
+      }
+      if (gd != nullptr) {
+        r.iso8608.gd_n0_m3 = number("road.gd_n0", *gd, 0.0, 1.0, true, "Gd(n0) in m^3 in (0, 1]");
+      }
+      if (const auto* n = t.get("waviness")) {
+        r.iso8608.waviness = number("road.waviness", *n, 0.0, 10.0, true, "a number in (0, 10]");
+      }
+      if (const auto* n = t.get("seed")) {
+        if (!n->is_integer()) wrong("road.seed", *n, "an integer >= 0");
+        if (*n->value<std::int64_t>() < 0) {
+          fail(n->source(), "'road.seed' must be an integer >= 0, got " +
+                                std::to_string(*n->value<std::int64_t>()));
+        }
+        sf.seed = static_cast<std::uint64_t>(*n->value<std::int64_t>());
+      }
+      if (const auto* n = t.get("band")) {
+        const std::string expected = "[n_lo, n_hi] in cycle/m with 0 < n_lo < n_hi <= 100";
+        const toml::array* a = n->as_array();
+        if (a == nullptr || a->size() != 2) wrong("road.band", *n, expected);
+        const double lo = number("road.band[0]", *a->get(0), 0.0, 100.0, true, expected);
+        const double hi = number("road.band[1]", *a->get(1), 0.0, 100.0, true, expected);
+        if (!(lo < hi)) {
+          fail(n->source(),
+               "'road.band' must be " + expected + ", got [" + show(lo) + ", " + show(hi) + "]");
+        }
+        r.iso8608.band_low_cpm = lo;
+        r.iso8608.band_high_cpm = hi;
+      }
+      if (const auto* n = t.get("tracks")) {
+        const std::string expected = "\"independent\" or \"coherent\"";
+        const std::string v = string("road.tracks", *n, expected);
+        if (v == "independent")
+          r.iso8608.tracks = plant::TrackCoherence::kIndependent;
+        else if (v == "coherent")
+          r.iso8608.tracks = plant::TrackCoherence::kCoherent;
+        else
+          fail(n->source(), "'road.tracks' must be " + expected + ", got '" + v + "'");
+      }
+    } else if (type == "profile") {
+      r.type = plant::RoadType::kProfile;
+      const toml::node* n = t.get("file");
+      if (n == nullptr) {
+        fail(type_node->source(),
+             "type = \"profile\" needs 'road.file' (a CSV distance_m,left_m,right_m, relative "
+             "to the scenario file)");
+      }
+      const std::string file =
+          string("road.file", *n, "a file name (relative to the scenario file)");
+      std::filesystem::path path(file);
+      if (path.is_relative()) path = std::filesystem::path(file_).parent_path() / path;
+      try {
+        r.profile =
+            std::make_shared<const plant::TrackTable>(plant::load_road_profile_csv(path.string()));
+      } catch (const plant::RoadFileError& err) {
+        fail(n->source(), std::string("'road.file': ") + err.what());
+      }
+    } else if (event) {
+      r.type = plant::RoadType::kFlat;
+      plant::RoadEvent e;
+      e.kind = type == "bump"      ? plant::RoadEventKind::kBump
+               : type == "pothole" ? plant::RoadEventKind::kPothole
+               : type == "step"    ? plant::RoadEventKind::kStep
+                                   : plant::RoadEventKind::kSpeedBump;
+      if (type == "speed_bump") {
+        e.height_m = 0.08;
+        e.length_m = 4.0;
+      }
+      if (const auto* n = t.get("height_m")) {
+        e.height_m = number("road.height_m", *n, 0.0, 1.0, true, "a height in m in (0, 1]");
+      }
+      if (const auto* n = t.get("length_m")) {
+        e.length_m = number("road.length_m", *n, 0.0, 1e3, true, "a length in m in (0, 1000]");
+      }
+      if (const auto* n = t.get("start_m")) {
+        e.start_m = number("road.start_m", *n, 0.0, 1e6, false, "a distance in m >= 0");
+      }
+      if (const auto* n = t.get("track")) {
+        const std::string expected = "\"both\", \"left\" or \"right\"";
+        const std::string v = string("road.track", *n, expected);
+        if (v == "both")
+          e.tracks = plant::RoadTracks::kBoth;
+        else if (v == "left")
+          e.tracks = plant::RoadTracks::kLeft;
+        else if (v == "right")
+          e.tracks = plant::RoadTracks::kRight;
+        else
+          fail(n->source(), "'road.track' must be " + expected + ", got '" + v + "'");
+      }
+      r.events.push_back(e);
+    }
+    if (type != "paper") {
+      // A real road: the road scenarios' car (bump stops, tyre lift-off) unless [plant] says.
+      sc.plant.bump_stop.enabled = true;
+      sc.plant.tyre_lift_off = true;
+    }
+  }
 
   [[noreturn]] void fail(const toml::source_region& where, const std::string& msg) const {
     std::ostringstream os;
@@ -261,21 +439,15 @@ class Reader {
              "'controller' must be one of " + controller_variant_list() + ", got '" + c + "'");
       sf.controller = c;
     }
-    if (const auto* road = section(root, "road")) {
-      if (const auto* n = road->get("enabled")) sc.road.enabled = boolean("road.enabled", *n);
-      if (const auto* n = road->get("omega_scale")) {
-        const std::string expected = "\"pi\", \"one\" or a number > 0";
-        if (n->is_string()) {
-          const std::string s = *n->value<std::string>();
-          if (s == "pi")
-            sc.road.omega_scale = kPi;
-          else if (s == "one")
-            sc.road.omega_scale = 1.0;
-          else
-            fail(n->source(), "'road.omega_scale' must be " + expected + ", got '" + s + "'");
-        } else {
-          sc.road.omega_scale = number("road.omega_scale", *n, 0.0, 1e6, true, expected);
-        }
+    if (const auto* road_table = section(root, "road")) road(*road_table, sc, sf);
+    if (const auto* ride = section(root, "ride")) {
+      if (const auto* n = ride->get("seat_x_m")) {
+        sc.ride.seat_x_m =
+            number("ride.seat_x_m", *n, -5.0, 5.0, false, "a lever arm in m in [-5, 5]");
+      }
+      if (const auto* n = ride->get("seat_y_m")) {
+        sc.ride.seat_y_m =
+            number("ride.seat_y_m", *n, -5.0, 5.0, false, "a lever arm in m in [-5, 5]");
       }
     }
     if (const auto* unc = section(root, "uncertainty")) {
@@ -331,6 +503,18 @@ class Reader {
       }
       if (const auto* n = pl->get("reverse_flow"))
         sc.plant.reverse_flow = boolean("plant.reverse_flow", *n);
+      if (const auto* n = pl->get("bump_stop"))
+        sc.plant.bump_stop.enabled = boolean("plant.bump_stop", *n);
+      if (const auto* n = pl->get("travel_limit_m")) {
+        sc.plant.bump_stop.travel_limit_m =
+            number("plant.travel_limit_m", *n, 0.0, 1.0, true, "a travel in m in (0, 1]");
+      }
+      if (const auto* n = pl->get("bump_stop_stiffness_n_per_m")) {
+        sc.plant.bump_stop.stiffness_n_per_m = number("plant.bump_stop_stiffness_n_per_m", *n, 0.0,
+                                                      1e8, true, "a stiffness in N/m in (0, 1e8]");
+      }
+      if (const auto* n = pl->get("tyre_lift_off"))
+        sc.plant.tyre_lift_off = boolean("plant.tyre_lift_off", *n);
     }
     if (const auto* n = root.get("gains")) gains(*n, sf);
     if (const auto* sens = section(root, "sensors")) sensors(*sens, sc.sensors);
@@ -360,6 +544,48 @@ ScenarioFile load_scenario_file(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return parse_scenario_text(text.str(), path);
+}
+
+void apply_road_spec(const std::string& spec, Scenario& scenario,
+                     std::optional<std::uint64_t>& road_seed) {
+  // TYPE[:CLASS][,key=value...] → a [road] table, read by the scenario file's own reader.
+  std::vector<std::string> parts;
+  std::size_t pos = 0;
+  while (true) {
+    const auto comma = spec.find(',', pos);
+    parts.push_back(spec.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos));
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  std::string head = parts.front();
+  std::string text = "[road]\n";
+  const auto colon = head.find(':');
+  if (colon != std::string::npos) {
+    text += "class = \"" + head.substr(colon + 1) + "\"\n";
+    head = head.substr(0, colon);
+  }
+  text = "[road]\ntype = \"" + head + "\"\n" + text.substr(7);
+  for (std::size_t i = 1; i < parts.size(); ++i) {
+    const auto eq = parts[i].find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw ScenarioFileError(
+          "--road: expected TYPE[:CLASS][,key=value...] (e.g. iso8608:C or "
+          "bump,height_m=0.05,track=left), got '" +
+          spec + "'");
+    }
+    const std::string key = parts[i].substr(0, eq), value = parts[i].substr(eq + 1);
+    char* end = nullptr;
+    std::strtod(value.c_str(), &end);
+    const bool literal = (!value.empty() && end == value.c_str() + value.size()) ||
+                         value == "true" || value == "false" || value.front() == '[';
+    text += key + " = " + (literal ? value : "\"" + value + "\"") + "\n";
+  }
+  const ScenarioFile sf = parse_scenario_text(text, "--road " + spec);
+  scenario.road = sf.scenario.road;
+  scenario.road_seeded = sf.scenario.road_seeded;
+  scenario.plant.bump_stop.enabled = sf.scenario.plant.bump_stop.enabled;
+  scenario.plant.tyre_lift_off = sf.scenario.plant.tyre_lift_off;
+  road_seed = sf.seed;
 }
 
 std::vector<std::string> scenario_file_keys() {

@@ -47,6 +47,15 @@ VehicleParams true_vehicle(const Scenario& scenario, std::uint64_t seed, double 
   return scenario.uncertain ? plant::draw_uncertain(nominal, seed, scenario.uncertainty) : nominal;
 }
 
+plant::RoadOptions run_road(const Scenario& scenario, std::uint64_t seed,
+                            const VehicleParams& vehicle) {
+  plant::RoadOptions road = scenario.road;
+  // The road's speed is the one source of the time base and of the rear delay.
+  road.set_kinematics(road.speed_mps, vehicle.wheelbase_m());
+  if (scenario.road_seeded) road.iso8608.seed = seed;
+  return road;
+}
+
 RunResult run_in_process(const RunConfig& config) {
   fw::Controller controller(config.controller);
   return run_loop(config,
@@ -62,10 +71,7 @@ RunResult run_loop(const RunConfig& config, const ControlFn& control) {
   const Scenario& sc = config.scenario;
   RunResult result;
   result.true_vehicle = true_vehicle(sc, config.seed, config.controller.vehicle.spool_tau_s);
-  plant::RoadOptions road = sc.road;
-  // The road's speed is the one source of the time base and of the rear delay.
-  road.set_kinematics(road.speed_mps, result.true_vehicle.wheelbase_m());
-  plant::Plant plant(result.true_vehicle, road, sc.plant);
+  plant::Plant plant(result.true_vehicle, run_road(sc, config.seed, result.true_vehicle), sc.plant);
 
   const double h = sc.plant.step_s;
   // The firmware period is a float; the plant counts whole RK4 steps per period.
@@ -74,6 +80,8 @@ RunResult run_loop(const RunConfig& config, const ControlFn& control) {
   const std::int64_t per_record = ticks(config.record_period_s, h, "record period");
   const auto total = static_cast<std::int64_t>(std::llround(sc.duration_s / h));
   result.trace.reserve(static_cast<std::size_t>(total / per_record + 1));
+  std::optional<RideCriteria> ride;
+  if (is_road_scenario(sc)) ride.emplace(sc.ride);
 
   ControlSample out;
   // The controller sees the sensors' reading; the trace keeps the true states.
@@ -88,7 +96,11 @@ RunResult run_loop(const RunConfig& config, const ControlFn& control) {
     }
     const Eigen::Vector4d& spool_cmd = out.spool_cmd_m;
     const Eigen::Vector4d rho = sc.faults.rho(t);
-    if (n % per_record == 0) result.trace.push_back(trace_row(t, plant, spool_cmd, rho, out));
+    if (n % per_record == 0) {
+      result.trace.push_back(trace_row(t, plant, spool_cmd, rho, out));
+      // Each record-period sample stands for the interval after it: the criteria cover [0, T).
+      if (ride && n < total) ride->add(ride_sample(plant), config.record_period_s);
+    }
     if (n == total) break;
     plant.step(rho.cwiseProduct(spool_cmd));
     if (!plant.state().allFinite()) {
@@ -96,6 +108,7 @@ RunResult run_loop(const RunConfig& config, const ControlFn& control) {
       break;
     }
   }
+  if (ride) result.ride = ride->results();
   return result;
 }
 

@@ -122,6 +122,7 @@ class Report {
     }
     goals();
     for (const char* const* n = builtin_scenario_names(); *n != nullptr; ++n) scenario_table(*n);
+    for (const char* const* n = builtin_road_scenario_names(); *n != nullptr; ++n) road_table(*n);
     plots();
     return os_.str();
   }
@@ -159,8 +160,8 @@ class Report {
       const Group* g = group(s, c);
       if (g == nullptr) continue;
       const std::size_t nf = g->finite().size();
-      os_ << "| " << c << " | " << (nf < g->runs.size() ? "**" : "") << nf << "/" << g->runs.size()
-          << (nf < g->runs.size() ? "**" : "") << " |";
+      os_ << "| " << controller_variant_label(c) << " | " << (nf < g->runs.size() ? "**" : "") << nf
+          << "/" << g->runs.size() << (nf < g->runs.size() ? "**" : "") << " |";
       for (std::size_t a = 0; a < 6; ++a) {
         os_ << " "
             << cell(g->over_finite([a](const RunRecord& r) { return rms_ratio(r, a); }), seeded)
@@ -191,6 +192,62 @@ class Report {
       os_ << ".\n";
     }
     os_ << "\n";
+  }
+
+  /// A road scenario: the ride criteria (README "Metrics"), each cell the value and, in
+  /// parentheses, the ratio to the conventional car on the same road and seed (medians over seeds).
+  void road_table(const std::string& s) {
+    const auto it = groups_.find(s);
+    if (it == groups_.end()) return;
+    const RunRecord& first = *it->second.begin()->second.runs.front();
+    if (!first.ride) return;
+    const bool seeded = first.seed.has_value();
+    os_ << "## " << s << "\n\n"
+        << (seeded ? "Road seeds; cells are medians over the finite runs. " : "")
+        << "Value (ratio to the conventional car, same road, seed and vehicle); DTL and travel: "
+           "the worst corner; contacts: all four corners.\n\n";
+    static const std::vector<std::pair<const char*, const char*>> cols{
+        {"wk_rms_cg_mps2", "Wk CG [m/s²]"},
+        {"wk_rms_seat_mps2", "Wk seat [m/s²]"},
+        {"vdv_seat_m_s175", "VDV seat"},
+        {"dtl_rms_max", "DTL rms"},
+        {"dtl_peak_max", "DTL peak"},
+        {"lift_off_fraction_max", "lift-off"},
+        {"travel_rms_max_m", "travel rms [mm]"},
+        {"travel_peak_max_m", "travel peak [mm]"},
+        {"bump_stop_contacts_total", "contacts"},
+        {"power_mean_w", "power mean [kW]"},
+        {"power_peak_w", "power peak [kW]"}};
+    os_ << "| controller | finite |";
+    for (const auto& c : cols) os_ << " " << c.second << " |";
+    os_ << "\n|---|---|";
+    for (std::size_t i = 0; i < cols.size(); ++i) os_ << "---|";
+    os_ << "\n";
+    for (const std::string& c : controller_variant_names()) {
+      const Group* g = group(s, c);
+      if (g == nullptr) continue;
+      const std::size_t nf = g->finite().size();
+      os_ << "| " << controller_variant_label(c) << " | " << nf << "/" << g->runs.size() << " |";
+      for (const auto& [key, label] : cols) {
+        const std::string k = key;
+        const double scale = k.find("travel") == 0 ? 1e3 : k.find("power") == 0 ? 1e-3 : 1.0;
+        const Stat v = g->over_finite([&](const RunRecord& r) { return ride_value(*r.ride, k); });
+        const Stat q = g->over_finite([&](const RunRecord& r) {
+          return r.ride_conventional ? ride_value(*r.ride, k) / ride_value(*r.ride_conventional, k)
+                                     : std::nan("");
+        });
+        os_ << " " << num(v.median * scale, scale == 1.0 ? "%.3g" : "%.3g") << " ("
+            << num(q.median, "%.2f") << ") |";
+      }
+      os_ << "\n";
+    }
+    os_ << "\n";
+  }
+
+  static double ride_value(const RideResults& r, const std::string& key) {
+    for (const auto& [name, value] : flatten(r))
+      if (name == key) return value;
+    return std::nan("");
   }
 
   void check(const std::string& what, bool ok, const std::string& detail) {

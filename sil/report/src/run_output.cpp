@@ -11,6 +11,7 @@
 #include <type_traits>
 
 #include "experiment/controller_config.hpp"
+#include "experiment/controller_variant.hpp"
 
 namespace sftc::sil {
 namespace {
@@ -44,6 +45,40 @@ double ratio(double value, double passive) {
   return value / passive;
 }
 
+Json ride_block(const RideResults& r) {
+  Json j = Json::object();
+  for (const auto& [name, value] : flatten(r)) j[name] = value;
+  return j;
+}
+
+Json ride_ratios(const RideResults& run, const std::optional<RideResults>& reference) {
+  if (!reference) return nullptr;
+  Json j = Json::object();
+  const auto ref = flatten(*reference);
+  const auto own = flatten(run);
+  for (std::size_t i = 0; i < own.size(); ++i) {
+    if (own[i].first == "duration_s") continue;
+    j[own[i].first] = own[i].second / ref[i].second;  // 0/0 and x/0: null (not finite)
+  }
+  return j;
+}
+
+/// The ride criteria (README "Metrics"), the two reference cars' and the ratios to them.
+Json ride_json(const RunRecord& r) {
+  Json j = Json::object();
+  j["criteria"] = ride_block(*r.ride);
+  j["conventional"] = r.ride_conventional ? ride_block(*r.ride_conventional) : Json(nullptr);
+  j["locked"] = r.ride_locked ? ride_block(*r.ride_locked) : Json(nullptr);
+  j["ratio_to_conventional"] = ride_ratios(*r.ride, r.ride_conventional);
+  j["ratio_to_locked"] = ride_ratios(*r.ride, r.ride_locked);
+  Json counts = Json::array();
+  for (const std::int64_t c : r.ride->travel_histogram) counts.push_back(c);
+  j["travel_histogram"] = {{"low_m", -kTravelHistogramHalfRange_m},
+                           {"high_m", kTravelHistogramHalfRange_m},
+                           {"counts", counts}};
+  return j;
+}
+
 }  // namespace
 
 Json metrics_json(const RunRecord& r) {
@@ -74,6 +109,10 @@ Json metrics_json(const RunRecord& r) {
     params[p.key] = p.is_flag ? Json(p.value != 0.0) : Json(as_decimal(p.value));
   }
   j["controller_params"] = params;
+  if (r.ride) {
+    j["controller_label"] = controller_variant_label(r.controller);
+    j["ride"] = ride_json(r);
+  }
   return j;
 }
 
@@ -97,16 +136,37 @@ void write_run_files(const std::string& dir, const RunRecord& record, const Trac
         [&](std::ostream& o) { o << metrics_json(record).dump(2) << '\n'; });
 }
 
+namespace {
+void print_ride_summary(std::ostream& out, const RunRecord& r) {
+  char line[160];
+  std::snprintf(line, sizeof line, "%-28s %12s %12s %8s %12s %8s\n", "ride criterion", "value",
+                "conventional", "ratio", "locked", "ratio");
+  out << line;
+  const auto own = flatten(*r.ride);
+  const auto conv = r.ride_conventional ? flatten(*r.ride_conventional) : decltype(own){};
+  const auto lock = r.ride_locked ? flatten(*r.ride_locked) : decltype(own){};
+  for (std::size_t i = 0; i < own.size(); ++i) {
+    if (own[i].first == "duration_s") continue;
+    const double c = conv.empty() ? std::nan("") : conv[i].second;
+    const double l = lock.empty() ? std::nan("") : lock[i].second;
+    std::snprintf(line, sizeof line, "%-28s %12.4e %12.4e %8.3f %12.4e %8.3f\n",
+                  own[i].first.c_str(), own[i].second, c, own[i].second / c, l, own[i].second / l);
+    out << line;
+  }
+}
+}  // namespace
+
 void print_summary(std::ostream& out, const RunRecord& r) {
   char line[160];
   std::snprintf(line, sizeof line,
                 "scenario %s, controller %s, seed %s, tau %.6g s, period %.6g s, %.6g s: %s\n",
-                r.scenario.c_str(), r.controller.c_str(),
+                r.scenario.c_str(), controller_variant_label(r.controller).c_str(),
                 r.seed ? std::to_string(*r.seed).c_str() : "- (deterministic)", r.tau_s, r.period_s,
                 r.duration_s,
                 r.finite ? "finite" : "NON-FINITE (diverged; metrics up to the divergence)");
   out << line;
-  std::snprintf(line, sizeof line, "%-26s %12s %12s %8s\n", "metric", "value", "passive", "ratio");
+  std::snprintf(line, sizeof line, "%-26s %12s %12s %8s\n", "metric", "value",
+                r.ride ? "locked" : "passive", "ratio");
   out << line;
   for (const MetricAxis& a : metric_axes()) {
     const AxisMetric& m = r.metrics.*a.member;
@@ -133,6 +193,7 @@ void print_summary(std::ostream& out, const RunRecord& r) {
         << fmt(r.recovery->heave) << ", pitch " << fmt(r.recovery->pitch) << ", roll "
         << fmt(r.recovery->roll) << '\n';
   }
+  if (r.ride) print_ride_summary(out, r);
 }
 
 }  // namespace sftc::sil

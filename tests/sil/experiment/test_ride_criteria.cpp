@@ -150,12 +150,14 @@ TEST_CASE("Ride criteria refuse a change of sample period", "[ride]") {
   CHECK_THROWS_AS(criteria.add(heave_sample(0.0), 2e-3), std::invalid_argument);
 }
 
-// Property: the flat list names every criterion once: 7 scalars and 7 per-corner quantities.
+// Property: the flat list names every criterion once: 7 scalars, 7 per-corner quantities and their
+// 7 worst-corner summaries.
 TEST_CASE("Ride criteria flat list has unique unit-suffixed names", "[ride]") {
   const auto flat = sftc::sil::flatten(sftc::sil::RideResults{});
   std::set<std::string> names;
   for (const auto& [name, value] : flat) names.insert(name);
-  CHECK(flat.size() == 7 + 7 * 4);
+  CHECK(flat.size() == 7 + 7 * 4 + 7);
+  CHECK(names.count("dtl_rms_max") == 1);
   CHECK(names.size() == flat.size());
   CHECK(names.count("wk_rms_seat_mps2") == 1);
   CHECK(names.count("dtl_rms_rl") == 1);

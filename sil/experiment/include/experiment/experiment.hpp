@@ -43,6 +43,14 @@ Scenario nominal_reference(const Scenario& scenario);
 RunConfig run_config(const Experiment& e);
 RunConfig passive_config(const Experiment& e);  ///< same scenario and seed, passive controller
 RunConfig nominal_config(const Experiment& e);  ///< same controller on nominal_reference(scenario)
+/// Same scenario and seed, the car with its actuators removed (the ride criteria's reference).
+RunConfig conventional_config(const Experiment& e);
+
+/// The ride criteria of the two reference cars on the same road, seed and vehicle.
+struct RideReferences {
+  std::optional<RideResults> locked;        ///< passive (u ≡ 0, locked struts)
+  std::optional<RideResults> conventional;  ///< actuators removed
+};
 
 /// Everything metrics.json and the summary report about one run.
 struct RunRecord {
@@ -55,11 +63,14 @@ struct RunRecord {
   Metrics passive{};
   std::optional<Recovery> recovery;  ///< only for scenarios with faults
   fw::ControllerParams params{};
+  std::optional<RideResults> ride;  ///< road scenarios only (is_road_scenario)
+  std::optional<RideResults> ride_locked;
+  std::optional<RideResults> ride_conventional;
 };
 
 /// Fold a run and its references into a record. `nominal` is needed only if the scenario has
 /// faults; a non-finite run or reference (traces of unequal length) gives "never recovered".
 RunRecord make_record(const Experiment& e, const RunResult& run, const Metrics& passive,
-                      const RunResult* nominal);
+                      const RunResult* nominal, const RideReferences& ride_refs = {});
 
 }  // namespace sftc::sil

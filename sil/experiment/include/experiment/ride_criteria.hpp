@@ -61,6 +61,12 @@ RideSample ride_sample(const plant::Plant& plant);
 
 using PerCornerD = std::array<double, 4>;
 
+/// The travel histogram: z_s − z_u of all four corners pooled, kTravelBins bins of equal width over
+/// [−kTravelHistogramHalfRange_m, +kTravelHistogramHalfRange_m]; samples outside count in the end
+/// bins.
+inline constexpr std::size_t kTravelBins = 60;
+inline constexpr double kTravelHistogramHalfRange_m = 0.12;
+
 struct RideResults {
   double duration_s = 0.0;
   double wk_rms_cg_mps2 = 0.0;    ///< a_w at the CG
@@ -76,9 +82,11 @@ struct RideResults {
   double power_mean_w = 0.0;  ///< mean of P_s·Σ|Q|
   double power_peak_w = 0.0;
   PerCornerD actuator_force_rms_n{};
+  std::array<std::int64_t, kTravelBins> travel_histogram{};  ///< samples per bin, corners pooled
 };
 
-/// (name, value) pairs with unit-suffixed names, corners as _fr/_fl/_rr/_rl: one JSON object.
+/// (name, value) pairs with unit-suffixed names, corners as _fr/_fl/_rr/_rl, then the worst corner
+/// of each per-corner quantity (_max; the total of bump-stop contacts): one JSON object.
 std::vector<std::pair<std::string, double>> flatten(const RideResults& results);
 
 class RideCriteria {
@@ -99,6 +107,7 @@ class RideCriteria {
   PerCornerD dtl_sq_{}, dtl_peak_{}, unloaded_s_{}, travel_sq_{}, travel_peak_{}, force_sq_{};
   std::array<std::int64_t, 4> contacts_{};
   double energy_j_ = 0.0, power_peak_w_ = 0.0;
+  std::array<std::int64_t, kTravelBins> histogram_{};
 };
 
 }  // namespace sftc::sil

@@ -26,9 +26,10 @@ struct RunOptions {
   std::vector<std::string> sets;       ///< key=value
   std::string mode = "lockstep";       ///< or "realtime" (bus processes on the wall clock)
   std::optional<std::string> sensors;  ///< "off" or "datasheet": replaces the scenario's [sensors]
-  std::vector<std::string> inject;     ///< fault rules for sftc-can-proxy between plant and ECU
-  std::optional<std::string> bus;      ///< none: the direct in-process run; "inproc": lockstep over
-                                       ///< the in-memory CAN bus through the codec
+  std::optional<std::string> road;  ///< --road SPEC: replaces the scenario's road (parse_road_spec)
+  std::vector<std::string> inject;  ///< fault rules for sftc-can-proxy between plant and ECU
+  std::optional<std::string> bus;   ///< none: the direct in-process run; "inproc": lockstep over
+                                    ///< the in-memory CAN bus through the codec
 };
 
 /// Bad input in what a user asked for (an option, a scenario, a parameter).

@@ -31,6 +31,13 @@ ScenarioFile load_scenario_file(const std::string& path);
 /// Same, from text (`source_name` is used in messages).
 ScenarioFile parse_scenario_text(const std::string& text, const std::string& source_name);
 
+/// --road SPEC: `TYPE[:CLASS][,key=value...]` with the [road] keys (e.g. `iso8608:C`,
+/// `iso8608:D,speed_mps=30,seed=4`, `bump,height_m=0.08,track=left`): replaces the scenario's road
+/// (and, for any road but the paper's, turns bump stops and tyre lift-off on). `road_seed` gets the
+/// spec's seed, if any. Throws ScenarioFileError ("--road SPEC:LINE:COL: ...").
+void apply_road_spec(const std::string& spec, Scenario& scenario,
+                     std::optional<std::uint64_t>& road_seed);
+
 /// Every key a scenario file may hold, dotted ("road.enabled"), for --help and errors.
 std::vector<std::string> scenario_file_keys();
 

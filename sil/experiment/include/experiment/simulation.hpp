@@ -5,7 +5,10 @@
 #include <functional>
 #include <vector>
 
+#include <optional>
+
 #include "control/controller_params.hpp"
+#include "experiment/ride_criteria.hpp"
 #include "experiment/scenario.hpp"
 #include "experiment/trace.hpp"
 
@@ -22,10 +25,17 @@ struct RunResult {
   Trace trace;
   VehicleParams true_vehicle{};
   bool finite = true;  ///< false if the plant state left the finite numbers (run stopped there)
+  /// The ride criteria, sampled every record period over the run; only for road scenarios.
+  std::optional<RideResults> ride;
 };
 
 /// The vehicle the plant simulates: nominal, or drawn from the seed when the scenario is uncertain.
 VehicleParams true_vehicle(const Scenario& scenario, std::uint64_t seed, double nominal_tau_s);
+
+/// The road the plant runs on: the scenario's, at its speed over the true vehicle's wheelbase, the
+/// ISO road drawn from `seed` when the scenario is road-seeded.
+plant::RoadOptions run_road(const Scenario& scenario, std::uint64_t seed,
+                            const VehicleParams& vehicle);
 
 RunResult run_in_process(const RunConfig& config);
 
