@@ -298,7 +298,8 @@ int campaign_command(const CampaignOptions& o) {
           if (it == passive.end()) throw std::runtime_error("its passive reference run failed");
           pm = it->second;
         }
-        finish(j, e, run, pm, &nominal_runs.at(j.controller));
+        const auto nom = nominal_runs.find(j.controller);  // needed only with faults
+        finish(j, e, run, pm, nom == nominal_runs.end() ? nullptr : &nom->second);
       });
     });
   };

@@ -10,6 +10,16 @@ else its only seed folder if it has exactly one (deterministic scenarios: seed-0
 without --seed the lowest seed present is used.
 Spectra (figs 18, 19): single-sided amplitude spectrum 2|FFT(w.y)|/sum(w) with a Hann
 window w, over the run after discarding the first 1 s, mean removed.
+
+Road scenarios (runs whose metrics.json has a "ride" block, README "Metrics"):
+- road_comfort_vs_holding.png: Wk-weighted RMS at the CG against the worst corner's dynamic
+  tyre load rms, one point per controller (median over the road seeds), one panel per road;
+  the conventional car and the locked car marked;
+- road_psd_<scenario>.png (ISO roads): Welch PSDs (Hann, 2048-sample segments, half overlap,
+  t >= 1 s) of the body acceleration z'' and of the front-left tyre deflection z_r - z_u
+  (the dynamic tyre load over k_u), each controller against the conventional car, seed 1;
+- road_travel_histogram.png: the strut travel z_s - z_u of all corners and road seeds pooled
+  (the in-run histogram of metrics.json), one panel per road.
 """
 import argparse
 import json
@@ -336,6 +346,170 @@ def plot_all(root, out=None, seed=None, relative=False):
             emit(name, spectrum_figure, f"{kind.capitalize()} amplitude spectra, nominal{sub}\n"
                  f"({SPECTRUM_METHOD})", panels, relative=relative)
 
+    written += road_figures(camp, out)
+    return written
+
+
+ROAD_STYLE = {"passive": dict(marker="x", color="0.35", s=70), "conventional": dict(marker="s", color="k", s=60)}
+ROAD_ORDER = ("passive", "conventional", "smc", "apid-smc", "apid-smc-realloc", "apid-smc-nofa")
+
+
+def road_nice(ctrl):
+    return {"passive": "locked struts (paper's passive)", "conventional": "conventional"}.get(ctrl, nice(ctrl))
+
+
+def road_color(camp, ctrl):
+    return ROAD_STYLE[ctrl]["color"] if ctrl in ROAD_STYLE else camp.style(ctrl)["color"]
+
+
+def ride_runs(root):
+    """{scenario: {controller: [metrics.json dicts over seeds]}} of the runs with a ride block."""
+    out = {}
+    runs = os.path.join(root, "runs")
+    for ctrl in sorted(os.listdir(runs)):
+        for scen in sorted(os.listdir(os.path.join(runs, ctrl))):
+            sdir = os.path.join(runs, ctrl, scen)
+            for seed in sorted(os.listdir(sdir)):
+                mpath = os.path.join(sdir, seed, "metrics.json")
+                if not os.path.exists(mpath):
+                    continue
+                try:
+                    with open(mpath) as f:
+                        meta = json.load(f)
+                except (OSError, ValueError) as e:
+                    raise InputError(f"{mpath}: {e}") from None
+                if isinstance(meta, dict) and isinstance(meta.get("ride"), dict):
+                    out.setdefault(scen, {}).setdefault(ctrl, []).append(meta)
+    return out
+
+
+def road_scenario_order(name):
+    kind, _, rest = name.partition("-")
+    return (kind != "iso", name)
+
+
+def welch(y, fs, nseg=2048):
+    y = y[np.isfinite(y)]
+    y = y - y.mean()
+    if len(y) < nseg:
+        nseg = max(16, len(y))
+    w = np.hanning(nseg)
+    step = nseg // 2
+    acc = np.zeros(nseg // 2 + 1)
+    k = 0
+    for i in range(0, len(y) - nseg + 1, step):
+        acc += np.abs(np.fft.rfft(w * y[i:i + nseg])) ** 2
+        k += 1
+    psd = 2.0 * acc / (max(k, 1) * fs * np.sum(w ** 2))
+    return np.fft.rfftfreq(nseg, 1.0 / fs), psd
+
+
+def road_figures(camp, out):
+    rides = ride_runs(camp.root)
+    if not rides:
+        return []
+    written = []
+    scens = sorted(rides, key=road_scenario_order)
+    ncols = min(4, len(scens))
+    nrows = (len(scens) + ncols - 1) // ncols
+
+    # Comfort versus road holding.
+    fig, axes = plt.subplots(nrows, ncols, figsize=(3.6 * ncols, 3.1 * nrows), squeeze=False)
+    for ax, scen in zip(axes.flat, scens):
+        for ctrl in [c for c in ROAD_ORDER if c in rides[scen]] + [c for c in rides[scen] if c not in ROAD_ORDER]:
+            metas = [m for m in rides[scen][ctrl] if m.get("finite", True)]
+            if not metas:
+                continue
+            x = float(np.median([m["ride"]["criteria"]["dtl_rms_max"] for m in metas]))
+            y = float(np.median([m["ride"]["criteria"]["wk_rms_cg_mps2"] for m in metas]))
+            st = dict(ROAD_STYLE.get(ctrl, dict(marker="o", color=road_color(camp, ctrl), s=45)))
+            ax.scatter([x], [y], label=road_nice(ctrl), zorder=3, **st)
+        ax.set_title(scen, fontsize=9)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.set_xlabel("DTL rms, worst corner [–]", fontsize=8)
+        ax.set_ylabel("Wk RMS at CG [m/s²]", fontsize=8)
+        ax.tick_params(labelsize=7)
+    for ax in list(axes.flat)[len(scens):]:
+        ax.axis("off")
+    handles, labels = axes.flat[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=min(6, len(labels)), fontsize=8)
+    fig.suptitle("Comfort (ISO 2631-1 Wk RMS at the CG) versus road holding (dynamic tyre load rms)\n"
+                 "medians over road seeds, log axes, lower-left is better", fontsize=10)
+    fig.tight_layout(rect=(0, 0.06, 1, 0.96))
+    path = os.path.join(out, "road_comfort_vs_holding.png")
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    written.append(path)
+
+    # PSDs against the conventional car, ISO roads, seed 1 (the run with a trace).
+    for scen in [s for s in scens if s.startswith("iso-")]:
+        ctrls = [c for c in ROAD_ORDER if c in rides[scen] and c != "passive"]
+        runs = [(c, camp.run(c, scen)) for c in ctrls]
+        runs = [(c, r) for c, r in runs if r is not None]
+        if not any(c == "conventional" for c, _ in runs):
+            print(f"skip road_psd_{scen}.png: no conventional trace", file=sys.stderr)
+            continue
+        fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+        for c, r in runs:
+            t = r["t"]
+            keep = t >= T_SKIP
+            fs = 1.0 / float(np.median(np.diff(t)))
+            st = dict(color=road_color(camp, c), lw=1.6 if c == "conventional" else 1.1,
+                      ls="-" if c != "conventional" else "--")
+            f, p = welch(r["acc_z"][keep], fs)
+            axes[0].loglog(f[1:], p[1:], label=r.label(road_nice(c)), **st)
+            f, p = welch((r["zr_fl"] - r["x5"])[keep], fs)
+            axes[1].loglog(f[1:], p[1:], label=r.label(road_nice(c)), **st)
+        axes[0].set_ylabel("PSD of body acceleration $\\ddot z$ [(m/s²)²/Hz]")
+        axes[1].set_ylabel("PSD of tyre deflection $z_r - z_u$, fl [m²/Hz]")
+        for ax in axes:
+            top = max(line.get_ydata().max() for line in ax.get_lines())
+            ax.set_ylim(top * 1e-8, top * 3)  # eight decades: the road band ends at 2.83 cycle/m · v
+            ax.set_xlabel("frequency [Hz]")
+            ax.set_xlim(0.3, 100)
+            ax.grid(True, which="both", alpha=0.3)
+            ax.legend(fontsize=8)
+        fig.suptitle(f"{scen}: spectra against the conventional car (Welch, Hann 2.048 s, t ≥ {T_SKIP:g} s, "
+                     f"{os.path.basename(runs[0][1].folder)})")
+        fig.tight_layout()
+        path = os.path.join(out, f"road_psd_{scen}.png")
+        fig.savefig(path, dpi=DPI)
+        plt.close(fig)
+        written.append(path)
+
+    # Travel histograms.
+    fig, axes = plt.subplots(nrows, ncols, figsize=(3.6 * ncols, 3.0 * nrows), squeeze=False)
+    for ax, scen in zip(axes.flat, scens):
+        for ctrl in [c for c in ROAD_ORDER if c in rides[scen]]:
+            metas = rides[scen][ctrl]
+            h = metas[0]["ride"]["travel_histogram"]
+            counts = np.sum([m["ride"]["travel_histogram"]["counts"] for m in metas], axis=0).astype(float)
+            edges = np.linspace(h["low_m"], h["high_m"], len(counts) + 1) * 1e3
+            if counts.sum() > 0:
+                counts /= counts.sum()
+            ax.stairs(counts, edges, label=road_nice(ctrl), color=road_color(camp, ctrl),
+                      lw=1.6 if ctrl in ROAD_STYLE else 1.1)
+        ax.axvline(-80, color="0.6", ls=":", lw=1)
+        ax.axvline(80, color="0.6", ls=":", lw=1)
+        ax.set_yscale("log")
+        ax.set_title(scen, fontsize=9)
+        ax.set_xlabel("strut travel $z_s - z_u$ [mm]", fontsize=8)
+        ax.set_ylabel("fraction of samples", fontsize=8)
+        ax.tick_params(labelsize=7)
+        ax.grid(True, alpha=0.3)
+    for ax in list(axes.flat)[len(scens):]:
+        ax.axis("off")
+    handles, labels = axes.flat[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=min(6, len(labels)), fontsize=8)
+    fig.suptitle("Strut travel histograms, all corners and road seeds (dotted: the ±80 mm bump stops)",
+                 fontsize=10)
+    fig.tight_layout(rect=(0, 0.06, 1, 0.96))
+    path = os.path.join(out, "road_travel_histogram.png")
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    written.append(path)
     return written
 
 

@@ -204,8 +204,10 @@ class Report {
     const bool seeded = first.seed.has_value();
     os_ << "## " << s << "\n\n"
         << (seeded ? "Road seeds; cells are medians over the finite runs. " : "")
-        << "Value (ratio to the conventional car, same road, seed and vehicle); DTL and travel: "
-           "the worst corner; contacts: all four corners.\n\n";
+        << "Value (ratio to the conventional car, same road, seed and vehicle; – where the "
+           "conventional car's value is 0); DTL and travel: the worst corner; contacts: all four "
+           "corners. Every criterion per corner, and the ratios to the locked car, are in each "
+           "run's metrics.json (\"ride\").\n\n";
     static const std::vector<std::pair<const char*, const char*>> cols{
         {"wk_rms_cg_mps2", "Wk CG [m/s²]"},
         {"wk_rms_seat_mps2", "Wk seat [m/s²]"},
@@ -237,7 +239,7 @@ class Report {
                                      : std::nan("");
         });
         os_ << " " << num(v.median * scale, scale == 1.0 ? "%.3g" : "%.3g") << " ("
-            << num(q.median, "%.2f") << ") |";
+            << (std::isfinite(q.median) ? num(q.median, "%.2f") : std::string("–")) << ") |";
       }
       os_ << "\n";
     }

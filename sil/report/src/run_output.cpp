@@ -149,8 +149,17 @@ void print_ride_summary(std::ostream& out, const RunRecord& r) {
     if (own[i].first == "duration_s") continue;
     const double c = conv.empty() ? std::nan("") : conv[i].second;
     const double l = lock.empty() ? std::nan("") : lock[i].second;
-    std::snprintf(line, sizeof line, "%-28s %12.4e %12.4e %8.3f %12.4e %8.3f\n",
-                  own[i].first.c_str(), own[i].second, c, own[i].second / c, l, own[i].second / l);
+    const auto q = [&](double ref) {
+      char b[24];
+      const double v = own[i].second / ref;
+      if (std::isfinite(v))
+        std::snprintf(b, sizeof b, "%8.3f", v);
+      else
+        std::snprintf(b, sizeof b, "%8s", "-");
+      return std::string(b);
+    };
+    std::snprintf(line, sizeof line, "%-28s %12.4e %12.4e %s %12.4e %s\n", own[i].first.c_str(),
+                  own[i].second, c, q(c).c_str(), l, q(l).c_str());
     out << line;
   }
 }
