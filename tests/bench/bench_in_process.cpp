@@ -30,7 +30,10 @@ double median_wall_s(const sil::RunConfig& cfg, int reps) {
 }
 
 int bench_roads(int reps) {
-  std::printf("%-12s %12s %12s %8s\n", "controller", "paper_s", "iso_c_s", "ratio");
+  // iso_c: nominal on an ISO class C road (ride criteria on, as on every road);
+  // iso-c-20: the built-in road scenario (bump stops and tyre lift-off too).
+  std::printf("%-12s %12s %12s %8s %12s %8s\n", "controller", "paper_s", "iso_c_s", "ratio",
+              "iso-c-20_s", "ratio");
   for (const std::string controller : {"passive", "apid-smc"}) {
     sil::RunConfig cfg;
     cfg.scenario = *sil::builtin_scenario("nominal");
@@ -39,7 +42,11 @@ int bench_roads(int reps) {
     iso.scenario.road.type = plant::RoadType::kIso8608;
     const double paper_s = median_wall_s(cfg, reps);
     const double iso_s = median_wall_s(iso, reps);
-    std::printf("%-12s %12.4f %12.4f %8.3f\n", controller.c_str(), paper_s, iso_s, iso_s / paper_s);
+    sil::RunConfig road = cfg;
+    road.scenario = *sil::builtin_scenario("iso-c-20");
+    const double road_s = median_wall_s(road, reps);
+    std::printf("%-12s %12.4f %12.4f %8.3f %12.4f %8.3f\n", controller.c_str(), paper_s, iso_s,
+                iso_s / paper_s, road_s, road_s / paper_s);
   }
   return 0;
 }
