@@ -121,7 +121,8 @@ TEST_CASE("A profile road file is read relative to the scenario file, its errors
       StartsWith((dir / "bad.toml").string() + ":3:8: 'road.file': ") && Contains("bad.csv:3:"));
 }
 
-TEST_CASE("--road replaces the scenario's road; a bad spec names --road", "[scenario][road]") {
+TEST_CASE("A road spec (--road) replaces the scenario's road, a bad one names --road",
+          "[scenario][road]") {
   // Property: the short form gives the same road as the [road] table; mistakes are usage errors.
   sil::RunOptions o;
   o.scenario = "nominal";
@@ -186,7 +187,7 @@ TEST_CASE("Road scenarios are reproducible from the seed, and the seed picks the
   CHECK(sil::make_record(e, a, sil::compute_metrics(a.trace), nullptr).seed == std::uint64_t{2});
 }
 
-TEST_CASE("Built-in road scenarios: names, speeds, bump stops; the paper's have no ride block",
+TEST_CASE("Built-in road scenarios have bump stops and lift-off, the paper's have no ride block",
           "[road][scenario]") {
   // Property: every listed road scenario resolves, with bump stops and lift-off on; the paper's
   // scenarios stay as they were (no road, no stops) and their runs carry no ride criteria.
