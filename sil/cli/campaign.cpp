@@ -181,6 +181,10 @@ int campaign_command(const CampaignOptions& o) {
     }
     for (const std::string& c : controller_variant_names()) {
       if (!wanted(o.controllers, c, "passive") && !(road && c == kConventional)) continue;
+      // The paper's scenarios run the conventional car only when asked for by name.
+      const bool named =
+          std::find(o.controllers.begin(), o.controllers.end(), c) != o.controllers.end();
+      if (!road && c == kConventional && !named) continue;
       for (std::uint64_t s : seeds) {
         // A road scenario's conventional run is a reference too (the ride criteria's ratios).
         auto& phase = sc.name == "nominal"           ? phase1
