@@ -38,6 +38,7 @@ except ImportError:  # e.g. a pyenv python3 first on PATH: retry with Debian's i
     sys.exit("plot_figures.py: needs numpy and matplotlib (Debian: python3-numpy python3-matplotlib)")
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402,F401
 
 CORNERS = ("fr", "fl", "rr", "rl")
 CORE = ("passive", "smc", "apid-smc")
@@ -427,6 +428,10 @@ def road_figures(camp, out):
         ax.set_title(scen, fontsize=9)
         ax.set_xscale("log")
         ax.set_yscale("log")
+        for axis in (ax.xaxis, ax.yaxis):  # decade labels only: minor labels overlap on short ranges
+            axis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+            axis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
+            axis.set_major_locator(matplotlib.ticker.LogLocator(subs=(1.0, 2.0, 5.0)))
         ax.grid(True, which="both", alpha=0.3)
         ax.set_xlabel("DTL rms, worst corner [–]", fontsize=8)
         ax.set_ylabel("Wk RMS at CG [m/s²]", fontsize=8)
