@@ -20,6 +20,8 @@ struct NodeOptions {
   CLI::Option* o_out = nullptr;
   std::string sensors;
   CLI::Option* o_sensors = nullptr;
+  std::string road;
+  CLI::Option* o_road = nullptr;
 
   void add_to(CLI::App& app) {
     app.add_option("--bus", bus, "vcan0 (a SocketCAN interface), udp:PORT or inproc")->required();
@@ -33,6 +35,7 @@ struct NodeOptions {
     o_out = app.add_option("--out", out_dir, "output folder");
     o_sensors = app.add_option("--sensors", sensors,
                                "off or datasheet (sensor noise; default: the scenario's)");
+    o_road = app.add_option("--road", road, "the road, as sftc-sil run --road");
   }
   /// Copies what was given into `run` (call after parsing).
   void finish() {
@@ -41,6 +44,7 @@ struct NodeOptions {
     if (*o_duration) run.duration_s = duration;
     if (*o_out) run.out_dir = out_dir;
     if (*o_sensors) run.sensors = sensors;
+    if (*o_road) run.road = road;
   }
 };
 
