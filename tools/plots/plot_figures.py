@@ -367,10 +367,11 @@ def ride_runs(root):
     """{scenario: {controller: [metrics.json dicts over seeds]}} of the runs with a ride block."""
     out = {}
     runs = os.path.join(root, "runs")
-    for ctrl in sorted(os.listdir(runs)):
-        for scen in sorted(os.listdir(os.path.join(runs, ctrl))):
+    subdirs = lambda d: sorted(n for n in os.listdir(d) if os.path.isdir(os.path.join(d, n)))  # noqa: E731
+    for ctrl in subdirs(runs):
+        for scen in subdirs(os.path.join(runs, ctrl)):
             sdir = os.path.join(runs, ctrl, scen)
-            for seed in sorted(os.listdir(sdir)):
+            for seed in subdirs(sdir):
                 mpath = os.path.join(sdir, seed, "metrics.json")
                 if not os.path.exists(mpath):
                     continue
