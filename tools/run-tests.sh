@@ -17,7 +17,7 @@ tools/fuzz.sh 20
 echo "== tests: default (Release)" >&2
 ctest --preset default -j "$jobs"
 echo "== tests: debug (ASan + UBSan, Eigen runtime no-malloc)" >&2
-ctest --preset debug -j "$jobs" -LE "closed-loop|lint|vm"
+ctest --preset debug -j "$jobs" -LE "closed-loop|lint|vm|baseline"
 # Cross targets (tests/target): Cortex-M4F/M7 images under qemu-system-arm (golden vectors, costs,
 # no-heap proof, CAN port skeleton) and the firmware tests under qemu-aarch64. The golden vectors
 # come from the Release host tree built above.

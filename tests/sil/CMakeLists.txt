@@ -59,7 +59,9 @@ set_tests_properties(sil_realtime_mode_runs_the_loop_on_the_wall_clock PROPERTIE
 add_test(NAME sil_paper_trace_is_byte_identical_to_baseline
   COMMAND sh -c "test -f \"$1\" || exit 77; \"$0\" run --scenario synchronous-faults --controller apid-smc --out \"$2\" >/dev/null && cmp \"$2/trace.csv\" \"$1\""
           $<TARGET_FILE:sftc-sil> ${SFTC_PAPER_BASELINE_TRACE} ${CMAKE_CURRENT_BINARY_DIR}/paper_baseline)
-set_tests_properties(sil_paper_trace_is_byte_identical_to_baseline PROPERTIES SKIP_RETURN_CODE 77)
+# Label baseline: Release only (tools/run-tests.sh), the build that recorded the baseline.
+set_tests_properties(sil_paper_trace_is_byte_identical_to_baseline PROPERTIES SKIP_RETURN_CODE 77
+  LABELS baseline)
 
 # Degradation on the bus: plant and ECU processes with sftc-can-proxy injecting each fault.
 add_executable(sftc_bus_degradation_tests bus/test_bus_degradation.cpp)
