@@ -331,6 +331,9 @@ int campaign_command(const CampaignOptions& o) {
   info.seeds = o.quick   ? "1..3 (--quick)"
                : o.seeds ? "1.." + std::to_string(*o.seeds)
                          : "1..10, synchronous-faults 1..50";
+  const bool any_road = std::any_of(scenarios.begin(), scenarios.end(),
+                                    [](const auto& kv) { return kv.second.road_seeded; });
+  if (any_road && !o.quick && !o.seeds) info.seeds += ", ISO road scenarios 1..3 (road seeds)";
   PlotOutcome plots;
   if (o.plots) {
     std::fprintf(stderr, "campaign: plotting\n");
