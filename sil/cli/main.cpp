@@ -135,9 +135,10 @@ int main(int argc, char** argv) {
       "campaign", "every controller x built-in scenario (x seeds), in parallel, report.md");
   c->add_option("--out", campaign.out_dir,
                 "output folder (default out/campaign; its runs/ is replaced)");
-  auto* o_seeds = c->add_option("--seeds", seeds,
-                                "seeds 1..N per uncertain scenario (default 50 for "
-                                "synchronous-faults, 10 for the others)");
+  auto* o_seeds =
+      c->add_option("--seeds", seeds,
+                    "seeds 1..N per seeded scenario (default 50 for "
+                    "synchronous-faults, 3 road seeds for the ISO roads, 10 for the others)");
   c->add_option("--scenarios", campaign.scenarios,
                 "only these built-in scenarios (comma-separated or "
                 "repeated; nominal always runs)")
