@@ -78,7 +78,9 @@ std::string show(double v) {
 
 class Reader {
  public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
+  /// `base_dir`: where a relative road file is looked for (the scenario file's folder).
+  Reader(std::string file, std::filesystem::path base_dir)
+      : file_(std::move(file)), base_dir_(std::move(base_dir)) {}
 
   // [road] (README "Scenario files"): type = "paper" | "iso8608" | "bump" | "pothole" | "step" |
   // "speed_bump" | "profile" and the keys of that type.
@@ -204,7 +206,7 @@ class Reader {
       const std::string file =
           string("road.file", *n, "a file name (relative to the scenario file)");
       std::filesystem::path path(file);
-      if (path.is_relative()) path = std::filesystem::path(file_).parent_path() / path;
+      if (path.is_relative()) path = base_dir_ / path;
       try {
         r.profile =
             std::make_shared<const plant::TrackTable>(plant::load_road_profile_csv(path.string()));
@@ -523,12 +525,12 @@ class Reader {
 
  private:
   std::string file_;
+  std::filesystem::path base_dir_;
 };
 
-}  // namespace
-
-ScenarioFile parse_scenario_text(const std::string& text, const std::string& source_name) {
-  const Reader reader(source_name);
+ScenarioFile parse_text(const std::string& text, const std::string& source_name,
+                        const std::filesystem::path& base_dir) {
+  const Reader reader(source_name, base_dir);
   toml::table root;
   try {
     root = toml::parse(text, source_name);
@@ -536,6 +538,12 @@ ScenarioFile parse_scenario_text(const std::string& text, const std::string& sou
     reader.fail(e.source(), std::string("TOML syntax error: ") + std::string(e.description()));
   }
   return reader.read(root, std::filesystem::path(source_name).stem().string());
+}
+
+}  // namespace
+
+ScenarioFile parse_scenario_text(const std::string& text, const std::string& source_name) {
+  return parse_text(text, source_name, std::filesystem::path(source_name).parent_path());
 }
 
 ScenarioFile load_scenario_file(const std::string& path) {
@@ -580,7 +588,8 @@ void apply_road_spec(const std::string& spec, Scenario& scenario,
                          value == "true" || value == "false" || value.front() == '[';
     text += key + " = " + (literal ? value : "\"" + value + "\"") + "\n";
   }
-  const ScenarioFile sf = parse_scenario_text(text, "--road " + spec);
+  // A relative road file is taken from the working directory.
+  const ScenarioFile sf = parse_text(text, "--road " + spec, std::filesystem::path());
   scenario.road = sf.scenario.road;
   scenario.road_seeded = sf.scenario.road_seeded;
   scenario.plant.bump_stop.enabled = sf.scenario.plant.bump_stop.enabled;

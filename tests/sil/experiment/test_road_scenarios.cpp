@@ -119,6 +119,15 @@ TEST_CASE("A profile road file is read relative to the scenario file, its errors
   REQUIRE_THROWS_WITH(
       sil::load_scenario_file((dir / "bad.toml").string()),
       StartsWith((dir / "bad.toml").string() + ":3:8: 'road.file': ") && Contains("bad.csv:3:"));
+  // --road takes a relative file from the working directory, folders included.
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir.parent_path());
+  sil::Scenario sc = *sil::builtin_scenario("nominal");
+  std::optional<std::uint64_t> seed;
+  const std::string rel = dir.filename().string() + "/good.csv";
+  CHECK_NOTHROW(sil::apply_road_spec("profile,file=" + rel, sc, seed));
+  fs::current_path(cwd);
+  CHECK(sc.road.profile != nullptr);
 }
 
 TEST_CASE("A road spec (--road) replaces the scenario's road, a bad one names --road",
