@@ -18,6 +18,15 @@ protocol::E2eConfig e2e_config(const protocol::FrameDescriptor& d) {
   return {d.data_id, d.length_bytes, 2};
 }
 
+/// Control cycles per ECU_STATUS frame: the status cycle time is in ms, the control period may be
+/// 1 ms or 0.1 ms. Both are positive, so + 0.5 and truncation round to nearest without libm on the
+/// MCU.
+std::uint32_t cycles_per_status(fw::Real period_s) {
+  const auto cycles =
+      static_cast<float>(protocol::dbc::kEcuStatus.cycle_time_ms) * 1e-3F / period_s;
+  return static_cast<std::uint32_t>(cycles + 0.5F);  // NOLINT(bugprone-incorrect-roundings)
+}
+
 fw::SensorSample to_sample(const protocol::SensorFrame& s) {
   fw::SensorSample y;
   for (std::size_t i = 0; i < protocol::kCorners; ++i) {
@@ -35,12 +44,7 @@ EcuApp::EcuApp(const fw::ControllerParams& controller, const app::SupervisorConf
       supervisor_(supervisor),
       sensor_check_(e2e_config(protocol::dbc::kSensors)),
       sync_check_(e2e_config(protocol::dbc::kSync)),
-      // The status cycle time is in ms; the control period may be 1 ms or 0.1 ms. Both are
-      // positive, so + 0.5 and truncation round to nearest without libm on the MCU.
-      status_every_(static_cast<std::uint32_t>(  // NOLINT(bugprone-incorrect-roundings)
-          static_cast<float>(protocol::dbc::kEcuStatus.cycle_time_ms) * 1e-3F /
-              controller.period_s +
-          0.5F)) {}
+      status_every_(cycles_per_status(controller.period_s)) {}
 
 void EcuApp::on_sensors(const hal::CanFrame& frame) {
   const E2eStatus e2e = sensor_check_.check(frame.data.data(), frame.len);

@@ -19,7 +19,7 @@ constexpr std::size_t kFileHeaderSize = 144;
 constexpr std::size_t kBaseHeader = 16;
 constexpr std::size_t kContainerHeader = 16;
 constexpr std::size_t kMaxObject = std::size_t{16} << 20;  // no real object is near this
-constexpr std::size_t kContainerData = 128U * 1024U;
+constexpr std::size_t kContainerData = std::size_t{128} * 1024U;
 constexpr std::uint32_t kExtFlag = 0x80000000U;
 constexpr std::uint32_t kTimeTenMics = 1U;
 constexpr std::uint32_t kTimeOneNans = 2U;
@@ -504,10 +504,10 @@ BlfWriter::BlfWriter(std::FILE* out, int compression_level) : out_(out), level_(
 
 bool BlfWriter::write_header() {
   char h[kFileHeaderSize] = {};
-  std::memcpy(h, "LOGG", 4);
+  std::memcpy(h, "LOGG", 4);  // NOLINT(bugprone-not-null-terminated-result): a 4-byte tag
   const std::uint8_t versions[8] = {5, 0, 0, 0,
                                     2, 6, 8, 1};  // application 5 as python-can, BLF 2.6.8.1
-  std::memcpy(h + 4, "\x90\x00\x00\x00", 4);
+  std::memcpy(h + 4, "\x90\x00\x00\x00", 4);      // NOLINT(bugprone-not-null-terminated-result)
   std::memcpy(h + 8, versions, sizeof versions);
   std::memcpy(h + 16, &file_size_, 8);
   const std::uint64_t plain = uncompressed_size_ + kFileHeaderSize;
@@ -525,7 +525,7 @@ bool BlfWriter::write_header() {
 void BlfWriter::add_object(std::uint32_t type, const std::uint8_t* body, std::size_t size,
                            std::uint64_t time_ns) {
   std::uint8_t h[32] = {};
-  std::memcpy(h, "LOBJ", 4);
+  std::memcpy(h, "LOBJ", 4);  // NOLINT(bugprone-not-null-terminated-result): a 4-byte tag
   put_u16(h + 4, 32);
   put_u16(h + 6, 1);
   put_u32(h + 8, static_cast<std::uint32_t>(32 + size));
@@ -588,7 +588,7 @@ bool BlfWriter::write_container(std::size_t plain) {
     return false;
   }
   std::uint8_t h[32] = {};
-  std::memcpy(h, "LOBJ", 4);
+  std::memcpy(h, "LOBJ", 4);  // NOLINT(bugprone-not-null-terminated-result): a 4-byte tag
   put_u16(h + 4, 16);
   put_u16(h + 6, 1);
   const auto size = static_cast<std::uint32_t>(32 + bound);

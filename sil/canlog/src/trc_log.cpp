@@ -113,9 +113,6 @@ class TrcSource final : public FrameSource {
         put(kType);
         break;
       case 12:
-        put(kBus);
-        put(kType);
-        break;
       case 13:
         put(kBus);
         put(kType);

@@ -379,6 +379,8 @@ class Reader {
     }
   }
 
+  // Recursion over nested [gains] tables; toml++ has already bounded the nesting depth.
+  // NOLINTNEXTLINE(misc-no-recursion)
   void flatten_gains(const toml::table& t, const std::string& prefix,
                      std::map<std::string, const toml::node*>& out) const {
     for (const auto& [k, v] : t) {
@@ -397,7 +399,9 @@ class Reader {
     std::map<std::string, const toml::node*> flat;
     flatten_gains(*n.as_table(), "", flat);
     const auto params = controller_param_values(fw::ControllerParams{});
-    for (const auto& [key, node] : flat) {
+    for (const auto& entry : flat) {
+      const std::string& key = entry.first;  // a named reference: lambdas may capture it
+      const toml::node* node = entry.second;
       const auto it =
           std::find_if(params.begin(), params.end(), [&](const auto& p) { return p.key == key; });
       if (it == params.end()) {

@@ -20,7 +20,8 @@
 
 using namespace sftc;
 
-int main(int argc, char** argv) {
+namespace {
+int run(int argc, char** argv) {
   CLI::App app{
       "sftc_bench_playback: receive a playback on the bus and measure its timing against the log"};
   std::string log_path, bus_text;
@@ -109,4 +110,14 @@ int main(int argc, char** argv) {
       "log (around the median latency): median %.1f us, p99 %.1f us, max %.1f us\n",
       arrival_us.size(), expected.size(), mismatched, q(0.5), q(0.99), err_us.back());
   return arrival_us.size() == expected.size() && mismatched == 0 ? 0 : 1;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {  // the command-line layer: nothing escapes main
+    std::cerr << "sftc_bench_playback: " << e.what() << "\n";
+    return 1;
+  }
 }

@@ -320,7 +320,8 @@ int info_command(const std::string& path) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+int run(int argc, char** argv) {
   CLI::App app{
       "sftc-replay: resimulate, play and decode recorded CAN logs (candump -L or Vector ASC)"};
   app.require_subcommand(1);
@@ -494,4 +495,14 @@ int main(int argc, char** argv) {
 
   if (*in) return info_command(info_log);
   return convert_command(convert_in, convert_out, convert_format, convert_maps);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {  // the command-line layer: nothing escapes main
+    std::cerr << "sftc-replay: " << e.what() << "\n";
+    return 1;
+  }
 }

@@ -69,7 +69,7 @@ double recovery(const RunRecord& r, int axis) {
   const std::optional<double>& v = axis == 0   ? r.recovery->heave
                                    : axis == 1 ? r.recovery->pitch
                                                : r.recovery->roll;
-  return v ? *v : kNever;
+  return v.value_or(kNever);
 }
 bool peak_z_ok(const RunRecord& r) {
   return r.metrics.heave.peak <= r.passive.heave.peak;
@@ -238,7 +238,7 @@ class Report {
           return r.ride_conventional ? ride_value(*r.ride, k) / ride_value(*r.ride_conventional, k)
                                      : std::nan("");
         });
-        os_ << " " << num(v.median * scale, scale == 1.0 ? "%.3g" : "%.3g") << " ("
+        os_ << " " << num(v.median * scale, "%.3g") << " ("
             << (std::isfinite(q.median) ? num(q.median, "%.2f") : std::string("–")) << ") |";
       }
       os_ << "\n";
