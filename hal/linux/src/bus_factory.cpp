@@ -89,6 +89,7 @@ std::unique_ptr<PollableCanPort> open_bus_port(const BusArgument& bus,
       UdpCanPort::Config config;
       config.base_port = bus.udp_base_port;
       config.receive_own_messages = options.receive_own_messages;
+      config.session = options.session;
       if (port->open(config, error) != ErrorCode::kOk) return nullptr;
       return port;
     }

@@ -85,6 +85,25 @@ bool wait_readable_spin_then_block(int fd, int timeout_ms) {
   return poll(&pfd, 1, timeout_ms) > 0;
 }
 
+bool wait_readable_spin_until_ns(int fd, std::uint64_t until_ns,
+                                 const volatile std::sig_atomic_t* stop) {
+  constexpr std::uint64_t kSpin_ns = 500000;
+  pollfd pfd{fd, POLLIN, 0};
+  const std::uint64_t spin_end = std::min(until_ns, monotonic_ns() + kSpin_ns);
+  do {
+    if (poll(&pfd, 1, 0) > 0) return true;
+    if (stop != nullptr && *stop != 0) return false;
+  } while (monotonic_ns() < spin_end);
+  for (;;) {
+    const std::uint64_t now = monotonic_ns();
+    if (now >= until_ns || (stop != nullptr && *stop != 0)) return false;
+    const timespec left = to_timespec(until_ns - now);
+    const int r = ppoll(&pfd, 1, &left, nullptr);
+    if (r > 0) return true;
+    if (r < 0 && errno != EINTR) return false;
+  }
+}
+
 TimingStats::TimingStats(double resolution_us, double range_us)
     : resolution_us_(resolution_us),
       bins_(static_cast<std::size_t>(std::ceil(range_us / resolution_us)) + 1U, 0U) {}

@@ -42,29 +42,39 @@ std::uint16_t crc16_ccitt(const std::uint8_t* bytes, std::size_t count) {
 }
 
 std::size_t encode_udp_can_datagram(const CanFrame& frame,
-                                    std::array<std::uint8_t, kUdpCanMaxDatagramBytes>& out) {
+                                    std::array<std::uint8_t, kUdpCanMaxDatagramBytes>& out,
+                                    std::uint32_t session) {
   std::uint16_t flags = 0;
   if (frame.fd) flags |= kFlagFd;
   if (frame.brs) flags |= kFlagBrs;
   if (frame.extended) flags |= kFlagExtended;
-  put_u16(&out[0], kUdpCanMagic);
+  const std::size_t header = kUdpCanHeaderBytes + (session != 0 ? kUdpCanSessionBytes : 0);
+  put_u16(&out[0], session != 0 ? kUdpCanSessionMagic : kUdpCanMagic);
   put_u16(&out[kFlagsOffset], flags);
   put_u32(&out[6], frame.id);
   out[10] = frame.len;
-  std::copy_n(frame.data.begin(), frame.len, out.begin() + kUdpCanHeaderBytes);
-  const std::size_t size = kUdpCanHeaderBytes + frame.len;
+  if (session != 0) put_u32(&out[kUdpCanHeaderBytes], session);
+  std::copy_n(frame.data.begin(), frame.len, out.begin() + static_cast<std::ptrdiff_t>(header));
+  const std::size_t size = header + frame.len;
   put_u16(&out[kCrcOffset], crc16_ccitt(&out[kFlagsOffset], size - kFlagsOffset));
   return size;
 }
 
 DatagramVerdict decode_udp_can_datagram(const std::uint8_t* bytes, std::size_t size,
-                                        CanFrame& frame) {
+                                        CanFrame& frame, std::uint32_t session) {
   if (size < kUdpCanHeaderBytes) return DatagramVerdict::kBadLength;
-  if (get_u16(bytes) != kUdpCanMagic) return DatagramVerdict::kBadMagic;
+  const std::uint16_t magic = get_u16(bytes);
+  if (magic != kUdpCanMagic && magic != kUdpCanSessionMagic) return DatagramVerdict::kBadMagic;
+  const bool tagged = magic == kUdpCanSessionMagic;
+  const std::size_t header = kUdpCanHeaderBytes + (tagged ? kUdpCanSessionBytes : 0);
   const std::uint8_t len = bytes[10];
-  if (size != kUdpCanHeaderBytes + len) return DatagramVerdict::kBadLength;
+  if (size != header + len) return DatagramVerdict::kBadLength;
   if (get_u16(bytes + kCrcOffset) != crc16_ccitt(bytes + kFlagsOffset, size - kFlagsOffset)) {
     return DatagramVerdict::kBadCrc;
+  }
+  // Whole and intact, but another run's (or untagged where a session is expected): foreign.
+  if ((tagged ? get_u32(bytes + kUdpCanHeaderBytes) : 0U) != session) {
+    return DatagramVerdict::kForeignSession;
   }
   CanFrame decoded;
   const std::uint16_t flags = get_u16(bytes + kFlagsOffset);
@@ -73,7 +83,7 @@ DatagramVerdict decode_udp_can_datagram(const std::uint8_t* bytes, std::size_t s
   decoded.extended = (flags & kFlagExtended) != 0;
   decoded.id = get_u32(bytes + 6);
   decoded.len = len;
-  std::copy_n(bytes + kUdpCanHeaderBytes, len, decoded.data.begin());
+  std::copy_n(bytes + header, len, decoded.data.begin());
   // A CRC-correct datagram can still carry an impossible frame (a buggy or hostile sender).
   if (!frame_is_valid(decoded)) return DatagramVerdict::kInvalidFrame;
   decoded.timestamp_us = frame.timestamp_us;

@@ -75,6 +75,7 @@ ErrorCode UdpCanPort::open(const Config& config, std::string& error) {
       endpoint_count_ = config.endpoint_count;
       bound_port_ = static_cast<std::uint16_t>(port);
       receive_own_ = config.receive_own_messages;
+      session_ = config.session;
       return ErrorCode::kOk;
     }
     if (errno != EADDRINUSE) {
@@ -129,7 +130,7 @@ ErrorCode UdpCanPort::send_batch(const CanFrame* frames, std::size_t count) {
       invalid = true;
       continue;
     }
-    const std::size_t size = encode_udp_can_datagram(frames[f], datagrams[f]);
+    const std::size_t size = encode_udp_can_datagram(frames[f], datagrams[f], session_);
     for (unsigned p = 0; p < peer_count; ++p) {
       iov[count_msgs] = iovec{datagrams[f].data(), size};
       msgs[count_msgs].msg_hdr.msg_name = &peers[p];
@@ -184,9 +185,9 @@ ErrorCode UdpCanPort::receive(CanFrame& frame) {
     }
     detail::accumulate_drops(meta, kernel_drops_seen_, counters_.rx_dropped);
     const DatagramVerdict verdict =
-        meta.truncated
-            ? DatagramVerdict::kBadLength
-            : decode_udp_can_datagram(buffer.data(), static_cast<std::size_t>(size), frame);
+        meta.truncated ? DatagramVerdict::kBadLength
+                       : decode_udp_can_datagram(buffer.data(), static_cast<std::size_t>(size),
+                                                 frame, session_);
     switch (verdict) {
       case DatagramVerdict::kValid:
         frame.timestamp_us = meta.timestamp_us;
@@ -203,6 +204,9 @@ ErrorCode UdpCanPort::receive(CanFrame& frame) {
         break;
       case DatagramVerdict::kInvalidFrame:
         ++rejects_.invalid_frame;
+        break;
+      case DatagramVerdict::kForeignSession:
+        ++rejects_.foreign_session;
         break;
     }
     ++counters_.errors;

@@ -29,6 +29,7 @@ std::optional<BusArgument> parse_bus_argument(std::string_view text, std::string
 struct BusPortOptions {
   bool receive_own_messages = false;
   InMemoryBus* in_process_bus = nullptr;  ///< required for kInProcess; the bus outlives the port
+  std::uint32_t session = 0;              ///< udp: the run's session id (udp_can_port.hpp); 0 none
 };
 
 /// Opens a port on the bus; nullptr and the reason in error on failure.

@@ -35,6 +35,11 @@ bool wait_readable_until_ns(int fd, std::uint64_t until_ns);
 /// A lockstep peer's answer usually comes within microseconds and a blocking poll costs a
 /// scheduler round trip: spins 500 us, then blocks up to `timeout_ms`.
 bool wait_readable_spin_then_block(int fd, int timeout_ms);
+/// The same to an absolute CLOCK_MONOTONIC deadline, so that datagrams that are not the answer
+/// cannot keep extending the wait; returns false at the deadline, or early when `stop` is given
+/// and becomes non-zero (a signal interrupts the block).
+bool wait_readable_spin_until_ns(int fd, std::uint64_t until_ns,
+                                 const volatile std::sig_atomic_t* stop = nullptr);
 
 /// Timing samples [us] in a fixed-resolution histogram, so memory stays flat however long a run
 /// is: percentiles are bin upper edges (capped by the exact maximum); samples beyond the range

@@ -2,8 +2,10 @@
 // The wire format of the CAN-over-loopback transport, after ArduPilot's SITL CAN packet
 // (AP_HAL_SITL/CAN_Multicast): packed little-endian
 //   uint16 magic 0x2934 | uint16 crc16-ccitt(flags..data) | uint16 flags | uint32 id | uint8 len
-// followed by len data bytes. flags: bit0 FD, bit1 BRS, bit2 extended id. Pure functions, so the
-// format is testable without sockets.
+// followed by len data bytes. flags: bit0 FD, bit1 BRS, bit2 extended id. A bus with a session id
+// (a run's own bus, issue 12) uses magic 0x2935 and a uint32 session after len, inside the CRC, so
+// a datagram of another run (or of a process without the id) is told apart and dropped. Pure
+// functions, so the format is testable without sockets.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -14,20 +16,34 @@ namespace sftc::hal {
 
 constexpr std::uint16_t kUdpCanMagic = 0x2934U;
 constexpr std::size_t kUdpCanHeaderBytes = 11;
-constexpr std::size_t kUdpCanMaxDatagramBytes = kUdpCanHeaderBytes + kMaxFdLen;
+constexpr std::uint16_t kUdpCanSessionMagic = 0x2935U;
+constexpr std::size_t kUdpCanSessionBytes = 4;
+constexpr std::size_t kUdpCanMaxDatagramBytes =
+    kUdpCanHeaderBytes + kUdpCanSessionBytes + kMaxFdLen;
 
 /// kInvalidFrame: header and CRC fine but the frame itself breaks CAN rules (e.g. id > 0x7FF).
-enum class DatagramVerdict : std::uint8_t { kValid, kBadMagic, kBadCrc, kBadLength, kInvalidFrame };
+/// kForeignSession: a well-formed datagram of another session (or of none when one is expected).
+enum class DatagramVerdict : std::uint8_t {
+  kValid,
+  kBadMagic,
+  kBadCrc,
+  kBadLength,
+  kInvalidFrame,
+  kForeignSession
+};
 
 /// CRC-16/CCITT-FALSE: poly 0x1021, init 0xFFFF, no reflection ("123456789" -> 0x29B1).
 std::uint16_t crc16_ccitt(const std::uint8_t* bytes, std::size_t count);
 
-/// Writes the datagram for a valid frame into out; returns its size in bytes.
+/// Writes the datagram for a valid frame into out; returns its size in bytes. Session 0: the
+/// plain format; otherwise the session format carrying `session`.
 std::size_t encode_udp_can_datagram(const CanFrame& frame,
-                                    std::array<std::uint8_t, kUdpCanMaxDatagramBytes>& out);
+                                    std::array<std::uint8_t, kUdpCanMaxDatagramBytes>& out,
+                                    std::uint32_t session = 0);
 
-/// Parses size bytes; fills frame (timestamp untouched) only when the verdict is kValid.
+/// Parses size bytes; fills frame (timestamp untouched) only when the verdict is kValid. A
+/// datagram is valid only in the format and with the session the receiver expects (0: plain).
 DatagramVerdict decode_udp_can_datagram(const std::uint8_t* bytes, std::size_t size,
-                                        CanFrame& frame);
+                                        CanFrame& frame, std::uint32_t session = 0);
 
 }  // namespace sftc::hal

@@ -25,6 +25,8 @@ class UdpCanPort final : public PollableCanPort {
     std::uint16_t base_port = 0;
     std::uint16_t endpoint_count = kDefaultEndpointCount;  ///< processes the bus can hold (2..16)
     bool receive_own_messages = false;
+    /// A run's own bus: every datagram carries it, others' are dropped (counted). 0: none.
+    std::uint32_t session = 0;
   };
 
   /// Datagrams dropped by receive(), each also counted in counters().errors.
@@ -33,6 +35,7 @@ class UdpCanPort final : public PollableCanPort {
     std::uint64_t bad_crc = 0;
     std::uint64_t bad_length = 0;
     std::uint64_t invalid_frame = 0;
+    std::uint64_t foreign_session = 0;  ///< well-formed datagrams of another run
   };
 
   UdpCanPort() = default;
@@ -62,6 +65,7 @@ class UdpCanPort final : public PollableCanPort {
   std::uint16_t endpoint_count_ = 0;
   std::uint16_t bound_port_ = 0;
   bool receive_own_ = false;
+  std::uint32_t session_ = 0;
   std::uint32_t kernel_drops_seen_ = 0;
   CanCounters counters_;
   RejectCounters rejects_;
