@@ -9,6 +9,7 @@
 #include "experiment/controller_variant.hpp"
 #include "experiment/scenario.hpp"
 #include "experiment/scenario_file.hpp"
+#include "node_options.hpp"
 
 using namespace sftc::sil;
 
@@ -45,7 +46,7 @@ std::string run_footer() {
          "re-allocation only;"
          " apid-smc-nofa = the paper's law with the ECU guards, no fault handling).\n"
          "Controller parameter keys (--set key=value, [gains] in a scenario file):\n" +
-         wrapped(controller_param_keys(), "  ") +
+         wrapped(controller_param_keys(), "  ") + "\n\n" + run_limits_help() +
          "\n\nOutputs: DIR/trace.csv (every 1 ms), DIR/metrics.json; summary table on stdout.\n" +
          kExitCodes;
 }
@@ -70,7 +71,8 @@ int main(int argc, char** argv) {
       r->add_option("--controller", controller,
                     controller_variant_list() + " (required unless the file names one)");
   auto* o_seed = r->add_option("--seed", seed,
-                               "seed of the uncertain parameters (default: the file's, else 1)");
+                               "seed of the uncertain parameters (default: the file's, else 1)")
+                     ->check(kU64Check);
   auto* o_duration =
       r->add_option("--duration", duration, "simulated time [s] (default: the scenario's, 10)");
   r->add_option("--tau", run.tau_s,

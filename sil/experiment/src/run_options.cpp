@@ -1,5 +1,7 @@
 #include "experiment/run_options.hpp"
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "experiment/controller_config.hpp"
@@ -50,7 +52,54 @@ std::string key_hint() {
   return "; expected one of: " + s + " (units: sftc-sil run --help)";
 }
 
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+/// What the run can hold and the float firmware can represent (issue 12): limits in
+/// run_limits_help().
+void check_run_limits(const Experiment& e) {
+  const double d = e.scenario.duration_s, step = e.scenario.plant.step_s;
+  const double period = static_cast<double>(e.params.period_s);
+  if (!(period >= kMinPeriod_s && period <= kMaxPeriod_s))
+    throw UsageError("--period " + number(period) + " s is outside [" + number(kMinPeriod_s) +
+                     ", " + number(kMaxPeriod_s) + "] s");
+  if (!(d >= period && d <= kMaxDuration_s))
+    throw UsageError("duration " + number(d) + " s is outside [one control period (" +
+                     number(period) + " s), " + number(kMaxDuration_s) + " s]");
+  if (!(step >= kMinPlantStep_s && step <= period))
+    throw UsageError("plant step " + number(step) + " s is outside [" + number(kMinPlantStep_s) +
+                     " s, the control period " + number(period) + " s]");
+  const fw::ControllerParams defaults{};
+  const auto given = controller_param_values(e.params);
+  const auto nominal = controller_param_values(defaults);
+  double floor = 0, ceiling = 0;
+  for (std::size_t i = 0; i < given.size(); ++i) {
+    const auto& v = given[i];
+    // A float gain: beyond FLT_MAX it would be +-inf in the firmware.
+    if (!std::isfinite(v.value))
+      throw UsageError(v.key + " is not a finite float (|value| must be <= 3.4e38)");
+    if (!v.is_flag && v.value < 0 && i < nominal.size() && nominal[i].value >= 0)
+      throw UsageError(v.key + " = " + number(v.value) + " must be >= 0");
+    if (v.key == "apid.gain_floor") floor = v.value;
+    if (v.key == "apid.gain_ceiling") ceiling = v.value;
+  }
+  if (floor > ceiling)
+    throw UsageError("apid.gain_floor " + number(floor) + " exceeds apid.gain_ceiling " +
+                     number(ceiling));
+}
+
 }  // namespace
+
+std::string run_limits_help() {
+  return "Limits: --duration in [one period, " + number(kMaxDuration_s) + "] s, --period in [" +
+         number(kMinPeriod_s) + ", " + number(kMaxPeriod_s) + "] s, plant step in [" +
+         number(kMinPlantStep_s) +
+         " s, the period], gains finite as float (|x| <= 3.4e38) and >= 0 where the default is, "
+         "apid.gain_floor <= apid.gain_ceiling, --seed in 0..2^64-1.";
+}
 
 Experiment resolve_experiment(const RunOptions& o) {
   const ScenarioFile sf = resolve_scenario(o.scenario);
@@ -85,8 +134,18 @@ Experiment resolve_experiment(const RunOptions& o) {
   ParamOverrides overrides = sf.gains;
   for (auto& kv : parse_sets(o.sets)) overrides.push_back(std::move(kv));
   const std::uint64_t seed = o.seed ? *o.seed : (sf.seed ? *sf.seed : 1);
+  if (!(o.period_s >= kMinPeriod_s && o.period_s <= kMaxPeriod_s))
+    throw UsageError("--period " + number(o.period_s) + " s is outside [" + number(kMinPeriod_s) +
+                     ", " + number(kMaxPeriod_s) + "] s");
+  if (!(std::isfinite(scenario.duration_s) && scenario.duration_s <= kMaxDuration_s))
+    throw UsageError("duration " + number(scenario.duration_s) + " s exceeds " +
+                     number(kMaxDuration_s) + " s");
+  if (!(o.tau_s > 0 && o.tau_s <= 10))
+    throw UsageError("--tau " + number(o.tau_s) + " s is outside (0, 10] s");
   try {
-    return make_experiment(scenario, controller, seed, o.tau_s, o.period_s, overrides);
+    Experiment e = make_experiment(scenario, controller, seed, o.tau_s, o.period_s, overrides);
+    check_run_limits(e);
+    return e;
   } catch (const std::invalid_argument& err) {
     const std::string what = err.what();
     throw UsageError(what + (what.find("unknown controller parameter") == 0 ? key_hint() : ""));

@@ -14,6 +14,11 @@ namespace sftc::sil {
 
 inline constexpr double kDefaultTau = kDefaultSpoolTau_s;
 inline constexpr double kDefaultPeriod = 1e-3;
+/// What a run can hold (the trace is kept in memory) and the firmware's float time base take.
+inline constexpr double kMaxDuration_s = 600.0;
+inline constexpr double kMinPeriod_s = 1e-5;
+inline constexpr double kMaxPeriod_s = 0.1;
+inline constexpr double kMinPlantStep_s = 1e-7;
 
 struct RunOptions {
   std::string scenario;                   ///< built-in name or TOML file
@@ -41,5 +46,7 @@ class UsageError : public std::runtime_error {
 /// UsageError or ScenarioFileError on bad input. Shared by sftc-sil run, sftc-plant, sftc-ecu and
 /// sftc-replay.
 Experiment resolve_experiment(const RunOptions& options);
+/// The limits resolve_experiment enforces, one line for --help.
+std::string run_limits_help();
 
 }  // namespace sftc::sil
