@@ -8,12 +8,16 @@
 #include <iostream>
 
 #include "app/ecu_app.hpp"
+#include "app/frame_builder.hpp"
 #include "app/lockstep_ecu.hpp"
 #include "bus/realtime_loops.hpp"
 #include "experiment/experiment.hpp"
 #include "hal/linux/bus_factory.hpp"
 #include "hal/linux/realtime.hpp"
+#include "hal/linux/udp_can_port.hpp"
 #include "node_options.hpp"
+#include "protocol/messages.hpp"
+#include "protocol/suspension_dbc.hpp"
 
 using namespace sftc;
 
@@ -24,12 +28,24 @@ void on_signal(int /*signal*/) {
 }
 constexpr int kIdleTimeout_ms = 10000;  // no frame for this long: the plant is gone, exit
 
-void print_counters(const app::EcuApp& ecu) {
+void print_counters(const app::EcuApp& ecu, const hal::PollableCanPort& port) {
   const auto& c = ecu.counters();
   std::cerr << "sftc-ecu: " << c.commands_sent << " commands, " << c.sensor_frames
             << " sensor frames, rejected " << c.bad_crc << " crc / " << c.bad_counter
             << " counter / " << c.out_of_range << " range, " << c.missed_cycles
-            << " missed cycles\n";
+            << " missed cycles; " << port.counters().errors << " transport rejects";
+  if (const auto* udp = dynamic_cast<const hal::UdpCanPort*>(&port))
+    std::cerr << " (" << udp->rejects().foreign_session << " of another session)";
+  std::cerr << ", " << port.counters().rx_dropped << " lost in the kernel\n";
+}
+
+/// Spools closed, on the bus, as the last word of an ECU that stops: whoever still listens
+/// (a plant that was only stalled) holds a safe command, not the last active one.
+void send_closed_spools(hal::CanPort& port, std::uint32_t step) {
+  hal::CanFrame frame = app::frame_for(protocol::dbc::kValveCommand);
+  protocol::encode(protocol::ValveCommandFrame{}, static_cast<std::uint8_t>(step & 0x0FU),
+                   frame.data.data(), frame.data.size());
+  port.send(frame);
 }
 
 int run_realtime(app::EcuApp& ecu, hal::PollableCanPort& port, std::uint64_t period_us,
@@ -40,19 +56,25 @@ int run_realtime(app::EcuApp& ecu, hal::PollableCanPort& port, std::uint64_t per
   o.sensor_window_us = window_us;
   sil::EcuRealtimeReport r;
   sil::run_ecu_realtime(ecu, port, o, g_stop, r);
-  print_counters(ecu);
+  send_closed_spools(port, static_cast<std::uint32_t>(r.cycles));
+  print_counters(ecu, port);
   std::cerr << "sftc-ecu: realtime " << r.cycles << " cycles, " << r.missed_deadlines
             << " missed deadlines, " << r.stale_cycles
             << " without a fresh sensor frame; wake lateness " << r.wake_lateness_us.summary()
             << "; compute " << r.compute_us.summary() << "\n";
   if (opt.run.out_dir) {
-    std::filesystem::create_directories(*opt.run.out_dir);
+    std::error_code ec;
+    std::filesystem::create_directories(*opt.run.out_dir, ec);
     std::ofstream j(*opt.run.out_dir + "/ecu_timing.json");
     j << "{\"cycles\": " << r.cycles << ", \"missed_deadlines\": " << r.missed_deadlines
       << ", \"stale_cycles\": " << r.stale_cycles
       << ",\n \"wake_lateness_us\": " << r.wake_lateness_us.json()
       << ",\n \"period_us\": " << r.period_us.json()
       << ",\n \"compute_us\": " << r.compute_us.json() << "}\n";
+    if (!j.flush()) {
+      std::cerr << "sftc-ecu: cannot write " << *opt.run.out_dir << "/ecu_timing.json\n";
+      return 1;
+    }
   }
   return 0;
 }
@@ -68,14 +90,19 @@ int main(int argc, char** argv) {
   app.add_option("--mode", mode, "lockstep (default: one cycle per SYNC) or realtime (fixed rate)")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   int priority = 80;
-  app.add_option("--priority", priority, "SCHED_FIFO priority in realtime mode (when permitted)");
+  app.add_option("--priority", priority, "SCHED_FIFO priority in realtime mode (when permitted)")
+      ->check(CLI::Range(1, 99));
   std::uint64_t window_us = 500;
   app.add_option("--sensor-window", window_us,
-                 "realtime: wait after a deadline for its SENSORS frame [us]");
+                 "realtime: wait after a deadline for its SENSORS frame [us]")
+      ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{1000000}));
   app.footer(
-      "Realtime writes DIR/ecu_timing.json (with --out). Exit status: 0 stopped by SIGINT/SIGTERM "
-      "or idle (realtime: the plant went quiet), 2 usage or bus error.");
-  CLI11_PARSE(app, argc, argv);
+      "Realtime writes DIR/ecu_timing.json (with --out); when the plant goes quiet the ECU runs on "
+      "until its supervisor is SAFE (3 + 50 cycles) and says so in ECU_STATUS, and sends closed "
+      "spools before it stops. Exit status: 0 stopped by SIGINT/SIGTERM or idle (realtime: the "
+      "plant went quiet), 1 an output could not be written, 2 usage or bus error.\n" +
+      sil::run_limits_help());
+  SFTC_NODE_PARSE(app, argc, argv);
   opt.finish();
   if (!opt.run.controller) opt.run.controller = "apid-smc";
   sil::Experiment e;
@@ -88,7 +115,9 @@ int main(int argc, char** argv) {
               << (bus ? "inproc needs one process (sftc-sil run --bus inproc)" : error) << "\n";
     return 2;
   }
-  auto port = hal::open_bus_port(*bus, {}, error);
+  hal::BusPortOptions port_options;
+  port_options.session = opt.session;
+  auto port = hal::open_bus_port(*bus, port_options, error);
   if (!port) {
     std::cerr << "sftc-ecu: " << error << "\n";
     return 2;
@@ -100,10 +129,11 @@ int main(int argc, char** argv) {
   if (mode == "realtime") return run_realtime(ecu, *port, period_us, window_us, priority, opt);
   app::LockstepEcu lockstep(ecu, period_us);
   while (g_stop == 0) {
-    // Idle: nobody drives us any more.
-    if (!hal::rt::wait_readable_spin_then_block(port->read_fd(), kIdleTimeout_ms)) break;
+    // Idle: nobody drives us any more. A signal ends the wait (and the loop) at once.
+    const std::uint64_t until = hal::rt::monotonic_ns() + kIdleTimeout_ms * 1000000ULL;
+    if (!hal::rt::wait_readable_spin_until_ns(port->read_fd(), until, &g_stop)) break;
     lockstep.service(*port);
   }
-  print_counters(ecu);
+  print_counters(ecu, *port);
   return 0;
 }

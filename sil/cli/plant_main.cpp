@@ -1,10 +1,12 @@
 // sftc-plant: the plant on a CAN bus. Lockstep: it owns simulated time; each period it publishes
-// the sensor frames and SYNC, waits for that cycle's valve command (with a timeout), applies it
-// with zero-order hold, and writes DIR/trace.csv at the end. Real time: it follows the wall clock
-// on absolute deadlines, applying each command from its arrival time on.
+// the sensor frames and SYNC, waits for that cycle's valve command (to an absolute deadline),
+// applies it with zero-order hold, and writes DIR/trace.csv at the end. Real time: it follows the
+// wall clock on absolute deadlines, applying each command from its arrival time on.
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -15,6 +17,7 @@
 #include "experiment/trace.hpp"
 #include "hal/linux/bus_factory.hpp"
 #include "hal/linux/realtime.hpp"
+#include "hal/linux/udp_can_port.hpp"
 #include "node_options.hpp"
 
 using namespace sftc;
@@ -24,6 +27,49 @@ volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int /*signal*/) {
   g_stop = 1;
 }
+// Exit statuses beyond 0 ok / 1 non-finite / 2 usage (the harness names them, bus_harness.cpp).
+constexpr int kExitPeerLost = 3;
+constexpr int kExitStopped = 4;
+constexpr int kExitMissedBudget = 5;
+struct PeerLost {};
+struct Stopped {};
+
+/// Real time: periods without a new valve command the run may have before it fails.
+std::uint64_t missing_budget(std::uint64_t periods) {
+  return 53 + periods / 20;  // the supervisor's 3 + 50 cycles, plus 5 %
+}
+
+std::string transport_rejects(const hal::PollableCanPort& port) {
+  std::string s = std::to_string(port.counters().errors) + " transport rejects";
+  if (const auto* udp = dynamic_cast<const hal::UdpCanPort*>(&port))
+    s += " (" + std::to_string(udp->rejects().foreign_session) + " of another session)";
+  return s + ", " + std::to_string(port.counters().rx_dropped) + " lost in the kernel";
+}
+
+/// Writes `write` to path.partial and renames it over path: whole or not there.
+template <class Write>
+bool write_whole(const std::string& path, Write write) {
+  const std::string partial = path + ".partial";
+  std::error_code ec;
+  {
+    std::ofstream out(partial);
+    if (out) write(out);
+    out.flush();
+    if (!out) {
+      std::cerr << "sftc-plant: cannot write " << partial << ": "
+                << (errno != 0 ? std::strerror(errno) : "write failed") << "\n";
+      std::filesystem::remove(partial, ec);
+      return false;
+    }
+  }
+  std::filesystem::rename(partial, path, ec);
+  if (ec) {
+    std::cerr << "sftc-plant: cannot write " << path << ": " << ec.message() << "\n";
+    std::filesystem::remove(partial, ec);
+    return false;
+  }
+  return true;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -31,14 +77,25 @@ int main(int argc, char** argv) {
   sil::NodeOptions opt;
   opt.add_to(app);
   int timeout_ms = 1000;
-  app.add_option("--command-timeout", timeout_ms, "wait per cycle for the valve command [ms]");
+  app.add_option("--command-timeout", timeout_ms, "wait per cycle for the valve command [ms]")
+      ->check(CLI::Range(1, 60000));
+  int peer_timeout_ms = 1000;
+  app.add_option("--peer-timeout", peer_timeout_ms,
+                 "lockstep: no frame at all from the ECU for this long: give up, exit 3 [ms]")
+      ->check(CLI::Range(1, 600000));
   std::string mode = "lockstep";
   app.add_option("--mode", mode, "lockstep (default: owns simulated time) or realtime (wall clock)")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   int priority = 80;
-  app.add_option("--priority", priority, "SCHED_FIFO priority in realtime mode (when permitted)");
-  app.footer("Writes DIR/trace.csv. Exit status: 0 ok, 1 non-finite, 2 usage or bus error.");
-  CLI11_PARSE(app, argc, argv);
+  app.add_option("--priority", priority, "SCHED_FIFO priority in realtime mode (when permitted)")
+      ->check(CLI::Range(1, 99));
+  app.footer(
+      "Writes DIR/trace.csv (whole: written to trace.csv.partial and renamed). Exit status: 0 ok, "
+      "1 non-finite or an output could not be written, 2 usage or bus error, 3 lockstep: the ECU "
+      "went silent (--peer-timeout), 4 stopped by SIGINT/SIGTERM, 5 realtime: more periods "
+      "without a new valve command than the budget (53 + 5 % of the periods).\n" +
+      sil::run_limits_help());
+  SFTC_NODE_PARSE(app, argc, argv);
   opt.finish();
   if (!opt.run.controller) opt.run.controller = "apid-smc";  // the plant ignores it
   sil::Experiment e;
@@ -51,7 +108,9 @@ int main(int argc, char** argv) {
               << (bus ? "inproc needs one process" : error) << "\n";
     return 2;
   }
-  auto port = hal::open_bus_port(*bus, {}, error);
+  hal::BusPortOptions port_options;
+  port_options.session = opt.session;
+  auto port = hal::open_bus_port(*bus, port_options, error);
   if (!port) {
     std::cerr << "sftc-plant: " << error << "\n";
     return 2;
@@ -59,8 +118,31 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   const int fd = port->read_fd();
-  sil::PlantLink link(*port,
-                      [&] { return hal::rt::wait_readable_spin_then_block(fd, timeout_ms); });
+  // Each period's wait ends at one absolute deadline: datagrams that are not the answer (a flood,
+  // another run's) cannot keep extending it. No frame at all from the ECU for the peer timeout:
+  // it is gone, give up rather than wait out every remaining period.
+  std::uint32_t waiting_step = 0xFFFFFFFFU;
+  std::uint64_t deadline_ns = 0, last_heard_ns = hal::rt::monotonic_ns(), heard = 0;
+  sil::PlantLink* link_ptr = nullptr;
+  sil::PlantLink link(*port, [&] {
+    const std::uint64_t now = hal::rt::monotonic_ns();
+    if (link_ptr->counters().frames_heard != heard) {
+      heard = link_ptr->counters().frames_heard;
+      last_heard_ns = now;
+    }
+    if (g_stop != 0) throw Stopped{};
+    if (now - last_heard_ns >= static_cast<std::uint64_t>(peer_timeout_ms) * 1000000ULL)
+      throw PeerLost{};
+    if (link_ptr->step() != waiting_step) {
+      waiting_step = link_ptr->step();
+      deadline_ns = now + static_cast<std::uint64_t>(timeout_ms) * 1000000ULL;
+    }
+    const std::uint64_t until = std::min<std::uint64_t>(
+        deadline_ns, last_heard_ns + static_cast<std::uint64_t>(peer_timeout_ms) * 1000000ULL);
+    return hal::rt::wait_readable_spin_until_ns(fd, until, &g_stop) || g_stop != 0 ||
+           hal::rt::monotonic_ns() < deadline_ns;
+  });
+  link_ptr = &link;
   sil::PlantRealtimeReport rt;
   const auto t0 = std::chrono::steady_clock::now();
   sil::RunResult result;
@@ -74,29 +156,59 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& err) {
     std::cerr << "sftc-plant: " << err.what() << "\n";
     return 2;
+  } catch (const PeerLost&) {
+    std::cerr << "sftc-plant: no frame from the ECU for " << peer_timeout_ms << " ms at step "
+              << link.step() << ": the ECU is gone; giving up (" << transport_rejects(*port)
+              << ")\n";
+    return kExitPeerLost;
+  } catch (const Stopped&) {
+    std::cerr << "sftc-plant: stopped by a signal at step " << link.step() << "\n";
+    return kExitStopped;
+  }
+  if (g_stop != 0) {  // realtime: the loop ended early
+    std::cerr << "sftc-plant: stopped by a signal\n";
+    return kExitStopped;
   }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string dir = opt.run.out_dir ? *opt.run.out_dir : "out/plant-node";
-  std::filesystem::create_directories(dir);
-  std::ofstream out(dir + "/trace.csv");
-  sil::write_trace_csv(out, result.trace);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    std::cerr << "sftc-plant: cannot create " << dir << ": " << ec.message() << "\n";
+    return 1;
+  }
+  if (!write_whole(dir + "/trace.csv",
+                   [&](std::ostream& out) { sil::write_trace_csv(out, result.trace); }))
+    return 1;
   if (mode == "realtime") {
+    const std::uint64_t periods = rt.wake_lateness_us.count();
+    const bool over_budget = rt.missing_commands > missing_budget(periods);
     std::cerr << "sftc-plant: realtime " << rt.commands << " periods with a new command, "
-              << rt.missing_commands << " without, " << rt.rejected << " rejected, "
-              << rt.missed_deadlines << " missed deadlines; wake lateness "
-              << rt.wake_lateness_us.summary() << "; wrote " << dir << "/trace.csv\n";
-    std::ofstream j(dir + "/plant_timing.json");
-    j << "{\"periods\": " << rt.wake_lateness_us.count()
-      << ", \"missed_deadlines\": " << rt.missed_deadlines
-      << ", \"missing_commands\": " << rt.missing_commands
-      << ", \"wake_lateness_us\": " << rt.wake_lateness_us.json() << "}\n";
+              << rt.missing_commands << " without (budget " << missing_budget(periods) << "), "
+              << rt.rejected << " rejected, " << rt.missed_deadlines
+              << " missed deadlines; wake lateness " << rt.wake_lateness_us.summary() << "; "
+              << transport_rejects(*port) << "; wrote " << dir << "/trace.csv\n";
+    if (!write_whole(dir + "/plant_timing.json", [&](std::ostream& j) {
+          j << "{\"periods\": " << periods << ", \"missed_deadlines\": " << rt.missed_deadlines
+            << ", \"missing_commands\": " << rt.missing_commands
+            << ", \"missing_budget\": " << missing_budget(periods)
+            << ", \"over_budget\": " << (over_budget ? "true" : "false")
+            << ", \"wake_lateness_us\": " << rt.wake_lateness_us.json() << "}\n";
+        }))
+      return 1;
+    if (over_budget) {
+      std::cerr << "sftc-plant: error: " << rt.missing_commands
+                << " periods without a new valve command exceed the budget of "
+                << missing_budget(periods) << ": the run had no controller for part of it\n";
+      return kExitMissedBudget;
+    }
     return result.finite ? 0 : 1;
   }
   const auto& c = link.counters();
   std::cerr << "sftc-plant: " << c.commands << " commands applied, " << c.missing_commands
-            << " missing, " << c.rejected << " rejected; " << e.scenario.duration_s
-            << " s simulated in " << wall_s << " s (" << e.scenario.duration_s / wall_s
-            << "x real time); wrote " << dir << "/trace.csv\n";
+            << " missing, " << c.rejected << " rejected, " << transport_rejects(*port) << "; "
+            << e.scenario.duration_s << " s simulated in " << wall_s << " s ("
+            << e.scenario.duration_s / wall_s << "x real time); wrote " << dir << "/trace.csv\n";
   return result.finite ? 0 : 1;
 }

@@ -8,9 +8,12 @@
 #include <chrono>
 #include <csignal>
 #include <iostream>
+#include <optional>
 
 #include "bus/fault_injection.hpp"
 #include "hal/linux/bus_factory.hpp"
+#include "hal/linux/udp_can_port.hpp"
+#include "node_options.hpp"
 
 using namespace sftc;
 
@@ -22,15 +25,34 @@ void on_signal(int /*signal*/) {
 constexpr int kIdleTimeout_ms = 10000;
 constexpr auto kSpin = std::chrono::microseconds(500);
 
-std::unique_ptr<hal::PollableCanPort> open(const std::string& text, const char* option) {
+constexpr int kMaxFramesPerPump = 256;  // then look at the other side (and the stop flag)
+
+std::optional<hal::BusArgument> parse(const std::string& text, const char* option) {
   std::string error;
-  const auto bus = hal::parse_bus_argument(text, error);
+  auto bus = hal::parse_bus_argument(text, error);
   if (!bus || bus->kind == hal::BusKind::kInProcess) {
     std::cerr << "sftc-can-proxy: " << option << " " << text << ": "
               << (bus ? "inproc has no other process" : error) << "\n";
-    return nullptr;
+    return std::nullopt;
   }
-  auto port = hal::open_bus_port(*bus, {}, error);
+  return bus;
+}
+
+/// The two sides share frames: the same interface, or overlapping udp ranges.
+bool same_bus(const hal::BusArgument& a, const hal::BusArgument& b) {
+  if (a.kind != b.kind) return false;
+  if (a.kind == hal::BusKind::kSocketCan) return a.interface_name == b.interface_name;
+  const int d = static_cast<int>(a.udp_base_port) - static_cast<int>(b.udp_base_port);
+  return d > -static_cast<int>(hal::UdpCanPort::kDefaultEndpointCount) &&
+         d < static_cast<int>(hal::UdpCanPort::kDefaultEndpointCount);
+}
+
+std::unique_ptr<hal::PollableCanPort> open(const hal::BusArgument& bus, const std::string& text,
+                                           const char* option, std::uint32_t session) {
+  std::string error;
+  hal::BusPortOptions options;
+  options.session = session;
+  auto port = hal::open_bus_port(bus, options, error);
   if (!port) std::cerr << "sftc-can-proxy: " << option << " " << text << ": " << error << "\n";
   return port;
 }
@@ -49,11 +71,14 @@ int main(int argc, char** argv) {
       "--inject", rules_text,
       "KIND:MESSAGE@FIRST[-LAST], repeatable; KIND drop|crc|repeat|jump|range|delay, MESSAGE "
       "sensors|sync|command|status, FIRST/LAST per-message frame indices (LAST may be end)");
+  std::uint32_t session = 0;
+  app.add_option("--session", session,
+                 "udp: the run's session id on both sides (sftc-sil run picks one; 0 untagged)");
   app.footer(
-      "Exit status: 0 stopped by SIGINT/SIGTERM or idle (10 s), 1 some frame could not be "
-      "forwarded, "
-      "2 usage or bus error.");
-  CLI11_PARSE(app, argc, argv);
+      "The two sides must be different buses (udp ranges PORT..PORT+3 that do not overlap). Exit "
+      "status: 0 stopped by SIGINT/SIGTERM or idle (10 s), 1 some frame could not be forwarded, 2 "
+      "usage or bus error.");
+  SFTC_NODE_PARSE(app, argc, argv);
   std::vector<sil::FaultRule> rules;
   for (const auto& t : rules_text) {
     std::string error;
@@ -64,8 +89,16 @@ int main(int argc, char** argv) {
     }
     rules.push_back(*r);
   }
-  auto plant = open(plant_bus, "--plant-bus");
-  auto ecu = open(ecu_bus, "--ecu-bus");
+  const auto plant_arg = parse(plant_bus, "--plant-bus");
+  const auto ecu_arg = parse(ecu_bus, "--ecu-bus");
+  if (!plant_arg || !ecu_arg) return 2;
+  if (same_bus(*plant_arg, *ecu_arg)) {
+    std::cerr << "sftc-can-proxy: --plant-bus " << plant_bus << " and --ecu-bus " << ecu_bus
+              << " are the same bus: the proxy would forward its own frames forever\n";
+    return 2;
+  }
+  auto plant = open(*plant_arg, plant_bus, "--plant-bus", session);
+  auto ecu = open(*ecu_arg, ecu_bus, "--ecu-bus", session);
   if (!plant || !ecu) return 2;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -76,7 +109,8 @@ int main(int argc, char** argv) {
   const auto pump = [&](hal::CanPort& from, hal::CanPort& to) {
     bool any = false;
     hal::CanFrame f;
-    while (from.receive(f) == hal::ErrorCode::kOk) {
+    for (int n = 0; n < kMaxFramesPerPump && g_stop == 0 && from.receive(f) == hal::ErrorCode::kOk;
+         ++n) {
       any = true;
       out.clear();
       injector.process(f, out);

@@ -2,15 +2,19 @@
 
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <random>
 
+#include "bus/fault_injection.hpp"
 #include "bus/realtime_loops.hpp"
 #include "canlog/candump_log.hpp"
 #include "hal/linux/bus_factory.hpp"
@@ -27,6 +31,8 @@ void on_interrupt(int /*signal*/) {
 constexpr std::uint16_t kFallbackUdpPort = 47000;
 constexpr useconds_t kRecorderBatch_us = 1000;
 constexpr int kRecorderBuffer_bytes = 32 << 20;
+/// After SIGTERM, a child has this long to flush and exit before SIGKILL.
+constexpr std::uint64_t kStopGrace_ns = 700000000ULL;
 
 std::string sibling(const std::string& name) {
   std::error_code ec;
@@ -36,9 +42,14 @@ std::string sibling(const std::string& name) {
 
 /// The child's pid, or -1 (fork failed, said on stderr): never a pid to kill or wait for.
 pid_t spawn(const std::string& exe, const std::vector<std::string>& args) {
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) std::perror(("fork for " + exe).c_str());
   if (pid != 0) return pid;
+  // The child dies with the harness (SIGKILL included): SIGTERM lets it stop cleanly. It stays in
+  // the harness's process group, so Ctrl-C reaches the whole run.
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (getppid() != parent) _exit(1);  // the harness died before prctl took effect
   std::vector<char*> argv;
   argv.push_back(const_cast<char*>(exe.c_str()));
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -80,30 +91,106 @@ std::string ecu_side_bus(const std::string& bus, std::string& error) {
 
 /// SocketCAN when the kernel has it (creating a vcan interface as root if missing), else the
 /// loopback transport; says which in one line.
-std::unique_ptr<hal::PollableCanPort> open_recorder(std::string& bus_text, std::string& error) {
+std::unique_ptr<hal::PollableCanPort> open_recorder(std::string& bus_text, std::string& error,
+                                                    std::uint32_t session) {
   auto bus = hal::parse_bus_argument(bus_text, error);
   if (!bus) return nullptr;
-  auto port = hal::open_bus_port(*bus, {}, error);
+  hal::BusPortOptions options;
+  options.session = session;
+  auto port = hal::open_bus_port(*bus, options, error);
   if (port || bus->kind != hal::BusKind::kSocketCan) return port;
   if (geteuid() == 0 && bus->interface_name.rfind("vcan", 0) == 0) {
     const std::string& n = bus->interface_name;
     const std::string cmd =
         "ip link add dev " + n + " type vcan 2>/dev/null; ip link set up " + n + " 2>/dev/null";
-    if (std::system(cmd.c_str()) == 0) port = hal::open_bus_port(*bus, {}, error);
+    if (std::system(cmd.c_str()) == 0) port = hal::open_bus_port(*bus, options, error);
     if (port) return port;
   }
   std::cerr << "sftc-sil: " << bus_text << " unavailable (" << error
             << "); using the loopback transport udp:" << kFallbackUdpPort << "\n";
   bus_text = "udp:" + std::to_string(kFallbackUdpPort);
   bus = hal::parse_bus_argument(bus_text, error);
-  return bus ? hal::open_bus_port(*bus, {}, error) : nullptr;
+  return bus ? hal::open_bus_port(*bus, options, error) : nullptr;
 }
+
+/// "exit N" or "killed by signal N", for a wait status.
+std::string describe(int status) {
+  if (WIFSIGNALED(status)) {
+    return std::string("killed by signal ") + std::to_string(WTERMSIG(status)) + " (" +
+           strsignal(WTERMSIG(status)) + ")";
+  }
+  return "exit " + std::to_string(WEXITSTATUS(status));
+}
+
+/// SIGTERM, then SIGKILL after the grace time: a child never holds the run up.
+void stop_child(pid_t pid, int& status) {
+  if (pid <= 0) return;
+  kill(pid, SIGTERM);
+  const std::uint64_t until = hal::rt::monotonic_ns() + kStopGrace_ns;
+  while (waitpid(pid, &status, WNOHANG) == 0) {
+    if (hal::rt::monotonic_ns() > until) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      return;
+    }
+    usleep(2000);
+  }
+}
+
+/// What sftc-plant's exit status means (plant_main.cpp).
+std::string plant_failure(int status) {
+  if (!WIFEXITED(status)) return "sftc-plant " + describe(status);
+  switch (WEXITSTATUS(status)) {
+    case 3:
+      return "sftc-plant gave up: no frame from sftc-ecu (the ECU died or went silent)";
+    case 4:
+      return "sftc-plant stopped by a signal";
+    case 5:
+      return "sftc-plant: real-time periods without a valve command beyond the budget";
+    default:
+      return "sftc-plant failed (" + describe(status) + ")";
+  }
+}
+
+/// Outputs a bus run writes into DIR: a run into an existing DIR removes the previous run's, so a
+/// failed run never leaves them beside its own.
+constexpr const char* kRunOutputs[] = {"bus.log",          "trace.csv",        "metrics.json",
+                                       "bus_latency.json", "ecu_timing.json",  "plant_timing.json",
+                                       "bus.log.partial",  "trace.csv.partial"};
 
 }  // namespace
 
 int run_over_bus(const BusRunRequest& request, RunResult& result) {
   std::string bus = request.bus, error;
-  auto recorder = open_recorder(bus, error);
+  for (const auto& r : request.inject) {  // a usage error, before any process starts
+    if (!parse_fault_rule(r, error)) {
+      std::cerr << "error: --inject " << error << "\n";
+      return 2;
+    }
+  }
+  try {
+    std::filesystem::create_directories(request.out_dir);
+    for (const char* name : kRunOutputs) {
+      const std::filesystem::path p = std::filesystem::path(request.out_dir) / name;
+      if (std::filesystem::is_symlink(p) || !std::filesystem::is_directory(p))
+        std::filesystem::remove(p);
+    }
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::cerr << "error: --out " << request.out_dir << ": " << e.code().message() << "\n";
+    return 2;
+  }
+  if (!std::filesystem::is_directory(request.out_dir)) {
+    std::cerr << "error: --out " << request.out_dir << ": not a directory\n";
+    return 2;
+  }
+  // The run's own bus: every datagram carries this id; the children and the recorder drop any
+  // other (a concurrent run on an overlapping range, a leftover process).
+  std::uint32_t session = 0;
+  {
+    std::random_device rd;
+    while (session == 0) session = static_cast<std::uint32_t>(rd());
+  }
+  auto recorder = open_recorder(bus, error, session);
   if (!recorder) {
     std::cerr << "error: --bus " << request.bus << ": " << error << "\n";
     return 2;
@@ -114,11 +201,19 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
   if (setsockopt(recorder->read_fd(), SOL_SOCKET, SO_RCVBUFFORCE, &rcvbuf, sizeof rcvbuf) != 0) {
     setsockopt(recorder->read_fd(), SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
   }
-  std::filesystem::create_directories(request.out_dir);
-  std::ofstream log(request.out_dir + "/bus.log");
-  const std::string iface = bus.rfind("udp:", 0) == 0 ? "udp" + bus.substr(4) : bus;
+  // Written under a temporary name and renamed when whole: a reader never sees a torn log.
+  const std::string log_path = request.out_dir + "/bus.log";
+  const std::string log_partial = log_path + ".partial";
+  std::ofstream log(log_partial);
+  if (!log) {
+    std::cerr << "error: cannot write " << log_partial << ": " << std::strerror(errno) << "\n";
+    return 1;
+  }
+  const bool udp = bus.rfind("udp:", 0) == 0;
+  const std::string iface = udp ? "udp" + bus.substr(4) : bus;
 
   std::vector<std::string> common{"--bus", bus};
+  if (udp) common.insert(common.end(), {"--session", std::to_string(session)});
   common.insert(common.end(), request.child_args.begin(), request.child_args.end());
   if (request.realtime)
     common.insert(common.end(), {"--mode", "realtime", "--out", request.out_dir});
@@ -132,6 +227,7 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
       return 2;
     }
     std::vector<std::string> proxy_args{"--plant-bus", bus, "--ecu-bus", ecu_bus};
+    if (udp) proxy_args.insert(proxy_args.end(), {"--session", std::to_string(session)});
     for (const auto& r : request.inject) proxy_args.insert(proxy_args.end(), {"--inject", r});
     proxy = spawn(sibling("sftc-can-proxy"), proxy_args);
     common[1] = ecu_bus;
@@ -142,21 +238,23 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
   std::signal(SIGTERM, on_interrupt);
   const pid_t ecu = spawn(sibling("sftc-ecu"), common);
   if (ecu < 0 || (!request.inject.empty() && proxy < 0)) {
-    if (proxy > 0) kill(proxy, SIGTERM), waitpid(proxy, nullptr, 0);
-    if (ecu > 0) kill(ecu, SIGTERM), waitpid(ecu, nullptr, 0);
+    int status = 0;
+    stop_child(proxy, status);
+    stop_child(ecu, status);
     return 1;
   }
   usleep(200000);  // let the ECU bind its endpoint before the plant's first SYNC
   const pid_t plant = spawn(sibling("sftc-plant"), plant_args);
   if (plant < 0) {
-    kill(ecu, SIGTERM), waitpid(ecu, nullptr, 0);
-    if (proxy > 0) kill(proxy, SIGTERM), waitpid(proxy, nullptr, 0);
+    int status = 0;
+    stop_child(ecu, status);
+    stop_child(proxy, status);
     return 1;
   }
 
-  int plant_status = 0;
-  bool plant_done = false, ecu_failed = false, ecu_done = false, proxy_failed = false;
-  int proxy_status = 0;
+  int plant_status = 0, ecu_status = 0, proxy_status = 0;
+  bool plant_done = false, ecu_done = false;
+  std::string failure;  // who ended the run early, and how
   // Sensor frame to command frame, as an observer on the bus sees them (kernel receive times).
   TimingStats latency_us;
   std::uint64_t last_sensors_us = 0;
@@ -178,42 +276,52 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
     // a loss would still be counted and reported below.
     usleep(kRecorderBatch_us);
     drain();
-    int status = 0;
     if (waitpid(plant, &plant_status, WNOHANG) == plant) plant_done = true;
-    if (!ecu_done && waitpid(ecu, &status, WNOHANG) == ecu) {
-      // Exit 0 is the ECU's idle stop (the plant may still be writing its trace, slowly in a VM).
+    if (!ecu_done && waitpid(ecu, &ecu_status, WNOHANG) == ecu) {
+      // Exit 0 is the ECU's idle stop (the plant may still be writing its trace, slowly in a VM);
+      // a plant left without its ECU gives up on its own within its peer timeout.
       ecu_done = true;
-      if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-        ecu_failed = true;
+      if (!WIFEXITED(ecu_status) || WEXITSTATUS(ecu_status) != 0) {
+        failure = "sftc-ecu died (" + describe(ecu_status) + ")";
         break;
       }
     }
     // The proxy lives as long as the run: if it goes, the plant runs uncontrolled.
     if (proxy > 0 && waitpid(proxy, &proxy_status, WNOHANG) == proxy) {
-      proxy_failed = true;
+      failure = "sftc-can-proxy died (" + describe(proxy_status) + ")";
       proxy = -1;
       break;
     }
   }
   drain();
-  if (!plant_done) kill(plant, SIGTERM), waitpid(plant, &plant_status, 0);
-  if (!ecu_done) kill(ecu, SIGTERM), waitpid(ecu, nullptr, 0);
+  if (!plant_done) stop_child(plant, plant_status);
+  if (!ecu_done) stop_child(ecu, ecu_status);
   if (proxy > 0) {
-    kill(proxy, SIGTERM);
-    waitpid(proxy, &proxy_status, 0);
+    stop_child(proxy, proxy_status);
     // It exits 1 when a frame could not be forwarded: a loss nobody injected.
-    proxy_failed = !WIFEXITED(proxy_status) || WEXITSTATUS(proxy_status) != 0;
+    if (failure.empty() && (!WIFEXITED(proxy_status) || WEXITSTATUS(proxy_status) != 0))
+      failure = "sftc-can-proxy lost frames (" + describe(proxy_status) + ")";
   }
+  drain();
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  if (g_interrupted != 0 || ecu_failed || proxy_failed || !WIFEXITED(plant_status) ||
-      WEXITSTATUS(plant_status) > 1) {
-    std::cerr << "error: "
-              << (g_interrupted  ? "interrupted"
-                  : ecu_failed   ? "sftc-ecu stopped early"
-                  : proxy_failed ? "sftc-can-proxy stopped early or lost frames"
-                                 : "sftc-plant failed")
-              << "; children stopped\n";
+  log.flush();
+  const bool log_ok = log.good();
+  log.close();
+  std::error_code rename_error;
+  if (log_ok) std::filesystem::rename(log_partial, log_path, rename_error);
+  if (!log_ok || rename_error) {
+    std::cerr << "error: cannot write " << log_path << ": "
+              << (log_ok ? rename_error.message() : std::string("write failed (disk full?)"))
+              << "\n";
+    if (!log_ok) std::filesystem::remove(log_partial, rename_error);
+    return 1;
+  }
+  if (g_interrupted != 0) failure = "interrupted";
+  if (failure.empty() && plant_done && (!WIFEXITED(plant_status) || WEXITSTATUS(plant_status) > 1))
+    failure = plant_failure(plant_status);
+  if (!failure.empty()) {
+    std::cerr << "error: " << failure << "; children stopped\n";
     return 1;
   }
   if (recorder->counters().rx_dropped > 0) {
@@ -225,6 +333,10 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
     std::cerr << "sftc-sil: sensor frame -> command frame latency " << latency_us.summary() << "\n";
     std::ofstream j(request.out_dir + "/bus_latency.json");
     j << "{\"sensor_to_command_us\": " << latency_us.json() << "}\n";
+    if (!j.flush()) {
+      std::cerr << "error: cannot write " << request.out_dir << "/bus_latency.json\n";
+      return 1;
+    }
   }
   std::ifstream trace(request.out_dir + "/trace.csv");
   const std::string what = read_trace_csv(trace, request.out_dir + "/trace.csv", result.trace);

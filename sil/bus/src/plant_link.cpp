@@ -53,6 +53,7 @@ void PlantLink::on_frame(const hal::CanFrame& frame, std::uint8_t expected_alive
       ++counters_.rejected;
       return;
     }
+    ++counters_.frames_heard;
     if (alive != expected_alive) return;  // a late command of an earlier cycle
     for (int i = 0; i < 4; ++i)
       command_[i] = static_cast<double>(cmd.spool_cmd_m[static_cast<std::size_t>(i)]);
@@ -64,6 +65,7 @@ void PlantLink::on_frame(const hal::CanFrame& frame, std::uint8_t expected_alive
       for (int i = 0; i < 4; ++i)
         rho_hat_[i] = static_cast<double>(status.effectiveness[static_cast<std::size_t>(i)]);
       ++counters_.status_frames;
+      ++counters_.frames_heard;
     }
   }
 }

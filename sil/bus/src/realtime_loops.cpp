@@ -20,6 +20,8 @@ using hal::rt::wait_readable_until_ns;
 
 constexpr std::uint64_t kMinSleep_ns = 100000;  // of each period, at least, off the CPU
 constexpr std::uint64_t kFirstFrameTimeout_ns = 10ULL * 1000000000ULL;  // the plant never started
+constexpr std::uint64_t kSafeAfterCycles = 3 + 50 + 10;  // hold + DEGRADED cycles, and a margin
+constexpr std::uint64_t kStatusCycle_ns = 10000000ULL;   // ECU_STATUS every 10 ms
 
 double us_between(std::uint64_t later_ns, std::uint64_t earlier_ns) {
   return (static_cast<double>(later_ns) - static_cast<double>(earlier_ns)) / 1000.0;
@@ -65,6 +67,10 @@ void run_ecu_realtime(app::EcuApp& ecu, hal::PollableCanPort& port, const EcuRea
   const auto deadline_of = [&](std::uint64_t k) {
     return origin_ns + k * period_ns - o.lead_us * 1000ULL;
   };
+  // The plant counts as gone only after the supervisor has had its 3 + 50 cycles to reach SAFE
+  // and an ECU_STATUS (every 10 ms) has said so: the bus sees SAFE before the ECU gives up.
+  const std::uint64_t idle_ns = std::max<std::uint64_t>(
+      o.idle_timeout_us * 1000ULL, kSafeAfterCycles * period_ns + 2 * kStatusCycle_ns);
   std::uint64_t k = (monotonic_ns() - origin_ns) / period_ns, previous_wake_ns = 0;
   while (stop == 0) {
     ++k;
@@ -91,7 +97,7 @@ void run_ecu_realtime(app::EcuApp& ecu, hal::PollableCanPort& port, const EcuRea
     ecu.run_cycle(static_cast<std::uint32_t>(k), (ready_ns - origin_ns) / 1000ULL, port);
     report.compute_us.add(us_between(monotonic_ns(), ready_ns));
     ++report.cycles;
-    if (monotonic_ns() - last_frame_ns > o.idle_timeout_us * 1000ULL) break;  // the plant is done
+    if (monotonic_ns() - last_frame_ns > idle_ns) break;  // the plant is done (or gone)
   }
 }
 

@@ -19,6 +19,7 @@ struct PlantLinkCounters {
   std::uint32_t missing_commands = 0;  ///< periods without this cycle's command
   std::uint32_t rejected = 0;          ///< VALVE_CMD frames failing CRC, length or range
   std::uint32_t status_frames = 0;
+  std::uint64_t frames_heard = 0;  ///< every intact VALVE_CMD or ECU_STATUS: the ECU is alive
 };
 
 class PlantLink {
@@ -29,6 +30,7 @@ class PlantLink {
 
   void operator()(const plant::Outputs& y, std::uint64_t t_us, ControlSample& out);
   const PlantLinkCounters& counters() const { return counters_; }
+  std::uint32_t step() const { return step_; }  ///< the period being served (its SYNC's step)
 
  private:
   void on_frame(const hal::CanFrame& frame, std::uint8_t expected_alive, bool& got_command);

@@ -19,8 +19,10 @@ struct EcuRealtimeOptions {
   std::uint64_t period_us = 1000;
   /// After the deadline, wait (spinning) this long for the cycle's SENSORS frame before running
   /// on the held one (the supervisor counts it as missed).
-  std::uint64_t sensor_window_us = 500;   ///< capped at period − spin − 100 us
-  std::uint64_t idle_timeout_us = 50000;  ///< no frame for this long after the start: stop
+  std::uint64_t sensor_window_us = 500;  ///< capped at period − spin − 100 us
+  /// No frame for this long after the start: stop. Never less than (3 + 50 + 10) periods plus
+  /// two ECU_STATUS cycles, so that the supervisor reaches SAFE on the bus first.
+  std::uint64_t idle_timeout_us = 50000;
   /// The deadlines fall this long before the SENSORS frames' earliest arrival phase, so that the
   /// loop is awake when the frame comes.
   std::uint64_t lead_us = 60;
