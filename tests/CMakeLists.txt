@@ -17,6 +17,7 @@ add_subdirectory(hal)
 add_subdirectory(firmware)
 add_subdirectory(plant)
 add_subdirectory(sil)
+add_subdirectory(faults)
 
 # Closed-loop goals of the core issue (in-process runs of the built-in scenarios). Label
 # closed-loop: tools/run-tests.sh runs them in Release only.

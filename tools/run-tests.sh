@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Every test: builds the Release (default) and ASan+UBSan (debug) presets and runs ctest on both,
 # then the cross presets (cortex-m4f, cortex-m7, aarch64-linux) with their target tests.
-# The closed-loop goal tests (label "closed-loop") run in Release only: under the sanitizers they
+# The closed-loop goal tests (label "closed-loop") and the fault tests (label "faults",
+# tests/faults) run in Release only: under the sanitizers they
 # prove nothing more and take ten times as long.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,7 +18,8 @@ tools/fuzz.sh 20
 echo "== tests: default (Release)" >&2
 ctest --preset default -j "$jobs"
 echo "== tests: debug (ASan + UBSan, Eigen runtime no-malloc)" >&2
-ctest --preset debug -j "$jobs" -LE "closed-loop|lint|vm"
+# The fault tests (label faults) time how fast processes stop: Release only, like closed-loop.
+ctest --preset debug -j "$jobs" -LE "closed-loop|lint|vm|faults"
 # Cross targets (tests/target): Cortex-M4F/M7 images under qemu-system-arm (golden vectors, costs,
 # no-heap proof, CAN port skeleton) and the firmware tests under qemu-aarch64. The golden vectors
 # come from the Release host tree built above.

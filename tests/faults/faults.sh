@@ -13,7 +13,14 @@ ms() { date +%s%3N; }
 run_args=(run --scenario synchronous-faults --seed 2 --controller apid-smc)
 
 # Processes of ours still alive whose command line names this case's port.
-orphans() { pgrep -f "udp:($port|$((port + 4)))( |$)" | grep -v "^$$\$" || true; }
+orphans() {
+  local p
+  for p in $(pgrep -f "udp:($port|$((port + 4)))( |$)"); do
+    [[ $p == $$ ]] && continue
+    local st; st=$(awk '{print $3}' "/proc/$p/stat" 2>/dev/null)
+    [[ -n $st && $st != Z ]] && echo "$p"  # a zombie has exited (only its reaper is slow)
+  done
+}
 no_orphans() {
   sleep 0.3
   local left; left=$(orphans)
@@ -206,6 +213,39 @@ PY
     for f in trace.csv metrics.json; do
       [[ ! -e "$work/d/$f" ]] || fail "stale $f left beside the failed run's outputs"
     done
+    no_orphans ;;
+  realtime_plant_vanishes)  # real time: SAFE on the bus within 3 + 50 periods, run exit != 0
+    start_run --duration 4 --bus "udp:$port" --mode realtime --out "$work/d"
+    p=$(wait_child sftc-plant); [[ -n "$p" ]] || fail "no sftc-plant"
+    sleep 1.2; kill -STOP "$p"; sleep 0.6; kill -CONT "$p"
+    rc=$(wait_for "$hp" 8000)
+    [[ "$rc" == timeout ]] && { kill -9 -"$hp"; fail "run did not end"; }
+    [[ "$rc" != 0 ]] || fail "exit 0 although the plant was stopped 0.6 s"
+    grep -q "budget" "$work/err.txt" || fail "no word of the missed-period budget: $(cat "$work/err.txt")"
+    python3 - "$work/d/bus.log" <<'PY' || fail "no SAFE on the bus in time"
+import sys
+rows = []
+for line in open(sys.argv[1]):
+    t, _, f = line.split()
+    cid, data = f.split("##")
+    rows.append((float(t[1:-1]), int(cid, 16), bytes.fromhex(data[1:])))
+sensors = [t for t, c, _ in rows if c == 0x100]
+gap = max(range(1, len(sensors)), key=lambda i: sensors[i] - sensors[i - 1])
+t0, t1 = sensors[gap - 1], sensors[gap]
+assert t1 - t0 > 0.4, f"no gap in the plant's frames ({t1 - t0:.3f} s)"
+period = 1e-3
+safe = [t for t, c, d in rows if c == 0x300 and t0 < t < t1 and (d[1] >> 4) == 3]
+assert safe, "no ECU_STATUS with mode SAFE while the plant was gone"
+cmds = [(t, d) for t, c, d in rows if c == 0x110 and t0 < t < t1]
+closed = lambda d: (d[1] & 0xF0) == 0 and not any(d[2:8])
+assert cmds and closed(cmds[-1][1]), "the last valve command before the ECU gave up is not closed"
+first_closed = next(t for i, (t, d) in enumerate(cmds) if all(closed(x) for _, x in cmds[i:]))
+n_safe = (safe[0] - t0) / period
+n_closed = (first_closed - t0) / period
+print(f"SAFE status after {n_safe:.1f} periods, spools closed from {n_closed:.1f} periods on")
+assert n_closed <= 53 + 2, f"spools closed only after {n_closed:.1f} periods"
+assert n_safe <= 53 + 10 + 2, f"SAFE status only after {n_safe:.1f} periods"
+PY
     no_orphans ;;
   *) echo "unknown case $case" >&2; exit 2 ;;
 esac

@@ -71,3 +71,30 @@ TEST_CASE("CAN datagram decoder names what is wrong with a damaged datagram") {
           DatagramVerdict::kInvalidFrame);
   }
 }
+
+TEST_CASE("CAN datagram with a session id is valid only for that session") {
+  // Property (issue 12): a session datagram (magic 0x2935, uint32 session inside the CRC)
+  // decodes for its own session only; another session's, and a plain datagram where a session is
+  // expected (and the reverse), are kForeignSession, never a frame.
+  std::array<std::uint8_t, kUdpCanMaxDatagramBytes> bytes{};
+  const CanFrame sent = fd64_frame(0x100);
+  const std::size_t size = encode_udp_can_datagram(sent, bytes, 0xA1B2C3D4U);
+  CHECK(size == kUdpCanHeaderBytes + kUdpCanSessionBytes + 64);
+  CHECK(bytes[0] == 0x35);
+  CHECK(bytes[1] == 0x29);
+  CanFrame received;
+  REQUIRE(decode_udp_can_datagram(bytes.data(), size, received, 0xA1B2C3D4U) ==
+          DatagramVerdict::kValid);
+  CHECK(same_frame(received, sent));
+  CHECK(decode_udp_can_datagram(bytes.data(), size, received, 0xA1B2C3D5U) ==
+        DatagramVerdict::kForeignSession);
+  CHECK(decode_udp_can_datagram(bytes.data(), size, received, 0) ==
+        DatagramVerdict::kForeignSession);
+  const std::size_t plain = encode_udp_can_datagram(sent, bytes);
+  CHECK(decode_udp_can_datagram(bytes.data(), plain, received, 7) ==
+        DatagramVerdict::kForeignSession);
+  // The session is inside the CRC: a changed id byte is damage, not another session.
+  encode_udp_can_datagram(sent, bytes, 5);
+  bytes[kUdpCanHeaderBytes] ^= 0x01U;
+  CHECK(decode_udp_can_datagram(bytes.data(), size, received, 4) == DatagramVerdict::kBadCrc);
+}

@@ -199,3 +199,29 @@ TEST_CASE("udp CAN send_all hands every frame to every other endpoint, in order"
   REQUIRE(receive_within(a, got, kDeliveryTimeoutMs) == ErrorCode::kOk);
   CHECK(got.id == 0x124);
 }
+
+TEST_CASE("udp CAN bus drops and counts another session's datagrams") {
+  // Property (issue 12): two runs sharing ports cannot hear each other: endpoints of session 1
+  // and session 2 on one range deliver only within their session; the foreign datagrams are
+  // counted as rejects.
+  const std::uint16_t base = free_udp_base_port();
+  REQUIRE(base != 0);
+  auto config = bus_config(base);
+  config.session = 1;
+  UdpCanPort a1, b1;
+  open_or_fail(a1, config);
+  open_or_fail(b1, config);
+  config.session = 2;
+  UdpCanPort a2;
+  open_or_fail(a2, config);
+  REQUIRE(a2.send(classic_frame(0x222)) == ErrorCode::kOk);
+  REQUIRE(a1.send(classic_frame(0x111)) == ErrorCode::kOk);
+  CanFrame received;
+  REQUIRE(receive_within(b1, received, kDeliveryTimeoutMs) == ErrorCode::kOk);
+  CHECK(received.id == 0x111);
+  CHECK(receive_within(b1, received, kAbsenceTimeoutMs) == ErrorCode::kEmpty);
+  CHECK(b1.rejects().foreign_session == 1);
+  CHECK(receive_within(a2, received, kAbsenceTimeoutMs) == ErrorCode::kEmpty);
+  CHECK(a2.rejects().foreign_session == 1);
+  CHECK(b1.counters().errors == 1);
+}

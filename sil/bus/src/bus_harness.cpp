@@ -13,6 +13,7 @@
 #include <fstream>
 #include <iostream>
 #include <random>
+#include <utility>
 
 #include "bus/fault_injection.hpp"
 #include "bus/realtime_loops.hpp"
@@ -33,6 +34,9 @@ constexpr useconds_t kRecorderBatch_us = 1000;
 constexpr int kRecorderBuffer_bytes = 32 << 20;
 /// After SIGTERM, a child has this long to flush and exit before SIGKILL.
 constexpr std::uint64_t kStopGrace_ns = 700000000ULL;
+/// A child stopped (SIGSTOP) this long holds the whole run: it ends, naming the child.
+constexpr std::uint64_t kStoppedLimit_ns = 1000000000ULL;
+constexpr std::uint64_t kStoppedCheck_ns = 100000000ULL;
 
 std::string sibling(const std::string& name) {
   std::error_code ec;
@@ -122,10 +126,22 @@ std::string describe(int status) {
   return "exit " + std::to_string(WEXITSTATUS(status));
 }
 
-/// SIGTERM, then SIGKILL after the grace time: a child never holds the run up.
+/// True when the process is stopped (SIGSTOP, SIGTSTP, a debugger): state T or t.
+bool is_stopped(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string text;
+  std::getline(stat, text);
+  const auto paren = text.rfind(')');
+  return paren != std::string::npos && paren + 2 < text.size() &&
+         (text[paren + 2] == 'T' || text[paren + 2] == 't');
+}
+
+/// SIGTERM, then SIGKILL after the grace time: a child never holds the run up (a stopped one is
+/// continued so that it can take the SIGTERM).
 void stop_child(pid_t pid, int& status) {
   if (pid <= 0) return;
   kill(pid, SIGTERM);
+  kill(pid, SIGCONT);
   const std::uint64_t until = hal::rt::monotonic_ns() + kStopGrace_ns;
   while (waitpid(pid, &status, WNOHANG) == 0) {
     if (hal::rt::monotonic_ns() > until) {
@@ -270,7 +286,25 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
       }
     }
   };
+  const std::pair<const char*, const pid_t*> children[] = {
+      {"sftc-plant", &plant}, {"sftc-ecu", &ecu}, {"sftc-can-proxy", &proxy}};
+  std::uint64_t stopped_since_ns[3] = {0, 0, 0}, next_check_ns = 0;
   while (!plant_done && g_interrupted == 0) {
+    const std::uint64_t now_ns = hal::rt::monotonic_ns();
+    if (now_ns >= next_check_ns) {  // a stopped child stalls the lockstep pair for good
+      next_check_ns = now_ns + kStoppedCheck_ns;
+      for (std::size_t i = 0; i < 3 && failure.empty(); ++i) {
+        const pid_t pid = *children[i].second;
+        if (pid <= 0 || (i == 1 && ecu_done) || !is_stopped(pid)) {
+          stopped_since_ns[i] = 0;
+        } else if (stopped_since_ns[i] == 0) {
+          stopped_since_ns[i] = now_ns;
+        } else if (now_ns - stopped_since_ns[i] >= kStoppedLimit_ns) {
+          failure = std::string(children[i].first) + " was stopped (SIGSTOP) for over 1 s";
+        }
+      }
+      if (!failure.empty()) break;
+    }
     // Drain in batches: waking per frame would steal the cores the lockstep pair spins on. At
     // 20x real time 1 ms of wall time is ~80 datagrams, well inside the socket's receive buffer;
     // a loss would still be counted and reported below.
