@@ -25,6 +25,19 @@ using namespace sftc;
 
 namespace {
 
+/// A number in [lo, hi]; unlike CLI::Range, NaN fails (it passes no comparison).
+CLI::Validator finite_in(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) {
+        double v = 0;
+        const bool ok = CLI::detail::lexical_cast(text, v) && v >= lo && v <= hi;
+        return ok ? std::string()
+                  : "expects a number in [" + CLI::detail::to_string(lo) + ", " +
+                        CLI::detail::to_string(hi) + "], got " + text;
+      },
+      "NUMBER in [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]");
+}
+
 constexpr const char* kExit =
     "Exit status: 0 ok, 1 beyond tolerance (resim) / frames refused (play) / frames not decoded "
     "with "
@@ -113,7 +126,9 @@ struct ResimCli {
     app.add_option("--set", run.sets, "controller parameter override key=value (repeatable)")
         ->allow_extra_args(false);
     app.add_option("--tol-lsb", tolerance_lsb,
-                   "tolerance of every signal in steps of its DBC resolution (default 0: exact)");
+                   "tolerance of every signal in steps of its DBC resolution (default 0: exact; "
+                   "0..1e6)")
+        ->check(finite_in(0.0, 1e6));
     app.add_option("--tol", tolerances,
                    "per-signal tolerance SIGNAL=VALUE in physical units (repeatable)")
         ->allow_extra_args(false);
@@ -328,8 +343,9 @@ int main(int argc, char** argv) {
        "LOGIFACE=BUS: frames of this log interface go to BUS (repeatable, like canplayer's "
        "vcan0=can0); with --map and no --bus only mapped interfaces play")
       ->allow_extra_args(false);
-  p->add_option("--speed", play.speed, "playback speed factor (default 1; 2 = twice as fast)")
-      ->check(CLI::PositiveNumber);
+  p->add_option("--speed", play.speed,
+                "playback speed factor (default 1; 2 = twice as fast; 1e-3..1e3)")
+      ->check(finite_in(1e-3, 1e3));  // nor so slow that 1/speed overflows
   p->add_option("--loop", play.loops, "play the log N times (default 1; 0 = until interrupted)");
   p->add_option("--loop-gap", play.loop_gap_s, "log-time pause between loops [s] (default 0)")
       ->check(CLI::NonNegativeNumber);
