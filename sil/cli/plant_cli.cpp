@@ -42,6 +42,8 @@ std::vector<std::string> split(const std::string& line) {
 }
 
 /// Header names the columns (any order, extra columns ignored); rows are numbers, t non-decreasing.
+constexpr double kMaxSpool_m = 0.02;  // the VALVE_CMD signals' range (suspension.dbc)
+
 std::vector<ValveRow> read_valves(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open the valve CSV");
@@ -91,6 +93,14 @@ std::vector<ValveRow> read_valves(const std::string& path) {
             (c == 0 ? " of seconds" : " (spool command, m)") + ", got '" + f + "'");
       }
     }
+    for (int c = 1; c < 5; ++c) {
+      if (std::fabs(v[c]) > kMaxSpool_m) {
+        throw std::runtime_error(where + "column '" + kValveColumns[c] +
+                                 "': a spool command beyond the VALVE_CMD range +-0.02 m, got '" +
+                                 fields[static_cast<std::size_t>(index[c])] + "'");
+      }
+    }
+    if (v[0] < 0.0) throw std::runtime_error(where + "column 't': expected t >= 0");
     if (!rows.empty() && v[0] < rows.back().t_s) {
       char prev[32];
       std::snprintf(prev, sizeof prev, "%.17g", rows.back().t_s);
@@ -112,6 +122,13 @@ int plant_command(const PlantCliOptions& o) {
       std::cerr << "error: " << name << " expects a number of seconds > 0, got " << v << "\n";
       return 2;
     }
+  }
+  // What the run can hold and the plant can step (limits as for sftc-sil run).
+  if (o.duration_s > kMaxDuration_s || o.step_s < kMinPlantStep_s || o.step_s > 1e-2 ||
+      o.step_s > o.duration_s || o.tau_s > 10.0) {
+    std::cerr << "error: --duration must be <= " << kMaxDuration_s << " s, --step in ["
+              << kMinPlantStep_s << ", 0.01] s and <= --duration, --tau <= 10 s\n";
+    return 2;
   }
   std::vector<ValveRow> rows;
   if (o.valves) {

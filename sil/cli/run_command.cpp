@@ -21,11 +21,12 @@ namespace {
 
 /// The experiment options both bus processes get, so they build the same experiment.
 std::vector<std::string> child_args(const RunOptions& o, const Experiment& e) {
-  std::vector<std::string> a{"--scenario",   o.scenario,
-                             "--controller", e.controller,
-                             "--seed",       std::to_string(e.seed),
-                             "--duration",   std::to_string(e.scenario.duration_s)};
   char buf[40];
+  // Round-trip precision: the children must build the very experiment the harness resolved.
+  std::snprintf(buf, sizeof buf, "%.17g", e.scenario.duration_s);
+  std::vector<std::string> a{"--scenario", o.scenario, "--controller",
+                             e.controller, "--seed",   std::to_string(e.seed),
+                             "--duration", buf};
   std::snprintf(buf, sizeof buf, "%.17g", o.tau_s);
   a.insert(a.end(), {"--tau", buf});
   std::snprintf(buf, sizeof buf, "%.17g", o.period_s);

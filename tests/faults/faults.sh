@@ -177,6 +177,24 @@ PY
     check2 "$sil" "${run_args[@]}" --duration 1 --bus "udp:$port" --out /proc/x
     : >"$work/afile"
     check2 "$sil" "${run_args[@]}" --duration 1 --bus "udp:$port" --out "$work/afile"
+    check2 "$sil" "${run_args[@]}" --duration 1 --set apid.kp0=-1
+    check2 "$sil" "${run_args[@]}" --duration 1 --set apid.gain_floor=5 --set apid.gain_ceiling=1
+    check2 "$sil" "${run_args[@]}" --duration 1 --set guards.spool_limit=-1
+    check2 "$sil" "${run_args[@]}" --duration 1e-7 --bus "udp:$port" --out "$work/i"
+    check2 "$sil" "${run_args[@]}" --duration 1 --period 1e300
+    check2 "$sil" "${run_args[@]}" --duration 1 --seed -1
+    check2 "$sil" "${run_args[@]}" --duration 1 --seed 18446744073709551616
+    printf '[plant]\nstep_s = 1e-300\n' >"$work/step.toml"
+    check2 "$sil" run --scenario "$work/step.toml" --controller passive --duration 0.1
+    check2 "$sil" plant --step 1e-30 --duration 0.1 --out "$work/i"
+    check2 "$sil" plant --duration inf --out "$work/i"
+    printf 't,u_fr,u_fl,u_rr,u_rl\n0,1e9,0,0,0\n' >"$work/valves.csv"
+    check2 "$sil" plant --valves "$work/valves.csv" --duration 0.1 --out "$work/i"
+    if [[ -x $bin/sftc-replay ]]; then
+      echo "(0000000001.000000) vcan0 100#00" >"$work/one.log"
+      for sp in nan 1e-300 inf 0; do check2 "$bin/sftc-replay" play "$work/one.log" --bus "udp:$port" --speed $sp; done
+      check2 "$bin/sftc-replay" resim "$work/one.log" --tol-lsb nan
+    fi
     ((bad == 0)) || fail "some usage errors did not exit 2" ;;
   full_disk)  # outputs onto a full disk: an error with a message, exit != 0, never "wrote"
     mkdir -p "$work/mnt"
