@@ -48,14 +48,14 @@ wait_child() {  # pid of the named child of $hp, waiting up to 3 s for it
     sleep 0.05
   done
 }
-# Waits up to $2 ms for pid $1; echoes its exit status (or "timeout").
+# Waits up to $2 ms for our child $1; sets rc to its exit status (or "timeout").
 wait_for() {
   local pid=$1 limit=$2 t0; t0=$(ms)
-  while kill -0 "$pid" 2>/dev/null; do
-    if (($(ms) - t0 > limit)); then echo timeout; return; fi
+  while [[ "$(awk '{print $3}' "/proc/$pid/stat" 2>/dev/null)" =~ ^[^ZX]$ ]]; do
+    if (($(ms) - t0 > limit)); then rc=timeout; return; fi
     sleep 0.02
   done
-  wait "$pid"; echo $?
+  wait "$pid"; rc=$?
 }
 
 case $case in
@@ -63,7 +63,7 @@ case $case in
     start_run --duration 4 --bus "udp:$port" --out "$work/d"
     ecu=$(wait_child sftc-ecu); [[ -n "$ecu" ]] || fail "no sftc-ecu"
     sleep 0.7; kill -9 "$ecu"; t0=$(ms)
-    rc=$(wait_for "$hp" 3000); dt=$(($(ms) - t0))
+    wait_for "$hp" 3000; dt=$(($(ms) - t0))
     [[ "$rc" == timeout ]] && { kill -9 -"$hp"; fail "run did not end within 3 s of the ECU's death"; }
     ((dt < 1500)) || fail "run took $dt ms to end after the ECU died"
     [[ "$rc" != 0 ]] || fail "exit 0 after the ECU was killed"
@@ -73,7 +73,7 @@ case $case in
     start_run --duration 4 --bus "udp:$port" --out "$work/d"
     p=$(wait_child sftc-plant); [[ -n "$p" ]] || fail "no sftc-plant"
     sleep 0.7; kill -9 "$p"; t0=$(ms)
-    rc=$(wait_for "$hp" 3000); dt=$(($(ms) - t0))
+    wait_for "$hp" 3000; dt=$(($(ms) - t0))
     [[ "$rc" == timeout ]] && { kill -9 -"$hp"; fail "run did not end within 3 s of the plant's death"; }
     ((dt < 1500)) || fail "run took $dt ms"
     [[ "$rc" != 0 ]] || fail "exit 0 after the plant was killed"
@@ -82,7 +82,7 @@ case $case in
   sigint_group)  # Ctrl-C: every process stops within 1 s, outputs whole
     start_run --duration 4 --bus "udp:$port" --out "$work/d"
     sleep 1.2; kill -INT -"$hp"; t0=$(ms)
-    rc=$(wait_for "$hp" 3000); dt=$(($(ms) - t0))
+    wait_for "$hp" 3000; dt=$(($(ms) - t0))
     [[ "$rc" == timeout ]] && { kill -9 -"$hp"; fail "hung after SIGINT to the group"; }
     ((dt < 1000)) || fail "took $dt ms after SIGINT"
     [[ "$rc" != 0 ]] || fail "exit 0 when interrupted"
@@ -90,7 +90,7 @@ case $case in
   sigterm_harness)  # SIGTERM to the harness alone
     start_run --duration 4 --bus "udp:$port" --out "$work/d"
     sleep 1.2; kill -TERM "$hp"; t0=$(ms)
-    rc=$(wait_for "$hp" 3000); dt=$(($(ms) - t0))
+    wait_for "$hp" 3000; dt=$(($(ms) - t0))
     [[ "$rc" == timeout ]] && { kill -9 -"$hp"; fail "hung after SIGTERM"; }
     ((dt < 1000)) || fail "took $dt ms after SIGTERM"
     [[ "$rc" != 0 ]] || fail "exit 0 when terminated"
@@ -153,7 +153,7 @@ PY
   proxy_sigterm)
     "$bin/sftc-can-proxy" --plant-bus "udp:$port" --ecu-bus "udp:$((port + 4))" 2>/dev/null &
     px=$!; sleep 0.3; kill -TERM $px
-    rc=$(wait_for $px 1000); [[ "$rc" == timeout ]] && { kill -9 $px; fail "proxy ignored SIGTERM"; }
+    wait_for $px 1000; [[ "$rc" == timeout ]] && { kill -9 $px; fail "proxy ignored SIGTERM"; }
     [[ "$rc" == 0 ]] || fail "proxy exit $rc on SIGTERM" ;;
   usage_exit_codes)  # exit 2 for usage errors in every command, never an abort
     bad=0
@@ -226,7 +226,7 @@ PY
     [[ -f "$work/d/trace.csv" ]] || fail "first run wrote no trace"
     start_run --duration 4 --bus "udp:$port" --out "$work/d"
     ecu=$(wait_child sftc-ecu); sleep 0.5; kill -9 "$ecu"
-    rc=$(wait_for "$hp" 5000)
+    wait_for "$hp" 5000
     [[ "$rc" != 0 ]] || fail "exit 0"
     for f in trace.csv metrics.json; do
       [[ ! -e "$work/d/$f" ]] || fail "stale $f left beside the failed run's outputs"
@@ -236,7 +236,7 @@ PY
     start_run --duration 4 --bus "udp:$port" --mode realtime --out "$work/d"
     p=$(wait_child sftc-plant); [[ -n "$p" ]] || fail "no sftc-plant"
     sleep 1.2; kill -STOP "$p"; sleep 0.6; kill -CONT "$p"
-    rc=$(wait_for "$hp" 8000)
+    wait_for "$hp" 8000
     [[ "$rc" == timeout ]] && { kill -9 -"$hp"; fail "run did not end"; }
     [[ "$rc" != 0 ]] || fail "exit 0 although the plant was stopped 0.6 s"
     grep -q "budget" "$work/err.txt" || fail "no word of the missed-period budget: $(cat "$work/err.txt")"
