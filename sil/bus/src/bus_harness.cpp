@@ -19,6 +19,7 @@
 #include "bus/realtime_loops.hpp"
 #include "canlog/candump_log.hpp"
 #include "hal/linux/bus_factory.hpp"
+#include "hal/linux/udp_can_port.hpp"
 #include "protocol/suspension_dbc.hpp"
 
 namespace sftc::sil {
@@ -52,6 +53,9 @@ pid_t spawn(const std::string& exe, const std::vector<std::string>& args) {
   if (pid != 0) return pid;
   // The child dies with the harness (SIGKILL included): SIGTERM lets it stop cleanly. It stays in
   // the harness's process group, so Ctrl-C reaches the whole run.
+  // The harness's handlers must not swallow a SIGTERM meant for the child before its exec.
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
   prctl(PR_SET_PDEATHSIG, SIGTERM);
   if (getppid() != parent) _exit(1);  // the harness died before prctl took effect
   std::vector<char*> argv;
@@ -260,11 +264,17 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
     return 1;
   }
   usleep(200000);  // let the ECU bind its endpoint before the plant's first SYNC
-  const pid_t plant = spawn(sibling("sftc-plant"), plant_args);
+  const pid_t plant = g_interrupted != 0 ? -1 : spawn(sibling("sftc-plant"), plant_args);
   if (plant < 0) {
+    if (g_interrupted != 0) std::cerr << "error: interrupted; children stopped\n";
     int status = 0;
     stop_child(ecu, status);
     stop_child(proxy, status);
+    log.close();
+    std::error_code ec;
+    std::filesystem::remove(log_partial, ec);
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
     return 1;
   }
 
@@ -350,6 +360,13 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
               << "\n";
     if (!log_ok) std::filesystem::remove(log_partial, rename_error);
     return 1;
+  }
+  if (recorder->counters().errors > 0) {  // transport rejects: say so, however the run ended
+    std::cerr << "sftc-sil: the bus recorder rejected " << recorder->counters().errors
+              << " datagrams";
+    if (const auto* u = dynamic_cast<const hal::UdpCanPort*>(recorder.get()))
+      std::cerr << " (" << u->rejects().foreign_session << " of another session)";
+    std::cerr << "; none reached bus.log\n";
   }
   if (g_interrupted != 0) failure = "interrupted";
   if (failure.empty() && plant_done && (!WIFEXITED(plant_status) || WEXITSTATUS(plant_status) > 1))
