@@ -2,6 +2,9 @@
 // This file is only the command line; the subcommands live in run_command.cpp, plant_cli.cpp and
 // campaign.cpp.
 #include <CLI/CLI.hpp>
+#include <filesystem>
+#include <iostream>
+#include <new>
 #include <string>
 
 #include "commands.hpp"
@@ -161,19 +164,32 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
 
-  if (r->parsed()) {
-    if (*o_controller) run.controller = controller;
-    if (*o_seed) run.seed = seed;
-    if (*o_duration) run.duration_s = duration;
-    if (*o_out) run.out_dir = out_dir;
-    return run_command(run);
+  // The command-line layer is where exceptions stop: a bad --out (/proc/x, a file) or a full
+  // disk is a message and an exit status, never an abort.
+  try {
+    if (r->parsed()) {
+      if (*o_controller) run.controller = controller;
+      if (*o_seed) run.seed = seed;
+      if (*o_duration) run.duration_s = duration;
+      if (*o_out) run.out_dir = out_dir;
+      return run_command(run);
+    }
+    if (p->parsed()) {
+      if (*o_valves) plant.valves = valves;
+      plant.road = !no_road;
+      return plant_command(plant);
+    }
+    if (*o_seeds) campaign.seeds = seeds;
+    campaign.plots = !no_plots;
+    return campaign_command(campaign);
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::cerr << "error: " << e.path1().string() << ": " << e.code().message() << "\n";
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "error: out of memory (a run longer than this machine can hold?)\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
   }
-  if (p->parsed()) {
-    if (*o_valves) plant.valves = valves;
-    plant.road = !no_road;
-    return plant_command(plant);
-  }
-  if (*o_seeds) campaign.seeds = seeds;
-  campaign.plots = !no_plots;
-  return campaign_command(campaign);
 }

@@ -175,6 +175,7 @@ PY
     check2 "$sil" "${run_args[@]}" --duration 1 --bus "udp:$port" --inject bogus --out "$work/i"
     check2 "$sil" "${run_args[@]}" --duration inf --bus "udp:$port" --out "$work/i"
     check2 "$sil" "${run_args[@]}" --duration 1 --bus "udp:$port" --out /proc/x
+    check2 "$sil" "${run_args[@]}" --duration 0.1 --bus inproc --out /proc/x
     : >"$work/afile"
     check2 "$sil" "${run_args[@]}" --duration 1 --bus "udp:$port" --out "$work/afile"
     check2 "$sil" "${run_args[@]}" --duration 1 --set apid.kp0=-1
