@@ -26,6 +26,7 @@ volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int /*signal*/) {
   g_stop = 1;
 }
+constexpr int kExitStopped = 4;
 constexpr int kIdleTimeout_ms = 10000;  // no frame for this long: the plant is gone, exit
 
 void print_counters(const app::EcuApp& ecu, const hal::PollableCanPort& port) {
@@ -76,7 +77,7 @@ int run_realtime(app::EcuApp& ecu, hal::PollableCanPort& port, std::uint64_t per
       return 1;
     }
   }
-  return 0;
+  return g_stop != 0 ? kExitStopped : 0;
 }
 
 }  // namespace
@@ -99,8 +100,9 @@ int main(int argc, char** argv) {
   app.footer(
       "Realtime writes DIR/ecu_timing.json (with --out); when the plant goes quiet the ECU runs on "
       "until its supervisor is SAFE (3 + 50 cycles) and says so in ECU_STATUS, and sends closed "
-      "spools before it stops. Exit status: 0 stopped by SIGINT/SIGTERM or idle (realtime: the "
-      "plant went quiet), 1 an output could not be written, 2 usage or bus error.\n" +
+      "spools before it stops. Exit status: 0 idle (realtime: the plant went quiet), 1 an output "
+      "could not be written, 2 usage or bus error, 4 stopped by SIGINT/SIGTERM (so that a harness "
+      "tells a stopped ECU from one whose plant finished).\n" +
       sil::run_limits_help());
   SFTC_NODE_PARSE(app, argc, argv);
   opt.finish();
@@ -135,5 +137,5 @@ int main(int argc, char** argv) {
     lockstep.service(*port);
   }
   print_counters(ecu, *port);
-  return 0;
+  return g_stop != 0 ? kExitStopped : 0;
 }

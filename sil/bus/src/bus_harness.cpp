@@ -326,7 +326,9 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
       // a plant left without its ECU gives up on its own within its peer timeout.
       ecu_done = true;
       if (!WIFEXITED(ecu_status) || WEXITSTATUS(ecu_status) != 0) {
-        failure = "sftc-ecu died (" + describe(ecu_status) + ")";
+        failure = WIFEXITED(ecu_status) && WEXITSTATUS(ecu_status) == 4
+                      ? "sftc-ecu stopped by SIGINT/SIGTERM (exit 4)"
+                      : "sftc-ecu died (" + describe(ecu_status) + ")";
         break;
       }
     }
