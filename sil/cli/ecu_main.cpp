@@ -80,9 +80,7 @@ int run_realtime(app::EcuApp& ecu, hal::PollableCanPort& port, std::uint64_t per
   return g_stop != 0 ? kExitStopped : 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{
       "sftc-ecu: the firmware core behind the HAL, on a CAN bus (lockstep: one step per SYNC)"};
   sil::NodeOptions opt;
@@ -138,4 +136,15 @@ int main(int argc, char** argv) {
   }
   print_counters(ecu, *port);
   return g_stop != 0 ? kExitStopped : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {  // the command-line layer: nothing escapes main
+    std::cerr << "sftc-ecu: " << e.what() << "\n";
+    return 1;
+  }
 }

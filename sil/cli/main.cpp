@@ -59,9 +59,7 @@ std::string run_footer() {
          kExitCodes;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{
       "suspension-ftc SIL runner: the 22-state plant and the firmware core in one process"};
   app.require_subcommand(1);
@@ -203,6 +201,17 @@ int main(int argc, char** argv) {
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {  // the command-line layer: nothing escapes main
+    std::cerr << "sftc-sil: " << e.what() << "\n";
     return 1;
   }
 }

@@ -70,9 +70,7 @@ bool write_whole(const std::string& path, Write write) {
   }
   return true;
 }
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{"sftc-plant: the 22-state plant on a CAN bus (lockstep: owns simulated time)"};
   sil::NodeOptions opt;
   opt.add_to(app);
@@ -211,4 +209,15 @@ int main(int argc, char** argv) {
             << e.scenario.duration_s << " s simulated in " << wall_s << " s ("
             << e.scenario.duration_s / wall_s << "x real time); wrote " << dir << "/trace.csv\n";
   return result.finite ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {  // the command-line layer: nothing escapes main
+    std::cerr << "sftc-plant: " << e.what() << "\n";
+    return 1;
+  }
 }

@@ -56,9 +56,7 @@ std::unique_ptr<hal::PollableCanPort> open(const hal::BusArgument& bus, const st
   if (!port) std::cerr << "sftc-can-proxy: " << option << " " << text << ": " << error << "\n";
   return port;
 }
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{
       "sftc-can-proxy: forwards frames between the plant's bus and the ECU's, injecting faults"};
   std::string plant_bus, ecu_bus;
@@ -126,7 +124,10 @@ int main(int argc, char** argv) {
   pollfd fds[2] = {{plant->read_fd(), POLLIN, 0}, {ecu->read_fd(), POLLIN, 0}};
   auto idle_since = std::chrono::steady_clock::now();
   while (g_stop == 0) {
-    const bool moved = pump(*plant, *ecu) | pump(*ecu, *plant);
+    // Both directions every pass (no short-circuit): neither side may starve the other.
+    const bool to_ecu = pump(*plant, *ecu);
+    const bool to_plant = pump(*ecu, *plant);
+    const bool moved = to_ecu || to_plant;
     const auto now = std::chrono::steady_clock::now();
     if (moved) {
       idle_since = now;
@@ -139,4 +140,15 @@ int main(int argc, char** argv) {
   std::cerr << "sftc-can-proxy: " << forwarded << " frames forwarded, " << injector.injected()
             << " faults injected, " << send_failures << " send failures\n";
   return send_failures == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {  // the command-line layer: nothing escapes main
+    std::cerr << "sftc-can-proxy: " << e.what() << "\n";
+    return 1;
+  }
 }

@@ -84,7 +84,7 @@ std::string ecu_side_bus(const std::string& bus, std::string& error) {
             bus + " has no number";
     return {};
   }
-  const std::string next =
+  std::string next =
       bus.substr(0, digits + 1) + std::to_string(std::stoi(bus.substr(digits + 1)) + 1);
   if (geteuid() == 0 && next.rfind("vcan", 0) == 0) {
     const std::string cmd = "ip link add dev " + next + " type vcan 2>/dev/null; ip link set up " +

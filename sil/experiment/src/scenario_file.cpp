@@ -406,6 +406,7 @@ class Reader {
           std::find_if(params.begin(), params.end(), [&](const auto& p) { return p.key == key; });
       if (it == params.end()) {
         std::vector<std::string> keys;
+        keys.reserve(params.size());
         for (const auto& p : params) keys.push_back(p.key);
         fail(node->source(),
              "unknown key 'gains." + key + "'; expected one of " + join(keys, "gains."));

@@ -229,6 +229,7 @@ TEST_CASE("gzip input reads as the plain log", "[replay][gzip]") {
 // shorter or longer than the container's declared uncompressed size.
 TEST_CASE("BLF: corrupt container is an error at its byte offset", "[replay][blf]") {
   std::vector<LoggedFrame> frames;
+  frames.reserve(50);
   for (int i = 0; i < 50; ++i) frames.push_back(frame(1000000 + i * 1000, 0x100 + i, 8));
   const std::string good = blf_of(frames);
   constexpr std::size_t kContainer = 144, kPlain = kContainer + 16 + 8,
