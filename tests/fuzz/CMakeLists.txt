@@ -18,8 +18,11 @@ add_library(sftc_fuzz_can_log STATIC
   ${PROJECT_SOURCE_DIR}/sil/canlog/src/trc_log.cpp
   ${PROJECT_SOURCE_DIR}/sil/canlog/src/frame_sink.cpp)
 find_package(ZLIB REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)  # BLF reading
 target_include_directories(sftc_fuzz_can_log PUBLIC ${PROJECT_SOURCE_DIR}/sil/canlog/include)
-target_link_libraries(sftc_fuzz_can_log PUBLIC sftc_hal ZLIB::ZLIB PRIVATE sftc_warnings)
+target_link_libraries(sftc_fuzz_can_log PUBLIC sftc_hal ZLIB::ZLIB PkgConfig::LIBDEFLATE
+  PRIVATE sftc_warnings)
 
 foreach(target IN ITEMS fuzz_candump_line fuzz_asc_line fuzz_dbc fuzz_frame_decoders fuzz_blf fuzz_gzip fuzz_trc)
   add_executable(${target} ${target}.cpp)
