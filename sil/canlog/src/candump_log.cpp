@@ -169,7 +169,9 @@ std::string format_candump_line(const LoggedFrame& f) {
   char head[40];
   const unsigned long long sec = f.time_ns / 1000000000ULL;
   const unsigned long long ns = f.time_ns % 1000000000ULL;
-  if (f.time_digits == 9) {
+  // Nine digits when the log had them, and whenever six would lose a nanosecond (e.g. an ASC
+  // log's relative times summed): the writer never drops time.
+  if (f.time_digits == 9 || ns % 1000U != 0U) {
     std::snprintf(head, sizeof head, "(%010llu.%09llu) ", sec, ns);
   } else {
     std::snprintf(head, sizeof head, "(%010llu.%06llu) ", sec, ns / 1000U);

@@ -348,3 +348,19 @@ TEST_CASE("candump: CAN XL frames get a clear message", "[candump]") {
   CHECK(reason("(1.000000) vcan0 123###80000000000000#11") ==
         "CAN XL frame '123###80000000000000#11' is not supported (classic CAN and CAN FD only)");
 }
+
+// Property: the writer never drops time: a frame whose time has a sub-microsecond part (an ASC
+// log's summed relative times) is written with nine digits even when its source had six
+// (fuzz_asc_line).
+TEST_CASE("candump: writer keeps nanoseconds that six digits would lose", "[candump]") {
+  LoggedFrame f;
+  f.time_ns = 38002201020ULL;
+  f.time_digits = 6;
+  f.iface = "2";
+  f.frame.id = 0x100;
+  const std::string line = format_candump_line(f);
+  CHECK(line.rfind("(0000000038.002201020) 2 100#", 0) == 0);
+  LoggedFrame back;
+  REQUIRE(parse_candump_line(line, back).empty());
+  CHECK(back.time_ns == f.time_ns);
+}
