@@ -45,7 +45,7 @@ for proc in "${procs[@]}"; do
     d=$work/$proc-$i
     extra=()
     [[ $proc == sftc-can-proxy ]] && extra=(--inject "drop:status@100000-100001")
-    setsid "$sil" run --scenario synchronous-faults --controller apid-smc --duration 3 \
+    setsid "$sil" run --scenario synchronous-faults --controller apid-smc --duration 40 \
       --bus "udp:$port" --out "$d" "${extra[@]}" >/dev/null 2>"$d.err" &
     hp=$!
     target=""
