@@ -61,10 +61,11 @@ bool enter_realtime(const char* who, int priority) {
   return false;
 }
 
-bool wait_readable_until_ns(int fd, std::uint64_t until_ns) {
+bool wait_readable_until_ns(int fd, std::uint64_t until_ns,
+                            const volatile std::sig_atomic_t* stop) {
   for (;;) {
     const std::uint64_t now = monotonic_ns();
-    if (now >= until_ns) return false;
+    if (now >= until_ns || (stop != nullptr && *stop != 0)) return false;
     pollfd pfd{fd, POLLIN, 0};
     // poll's resolution is 1 ms; ppoll takes the remaining time to the nanosecond.
     const timespec left = to_timespec(until_ns - now);
@@ -72,16 +73,6 @@ bool wait_readable_until_ns(int fd, std::uint64_t until_ns) {
     if (r > 0) return true;
     if (r < 0 && errno != EINTR) return false;
   }
-}
-
-bool wait_readable_spin_then_block(int fd, int timeout_ms) {
-  constexpr std::uint64_t kSpin_ns = 500000;
-  const std::uint64_t start_ns = monotonic_ns();
-  pollfd pfd{fd, POLLIN, 0};
-  do {
-    if (poll(&pfd, 1, 0) > 0) return true;
-  } while (monotonic_ns() - start_ns < kSpin_ns);
-  return wait_readable_until_ns(fd, start_ns + static_cast<std::uint64_t>(timeout_ms) * 1000000ULL);
 }
 
 bool wait_readable_spin_until_ns(int fd, std::uint64_t until_ns,
@@ -93,14 +84,7 @@ bool wait_readable_spin_until_ns(int fd, std::uint64_t until_ns,
     if (poll(&pfd, 1, 0) > 0) return true;
     if (stop != nullptr && *stop != 0) return false;
   } while (monotonic_ns() < spin_end);
-  for (;;) {
-    const std::uint64_t now = monotonic_ns();
-    if (now >= until_ns || (stop != nullptr && *stop != 0)) return false;
-    const timespec left = to_timespec(until_ns - now);
-    const int r = ppoll(&pfd, 1, &left, nullptr);
-    if (r > 0) return true;
-    if (r < 0 && errno != EINTR) return false;
-  }
+  return wait_readable_until_ns(fd, until_ns, stop);
 }
 
 TimingStats::TimingStats(double resolution_us, double range_us)

@@ -75,28 +75,11 @@ class GzipInput final : public RawInput {
     z_.next_out = reinterpret_cast<Bytef*>(dst);
     z_.avail_out = static_cast<uInt>(n);
     while (z_.avail_out == n && !done_) {
-      if (z_.avail_in == 0 && !raw_eof_) {
-        const long got = raw_->read(in_.data(), in_.size());
-        if (got < 0) {
-          error_ = raw_->error();
-          return -1;
-        }
-        raw_eof_ = got == 0;
-        z_.next_in = reinterpret_cast<Bytef*>(in_.data());
-        z_.avail_in = static_cast<uInt>(got);
-      }
+      if (z_.avail_in == 0 && !raw_eof_ && !refill()) return -1;
       const int rc = inflate(&z_, Z_NO_FLUSH);
       if (rc == Z_STREAM_END) {
-        if (z_.avail_in == 0 && !raw_eof_) {  // is another member there?
-          const long got = raw_->read(in_.data(), in_.size());
-          if (got < 0) {
-            error_ = raw_->error();
-            return -1;
-          }
-          raw_eof_ = got == 0;
-          z_.next_in = reinterpret_cast<Bytef*>(in_.data());
-          z_.avail_in = static_cast<uInt>(got);
-        }
+        // Is another member there?
+        if (z_.avail_in == 0 && !raw_eof_ && !refill()) return -1;
         if (z_.avail_in == 0) {
           done_ = true;
         } else {
@@ -117,6 +100,18 @@ class GzipInput final : public RawInput {
   }
 
  private:
+  /// Reads the next compressed block into in_; false (error_ set) on a read error.
+  bool refill() {
+    const long got = raw_->read(in_.data(), in_.size());
+    if (got < 0) {
+      error_ = raw_->error();
+      return false;
+    }
+    raw_eof_ = got == 0;
+    z_.next_in = reinterpret_cast<Bytef*>(in_.data());
+    z_.avail_in = static_cast<uInt>(got);
+    return true;
+  }
   static std::size_t in_size(std::size_t hint) {
     constexpr std::size_t kMax = std::size_t{1} << 18;
     return hint == 0 || hint > kMax ? kMax : std::max<std::size_t>(hint, 64);

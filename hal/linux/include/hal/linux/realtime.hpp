@@ -30,14 +30,13 @@ bool sleep_until_ns(std::uint64_t deadline_ns, std::uint64_t spin_ns = 0,
 /// stderr (prefixed by `who`) what was not permitted and carries on. True when both took effect.
 bool enter_realtime(const char* who, int priority);
 
-/// Waits until `fd` is readable or the absolute deadline passes (ppoll, to the nanosecond).
-bool wait_readable_until_ns(int fd, std::uint64_t until_ns);
-/// A lockstep peer's answer usually comes within microseconds and a blocking poll costs a
-/// scheduler round trip: spins 500 us, then blocks up to `timeout_ms`.
-bool wait_readable_spin_then_block(int fd, int timeout_ms);
-/// The same to an absolute CLOCK_MONOTONIC deadline, so that datagrams that are not the answer
-/// cannot keep extending the wait; returns false at the deadline, or early when `stop` is given
-/// and becomes non-zero (a signal interrupts the block).
+/// Waits until `fd` is readable or the absolute deadline passes (ppoll, to the nanosecond);
+/// false at the deadline, or early when `stop` is given and becomes non-zero.
+bool wait_readable_until_ns(int fd, std::uint64_t until_ns,
+                            const volatile std::sig_atomic_t* stop = nullptr);
+/// The same, spinning the first 500 us: a lockstep peer's answer usually comes within microseconds
+/// and a blocking poll costs a scheduler round trip. The deadline is absolute, so datagrams that
+/// are not the answer cannot keep extending the wait.
 bool wait_readable_spin_until_ns(int fd, std::uint64_t until_ns,
                                  const volatile std::sig_atomic_t* stop = nullptr);
 
