@@ -12,6 +12,7 @@
 #include "app/lockstep_ecu.hpp"
 #include "bus/realtime_loops.hpp"
 #include "experiment/experiment.hpp"
+#include "guarded_main.hpp"
 #include "hal/linux/bus_factory.hpp"
 #include "hal/linux/realtime.hpp"
 #include "hal/linux/udp_can_port.hpp"
@@ -141,10 +142,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {  // the command-line layer: nothing escapes main
-    std::cerr << "sftc-ecu: " << e.what() << "\n";
-    return 1;
-  }
+  return sftc::sil::guarded_main("sftc-ecu", run, argc, argv);
 }

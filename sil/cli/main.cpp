@@ -12,6 +12,7 @@
 #include "experiment/controller_variant.hpp"
 #include "experiment/scenario.hpp"
 #include "experiment/scenario_file.hpp"
+#include "guarded_main.hpp"
 #include "node_options.hpp"
 
 using namespace sftc::sil;
@@ -208,10 +209,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {  // the command-line layer: nothing escapes main
-    std::cerr << "sftc-sil: " << e.what() << "\n";
-    return 1;
-  }
+  return sftc::sil::guarded_main("sftc-sil", run, argc, argv);
 }

@@ -15,6 +15,7 @@
 #include "bus/realtime_loops.hpp"
 #include "experiment/experiment.hpp"
 #include "experiment/trace.hpp"
+#include "guarded_main.hpp"
 #include "hal/linux/bus_factory.hpp"
 #include "hal/linux/realtime.hpp"
 #include "hal/linux/udp_can_port.hpp"
@@ -214,10 +215,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {  // the command-line layer: nothing escapes main
-    std::cerr << "sftc-plant: " << e.what() << "\n";
-    return 1;
-  }
+  return sftc::sil::guarded_main("sftc-plant", run, argc, argv);
 }

@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "bus/fault_injection.hpp"
+#include "guarded_main.hpp"
 #include "hal/linux/bus_factory.hpp"
 #include "hal/linux/udp_can_port.hpp"
 #include "node_options.hpp"
@@ -145,10 +146,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {  // the command-line layer: nothing escapes main
-    std::cerr << "sftc-can-proxy: " << e.what() << "\n";
-    return 1;
-  }
+  return sftc::sil::guarded_main("sftc-can-proxy", run, argc, argv);
 }
