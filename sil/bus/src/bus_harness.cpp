@@ -251,8 +251,10 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
     for (const auto& r : request.inject) proxy_args.insert(proxy_args.end(), {"--inject", r});
     proxy = spawn(sibling("sftc-can-proxy"), proxy_args);
     common[1] = ecu_bus;
-    // Commands the proxy drops must not stall the lockstep plant for the default second.
-    plant_args.insert(plant_args.end(), {"--command-timeout", "50"});
+    // Commands the proxy drops must not stall the lockstep plant for the default second. While
+    // they are dropped the plant hears only ECU_STATUS, one per 10 cycles of 50 ms: a peer
+    // timeout of 1 s would leave a 2x margin, which a loaded machine under ASan has eaten (CI).
+    plant_args.insert(plant_args.end(), {"--command-timeout", "50", "--peer-timeout", "10000"});
   }
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -79,7 +80,14 @@ BusRun run_with(const std::vector<std::string>& faults, double duration_s = 2.0)
     }
   }
   std::ifstream trace(dir + "/trace.csv");
-  REQUIRE(sil::read_trace_csv(trace, dir + "/trace.csv", r.trace).empty());
+  const std::string trace_error = sil::read_trace_csv(trace, dir + "/trace.csv", r.trace);
+  if (!trace_error.empty()) {  // say why the run left no trace: its own output
+    std::ifstream out(dir + ".out");
+    std::ostringstream text;
+    text << out.rdbuf();
+    INFO(trace_error << "\nexit " << r.exit_code << ", output:\n" << text.str());
+    REQUIRE(trace_error.empty());
+  }
   for (const auto& row : r.trace) r.max_heave_m = std::max(r.max_heave_m, std::abs(row.x[0]));
   return r;
 }
