@@ -191,12 +191,21 @@ bool BufferedInput::fill(std::size_t want) {
   return end_ - pos_ >= want;
 }
 
+void BufferedInput::skip_byte_order_mark() {
+  if (mark_checked_) return;
+  mark_checked_ = true;
+  fill(3);
+  if (end_ - pos_ >= 3 && std::memcmp(buf_.data() + pos_, "\xEF\xBB\xBF", 3) == 0) pos_ += 3;
+}
+
 std::string_view BufferedInput::peek(std::size_t n) {
+  skip_byte_order_mark();
   fill(n);
   return {buf_.data() + pos_, std::min(n, end_ - pos_)};
 }
 
 bool BufferedInput::next_line(std::string_view& line) {
+  skip_byte_order_mark();
   std::size_t scanned = 0;
   for (;;) {
     const char* start = buf_.data() + pos_;
@@ -217,7 +226,8 @@ bool BufferedInput::next_line(std::string_view& line) {
       return true;
     }
     if (scanned >= kMaxLine) {
-      error_ = "a line longer than 1 MiB";
+      error_ = "longer than 1 MiB (the limit of a log line)";
+      line_too_long_ = true;
       return false;
     }
     if (!fill(scanned + 1) && !error_.empty()) return false;

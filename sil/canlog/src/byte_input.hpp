@@ -42,7 +42,8 @@ class BufferedInput {
 
   /// The first bytes of the (decompressed) data, at most n, without consuming them.
   std::string_view peek(std::size_t n);
-  /// The next line without its '\n' (and '\r'); false at the end or on error (error()).
+  /// The next line without its '\n' (and '\r'); false at the end or on error (error()). A UTF-8
+  /// byte-order mark before the first line is not part of it (editors on Windows write one).
   bool next_line(std::string_view& line);
   /// Exactly n bytes (n <= kChunk); false at a short end (then got() says how many) or error.
   bool take(std::size_t n, const char*& bytes);
@@ -50,9 +51,12 @@ class BufferedInput {
   std::uint64_t offset() const { return consumed_ + pos_; }
   std::size_t got() const { return end_ - pos_; }
   const std::string& error() const { return error_; }
+  /// The error is the next line's length: text readers put their line number before it.
+  bool line_too_long() const { return line_too_long_; }
 
  private:
   bool fill(std::size_t want);  ///< at least want bytes at pos_ unless the input ends
+  void skip_byte_order_mark();
   static std::size_t chunk_for(std::size_t hint) {
     if (hint == 0 || hint >= kChunk) return kChunk;
     return hint < 256 ? 256 : hint;  // one read gives it all and a second sees the end
@@ -64,6 +68,8 @@ class BufferedInput {
   std::size_t pos_ = 0, end_ = 0;
   std::uint64_t consumed_ = 0;  ///< bytes dropped from the front of buf_ so far
   bool eof_ = false;
+  bool mark_checked_ = false;
+  bool line_too_long_ = false;
   std::string error_;
 };
 

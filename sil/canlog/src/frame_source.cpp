@@ -24,7 +24,12 @@ class LineSource : public FrameSource {
     return false;
   }
   bool end() {
+    if (in_->line_too_long()) return fail_at(line_ + 1, in_->error());
     if (!in_->error().empty()) error_ = name_ + ": " + in_->error();
+    return false;
+  }
+  bool fail_at(std::size_t line, const std::string& what) {
+    error_ = name_ + ":" + std::to_string(line) + ": " + what;
     return false;
   }
   std::unique_ptr<BufferedInput> in_;

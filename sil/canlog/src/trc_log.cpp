@@ -88,7 +88,11 @@ class TrcSource final : public FrameSource {
       if (std::string what = message(out, is_frame); !what.empty()) return fail(what);
       if (is_frame) return true;
     }
-    if (!in_->error().empty()) error_ = name_ + ": " + in_->error();
+    if (in_->line_too_long()) {
+      error_ = name_ + ":" + std::to_string(line_ + 1) + ": " + in_->error();
+    } else if (!in_->error().empty()) {
+      error_ = name_ + ": " + in_->error();
+    }
     return false;
   }
 

@@ -6,11 +6,15 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 
 #include "canlog/can_log.hpp"
 #include "canlog/frame_sink.hpp"
@@ -24,6 +28,51 @@
 using namespace sftc;
 
 namespace {
+
+/// An output written to PATH.partial and renamed over PATH once flushed and closed: the file is
+/// whole or not there, and a failed write (a full device) is an error, not a silent success.
+/// Devices (/dev/stdout, /dev/full) are written in place: they cannot be renamed over.
+class OutputFile {
+ public:
+  explicit OutputFile(std::string path) : path_(std::move(path)) {
+    std::error_code ec;
+    in_place_ = std::filesystem::exists(path_, ec) && !std::filesystem::is_regular_file(path_, ec);
+    out_.open(in_place_ ? path_ : path_ + ".partial", std::ios::binary | std::ios::trunc);
+  }
+  ~OutputFile() {
+    if (!committed_ && !in_place_) {
+      out_.close();
+      std::error_code ec;
+      std::filesystem::remove(path_ + ".partial", ec);
+    }
+  }
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+  std::ostream& stream() { return out_; }
+  bool opened() const { return out_.is_open(); }
+  /// Flush, close and rename; false (with the reason in `error`) if any byte was not written.
+  bool commit(std::string& error) {
+    out_.flush();
+    const bool written = out_.good();
+    out_.close();
+    if (!written || out_.fail()) {
+      error = path_ + ": write failed (" + std::strerror(errno) + ")";
+      return false;
+    }
+    committed_ = true;
+    if (in_place_) return true;
+    std::error_code ec;
+    std::filesystem::rename(path_ + ".partial", path_, ec);
+    if (ec) error = path_ + ": " + ec.message();
+    return !ec;
+  }
+
+ private:
+  std::string path_;
+  std::ofstream out_;
+  bool in_place_ = false;
+  bool committed_ = false;
+};
 
 /// A number in [lo, hi]; unlike CLI::Range, NaN fails (it passes no comparison).
 CLI::Validator finite_in(double lo, double hi) {
@@ -206,10 +255,10 @@ int resim_command(ResimCli& c) {
                 r.cycles, simulated, r.log_span_s, wall, wall > 0 ? simulated / wall : 0.0);
   std::cout << speed;
   if (!c.json.empty()) {
-    std::ofstream j(c.json);
-    j << replay::report_json(r, c.log);
-    if (!j) {
-      std::cerr << "sftc-replay resim: cannot write " << c.json << "\n";
+    OutputFile j(c.json);
+    j.stream() << replay::report_json(r, c.log);
+    if (std::string why; !j.opened() || !j.commit(why)) {
+      std::cerr << "sftc-replay resim: cannot write " << (why.empty() ? c.json : why) << "\n";
       return 2;
     }
   }
@@ -488,18 +537,23 @@ int run(int argc, char** argv) {
     o.format = format == "long" ? replay::CsvFormat::kLong : replay::CsvFormat::kWide;
     o.absolute_time = absolute;
     o.choices = choices;
-    std::ofstream file;
+    std::optional<OutputFile> file;
     if (!decode_out.empty()) {
-      file.open(decode_out);
-      if (!file) {
+      file.emplace(decode_out);
+      if (!file->opened()) {
         std::cerr << "sftc-replay decode: cannot write " << decode_out << "\n";
         return 2;
       }
     }
-    const auto stats =
-        replay::decode_source(*source, dbc, o, decode_out.empty() ? std::cout : file);
+    const auto stats = replay::decode_source(*source, dbc, o, file ? file->stream() : std::cout);
     if (!source->error().empty()) {
       std::cerr << "sftc-replay: " << source->error() << "\n";
+      return 2;
+    }
+    std::string why;
+    if (file ? !file->commit(why) : !std::cout.flush()) {
+      std::cerr << "sftc-replay decode: cannot write "
+                << (file ? why : std::string("standard output")) << "\n";
       return 2;
     }
     report_skipped(*source, "decode");

@@ -280,6 +280,13 @@ int play_stream(const OpenLog& open, const PlayOptions& o) {
     std::cerr << "sftc-replay: " << read_error << "\n";
     return 2;
   }
+  if (scheduled == 0 && g_stop == 0) {  // an empty log is an input error, not a quiet success
+    const bool empty = schedule.filtered + schedule.unmapped + schedule.not_sendable == 0;
+    std::cerr << "sftc-replay play: nothing to send: "
+              << (empty ? "the log holds no CAN frame" : "every frame was left out (see above)")
+              << "\n";
+    if (empty) return 2;
+  }
   return refused > 0 ? 1 : 0;
 }
 

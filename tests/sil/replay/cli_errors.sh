@@ -40,7 +40,21 @@ expect 2 "sftc-replay resim: --tol CMD_SpoolFr: expected SIGNAL=VALUE (e.g. CMD_
 expect 2 "sftc-replay resim: $work/good.log: no SYNC frame the ECU accepted, nothing was resimulated" -- \
   "$replay" resim "$work/good.log"
 expect 2 "sftc-replay decode: $work/nosuch.dbc: cannot open" -- "$replay" decode "$work/good.log" --dbc "$work/nosuch.dbc"
+# A full device is a write error, not "N frames decoded" with exit 0; nothing half-written stays.
+expect 2 "sftc-replay decode: cannot write /dev/full: write failed (No space left on device)" -- \
+  "$replay" decode "$work/good.log" --out /dev/full
+: >"$work/empty.log"
+expect 2 "sftc-replay play: nothing to send: the log holds no CAN frame" -- \
+  "$replay" play "$work/empty.log" --bus udp:47990 --no-realtime
+# A 2 MiB line names its line number and is not echoed back.
+{ echo '(0.000100) vcan0 100#01'; head -c 2097152 /dev/zero | tr '\0' a; echo; } >"$work/long.log"
+expect 2 "sftc-replay: $work/long.log:2: longer than 1 MiB (the limit of a log line)" -- \
+  "$replay" info "$work/long.log"
 echo "sftc-replay: every input and usage error exits 2 with its exact message"
+# A UTF-8 byte-order mark before the first line (Windows editors) is not part of it.
+printf '\xef\xbb\xbf(0.000100) vcan0 100#0102\n' >"$work/bom.log"
+"$replay" info "$work/bom.log" | grep -q "candump, 1 frames" || { echo "FAIL: BOM log"; exit 1; }
+echo "sftc-replay: a byte-order mark is skipped"
 # convert --map renames channels: ASC channel 2 becomes can1 in candump, the others stay.
 printf 'date Wed Jun 15 02:17:52.129 pm 2022\nbase hex  timestamps absolute\n 0.1 1 100 Rx d 1 00\n 0.2 2 101 Rx d 1 01\n' >"$work/two.asc"
 "$replay" convert "$work/two.asc" "$work/two.log" --map 2=can1
