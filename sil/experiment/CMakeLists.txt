@@ -3,6 +3,7 @@
 add_library(sftc_experiment
   src/scenario.cpp
   src/scenario_file.cpp
+  src/toml_key_depth.cpp
   src/controller_config.cpp
   src/controller_variant.cpp
   src/simulation.cpp

@@ -34,7 +34,8 @@ add_executable(sftc_experiment_tests
   experiment/test_metrics.cpp
   experiment/test_scenario_sensors.cpp
   experiment/test_ride_criteria.cpp
-  experiment/test_road_scenarios.cpp)
+  experiment/test_road_scenarios.cpp
+  experiment/test_toml_key_depth.cpp)
 target_link_libraries(sftc_experiment_tests PRIVATE sftc_experiment sftc_catch_main sftc_warnings)
 catch_discover_tests(sftc_experiment_tests)
 

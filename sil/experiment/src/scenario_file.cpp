@@ -13,6 +13,7 @@
 
 #include "experiment/controller_config.hpp"
 #include "experiment/controller_variant.hpp"
+#include "experiment/toml_key_depth.hpp"
 #include "plant/road_profile_csv.hpp"
 
 namespace sftc::sil {
@@ -533,10 +534,20 @@ class Reader {
   std::filesystem::path base_dir_;
 };
 
+constexpr std::size_t kMaxTomlKeyParts = 64;
+
 ScenarioFile parse_text(const std::string& text, const std::string& source_name,
                         const std::filesystem::path& base_dir) {
   const Reader reader(source_name, base_dir);
   toml::table root;
+  // Scenario keys have at most three parts: refuse absurd ones before toml++ recurses into them.
+  if (const TomlKeyDepth deep = find_deep_toml_key(text, kMaxTomlKeyParts); deep.parts != 0) {
+    toml::source_region where;
+    where.begin = {static_cast<toml::source_index>(deep.line),
+                   static_cast<toml::source_index>(deep.column)};
+    reader.fail(where, "a key of more than " + std::to_string(kMaxTomlKeyParts) +
+                           " dotted parts (scenario keys have at most three)");
+  }
   try {
     root = toml::parse(text, source_name);
   } catch (const toml::parse_error& e) {
