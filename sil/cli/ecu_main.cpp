@@ -19,6 +19,7 @@
 #include "node_options.hpp"
 #include "protocol/messages.hpp"
 #include "protocol/suspension_dbc.hpp"
+#include "readiness.hpp"
 
 using namespace sftc;
 
@@ -96,6 +97,8 @@ int run(int argc, char** argv) {
   app.add_option("--sensor-window", window_us,
                  "realtime: wait after a deadline for its SENSORS frame [us]")
       ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{1000000}));
+  int ready_fd = -1;
+  sil::add_ready_option(app, ready_fd);
   app.footer(
       "Realtime writes DIR/ecu_timing.json (with --out); when the plant goes quiet the ECU runs on "
       "until its supervisor is SAFE (3 + 50 cycles) and says so in ECU_STATUS, and sends closed "
@@ -123,6 +126,7 @@ int run(int argc, char** argv) {
     std::cerr << "sftc-ecu: " << error << "\n";
     return 2;
   }
+  sil::signal_ready(ready_fd);  // bound: frames sent to the bus from now on reach us
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   app::EcuApp ecu(e.params, app::SupervisorConfig{});

@@ -20,6 +20,7 @@
 #include "hal/linux/realtime.hpp"
 #include "hal/linux/udp_can_port.hpp"
 #include "node_options.hpp"
+#include "readiness.hpp"
 
 using namespace sftc;
 
@@ -33,6 +34,8 @@ constexpr int kExitPeerLost = 3;
 constexpr int kExitStopped = 4;
 constexpr int kExitMissedBudget = 5;
 struct PeerLost {};
+/// The harness says go once every peer is bound; it names a peer that never is well before this.
+constexpr std::uint64_t kGoTimeout_ms = 60000;
 struct Stopped {};
 
 /// Real time: periods without a new valve command the run may have before it fails.
@@ -88,6 +91,11 @@ int run(int argc, char** argv) {
   int priority = 80;
   app.add_option("--priority", priority, "SCHED_FIFO priority in realtime mode (when permitted)")
       ->check(CLI::Range(1, 99));
+  int ready_fd = -1, go_fd = -1;
+  sil::add_ready_option(app, ready_fd);
+  app.add_option("--go-fd", go_fd,
+                 "after --ready-fd, wait for one byte on this inherited descriptor before the "
+                 "first frame (the harness sends it once every peer is bound; -1: start at once)");
   app.footer(
       "Writes DIR/trace.csv (whole: written to trace.csv.partial and renamed). Exit status: 0 ok, "
       "1 non-finite or an output could not be written, 2 usage or bus error, 3 lockstep: the ECU "
@@ -116,6 +124,11 @@ int run(int argc, char** argv) {
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  sil::signal_ready(ready_fd);
+  if (!sil::wait_for_go(go_fd, kGoTimeout_ms, &g_stop)) {
+    std::cerr << "sftc-plant: no go from the harness (it is gone, or a signal came)\n";
+    return kExitStopped;
+  }
   const int fd = port->read_fd();
   // Each period's wait ends at one absolute deadline: datagrams that are not the answer (a flood,
   // another run's) cannot keep extending it. No frame at all from the ECU for the peer timeout:

@@ -15,6 +15,7 @@
 #include "hal/linux/bus_factory.hpp"
 #include "hal/linux/udp_can_port.hpp"
 #include "node_options.hpp"
+#include "readiness.hpp"
 
 using namespace sftc;
 
@@ -73,6 +74,8 @@ int run(int argc, char** argv) {
   std::uint32_t session = 0;
   app.add_option("--session", session,
                  "udp: the run's session id on both sides (sftc-sil run picks one; 0 untagged)");
+  int ready_fd = -1;
+  sil::add_ready_option(app, ready_fd);
   app.footer(
       "The two sides must be different buses (udp ranges PORT..PORT+3 that do not overlap). Exit "
       "status: 0 stopped by SIGINT/SIGTERM or idle (10 s), 1 some frame could not be forwarded, 2 "
@@ -99,6 +102,7 @@ int run(int argc, char** argv) {
   auto plant = open(*plant_arg, plant_bus, "--plant-bus", session);
   auto ecu = open(*ecu_arg, ecu_bus, "--ecu-bus", session);
   if (!plant || !ecu) return 2;
+  sil::signal_ready(ready_fd);  // both sides bound: no frame of the run passes us by
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 

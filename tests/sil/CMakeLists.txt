@@ -50,6 +50,10 @@ add_test(NAME sil_bus_udp_trace_is_bit_identical_to_inproc
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bus/bus_determinism.sh $<TARGET_FILE:sftc-sil>
           ${Python3_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/bus_determinism)
 set_tests_properties(sil_bus_udp_trace_is_bit_identical_to_inproc PROPERTIES LABELS bus)
+add_test(NAME sil_bus_handshake_makes_inject_indices_exact
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bus/ready_handshake.sh $<TARGET_FILE:sftc-sil>
+          ${Python3_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/ready_handshake)
+set_tests_properties(sil_bus_handshake_makes_inject_indices_exact PROPERTIES LABELS bus)
 add_test(NAME sil_realtime_mode_runs_the_loop_on_the_wall_clock
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bus/realtime_run.sh $<TARGET_FILE:sftc-sil>
           ${Python3_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/realtime_run)

@@ -1,5 +1,6 @@
 #include "bus/bus_harness.hpp"
 
+#include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
@@ -38,6 +39,9 @@ constexpr std::uint64_t kStopGrace_ns = 700000000ULL;
 /// A child stopped (SIGSTOP) this long holds the whole run: it ends, naming the child.
 constexpr std::uint64_t kStoppedLimit_ns = 1000000000ULL;
 constexpr std::uint64_t kStoppedCheck_ns = 100000000ULL;
+/// A child that has not bound its bus endpoint this long after its start is named and the run
+/// ends (start-up is milliseconds; this covers a loaded machine under ASan).
+constexpr std::uint64_t kReadyTimeout_ns = 20000000000ULL;
 
 std::string sibling(const std::string& name) {
   std::error_code ec;
@@ -46,7 +50,9 @@ std::string sibling(const std::string& name) {
 }
 
 /// The child's pid, or -1 (fork failed, said on stderr): never a pid to kill or wait for.
-pid_t spawn(const std::string& exe, const std::vector<std::string>& args) {
+/// `inherit` are the descriptors (opened close-on-exec) this child alone keeps across exec.
+pid_t spawn(const std::string& exe, const std::vector<std::string>& args,
+            std::initializer_list<int> inherit = {}) {
   const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) std::perror(("fork for " + exe).c_str());
@@ -58,6 +64,7 @@ pid_t spawn(const std::string& exe, const std::vector<std::string>& args) {
   std::signal(SIGTERM, SIG_DFL);
   prctl(PR_SET_PDEATHSIG, SIGTERM);
   if (getppid() != parent) _exit(1);  // the harness died before prctl took effect
+  for (const int fd : inherit) fcntl(fd, F_SETFD, 0);
   std::vector<char*> argv;
   argv.push_back(const_cast<char*>(exe.c_str()));
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -172,6 +179,69 @@ std::string plant_failure(int status) {
   }
 }
 
+/// A pipe whose write end one child gets as --ready-fd: one byte once its bus endpoint is bound.
+/// Both ends close-on-exec; spawn() hands the write end to its child alone, so EOF before the
+/// byte means that child is gone.
+struct ReadyPipe {
+  const char* child = "";
+  pid_t* pid = nullptr;
+  int fds[2] = {-1, -1};
+  bool ready = false;
+  bool open(const char* name, pid_t* child_pid) {
+    child = name;
+    pid = child_pid;
+    return pipe2(fds, O_CLOEXEC) == 0;
+  }
+  void close_write() {
+    if (fds[1] >= 0) close(fds[1]);
+    fds[1] = -1;
+  }
+  ~ReadyPipe() {
+    close_write();
+    if (fds[0] >= 0) close(fds[0]);
+  }
+};
+
+/// Waits until every child in `pipes` has said it is bound; otherwise the failure naming the
+/// child that never did (and why), "interrupted", or empty on success.
+std::string await_ready(std::vector<ReadyPipe*> pipes, std::uint64_t timeout_ns) {
+  const std::uint64_t until = hal::rt::monotonic_ns() + timeout_ns;
+  for (;;) {
+    std::vector<pollfd> fds;
+    std::vector<ReadyPipe*> waiting;
+    for (ReadyPipe* p : pipes) {
+      if (p->ready) continue;
+      fds.push_back({p->fds[0], POLLIN, 0});
+      waiting.push_back(p);
+    }
+    if (waiting.empty()) return {};
+    if (g_interrupted != 0) return "interrupted";
+    const std::uint64_t now = hal::rt::monotonic_ns();
+    if (now >= until) {
+      return std::string(waiting.front()->child) +
+             " did not become ready (bind its bus endpoint) " + "within " +
+             std::to_string(timeout_ns / 1000000000ULL) + " s";
+    }
+    const timespec left = hal::rt::to_timespec(std::min<std::uint64_t>(until - now, 100000000ULL));
+    if (ppoll(fds.data(), fds.size(), &left, nullptr) <= 0) continue;  // timeout, EINTR: re-check
+    for (std::size_t i = 0; i < fds.size(); ++i) {
+      if (fds[i].revents == 0) continue;
+      char byte = 0;
+      const ssize_t n = read(fds[i].fd, &byte, 1);
+      if (n == 1) {
+        waiting[i]->ready = true;
+      } else if (n == 0) {  // the write end closed without a byte: the child is gone
+        int status = 0;
+        const std::string how = waitpid(*waiting[i]->pid, &status, 0) == *waiting[i]->pid
+                                    ? " (" + describe(status) + ")"
+                                    : std::string();
+        *waiting[i]->pid = -1;
+        return std::string(waiting[i]->child) + " exited before it was ready" + how;
+      }
+    }
+  }
+}
+
 /// Outputs a bus run writes into DIR: a run into an existing DIR removes the previous run's, so a
 /// failed run never leaves them beside its own.
 constexpr const char* kRunOutputs[] = {"bus.log",          "trace.csv",        "metrics.json",
@@ -240,36 +310,68 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
   auto plant_args = common;
   if (!request.realtime) plant_args.insert(plant_args.end(), {"--out", request.out_dir});
   pid_t proxy = -1;
+  std::vector<std::string> proxy_args;
   if (!request.inject.empty()) {
     const std::string ecu_bus = ecu_side_bus(bus, error);
     if (ecu_bus.empty()) {
       std::cerr << "error: --inject: " << error << "\n";
       return 2;
     }
-    std::vector<std::string> proxy_args{"--plant-bus", bus, "--ecu-bus", ecu_bus};
+    proxy_args = {"--plant-bus", bus, "--ecu-bus", ecu_bus};
     if (udp) proxy_args.insert(proxy_args.end(), {"--session", std::to_string(session)});
     for (const auto& r : request.inject) proxy_args.insert(proxy_args.end(), {"--inject", r});
-    proxy = spawn(sibling("sftc-can-proxy"), proxy_args);
     common[1] = ecu_bus;
     // Commands the proxy drops must not stall the lockstep plant for the default second. While
     // they are dropped the plant hears only ECU_STATUS, one per 10 cycles of 50 ms: a peer
     // timeout of 1 s would leave a 2x margin, which a loaded machine under ASan has eaten (CI).
     plant_args.insert(plant_args.end(), {"--command-timeout", "50", "--peer-timeout", "10000"});
   }
-  std::signal(SIGINT, on_interrupt);
-  std::signal(SIGTERM, on_interrupt);
-  const pid_t ecu = spawn(sibling("sftc-ecu"), common);
-  if (ecu < 0 || (!request.inject.empty() && proxy < 0)) {
-    int status = 0;
-    stop_child(proxy, status);
-    stop_child(ecu, status);
+  // Every child starts at once and says when its endpoint is bound (--ready-fd); the plant sends
+  // its first frame only when all have (--go-fd): no frame of the run is sent into the void, so
+  // the proxy counts every frame from the first and --inject indices are exact under any load.
+  ReadyPipe ecu_ready, plant_ready, proxy_ready;
+  int go[2] = {-1, -1};
+  pid_t ecu = -1, plant = -1;
+  if (!ecu_ready.open("sftc-ecu", &ecu) || !plant_ready.open("sftc-plant", &plant) ||
+      (!proxy_args.empty() && !proxy_ready.open("sftc-can-proxy", &proxy)) ||
+      pipe2(go, O_CLOEXEC) != 0) {
+    std::cerr << "error: pipe: " << std::strerror(errno) << "\n";
     return 1;
   }
-  usleep(200000);  // let the ECU bind its endpoint before the plant's first SYNC
-  const pid_t plant = g_interrupted != 0 ? -1 : spawn(sibling("sftc-plant"), plant_args);
-  if (plant < 0) {
-    if (g_interrupted != 0) std::cerr << "error: interrupted; children stopped\n";
+  const auto with_ready = [](std::vector<std::string> args, const ReadyPipe& p) {
+    args.insert(args.end(), {"--ready-fd", std::to_string(p.fds[1])});
+    return args;
+  };
+  plant_args.insert(plant_args.end(), {"--go-fd", std::to_string(go[0])});
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
+  if (!proxy_args.empty())
+    proxy =
+        spawn(sibling("sftc-can-proxy"), with_ready(proxy_args, proxy_ready), {proxy_ready.fds[1]});
+  ecu = spawn(sibling("sftc-ecu"), with_ready(common, ecu_ready), {ecu_ready.fds[1]});
+  plant = spawn(sibling("sftc-plant"), with_ready(plant_args, plant_ready),
+                {plant_ready.fds[1], go[0]});
+  ecu_ready.close_write();
+  plant_ready.close_write();
+  proxy_ready.close_write();
+  close(go[0]);
+  std::string not_ready;
+  if (ecu < 0 || plant < 0 || (!proxy_args.empty() && proxy < 0)) {
+    not_ready = "a child could not be started";
+  } else {
+    std::vector<ReadyPipe*> pipes{&ecu_ready, &plant_ready};
+    if (!proxy_args.empty()) pipes.push_back(&proxy_ready);
+    not_ready = await_ready(pipes, kReadyTimeout_ns);
+  }
+  if (not_ready.empty()) {
+    const char byte = 'G';
+    if (write(go[1], &byte, 1) != 1) not_ready = "cannot signal sftc-plant to start";
+  }
+  close(go[1]);
+  if (!not_ready.empty()) {
+    std::cerr << "error: " << not_ready << "; children stopped\n";
     int status = 0;
+    stop_child(plant, status);
     stop_child(ecu, status);
     stop_child(proxy, status);
     log.close();
