@@ -34,7 +34,8 @@ add_executable(sftc_experiment_tests
   experiment/test_metrics.cpp
   experiment/test_scenario_sensors.cpp
   experiment/test_ride_criteria.cpp
-  experiment/test_road_scenarios.cpp)
+  experiment/test_road_scenarios.cpp
+  experiment/test_trace_format.cpp)
 target_link_libraries(sftc_experiment_tests PRIVATE sftc_experiment sftc_catch_main sftc_warnings)
 catch_discover_tests(sftc_experiment_tests)
 
@@ -59,11 +60,13 @@ add_test(NAME sil_realtime_mode_runs_the_loop_on_the_wall_clock
           ${Python3_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/realtime_run)
 set_tests_properties(sil_realtime_mode_runs_the_loop_on_the_wall_clock PROPERTIES LABELS bus)
 
-# The paper's scenarios are untouched by the road work: trace.csv byte for byte as recorded before
-# it (skipped, exit 77, where the baseline is not on this machine).
+# The paper's scenarios are untouched by the road work: trace.csv's values bit for bit as recorded
+# before it (skipped, exit 77, where the baseline is not on this machine). Compared as doubles:
+# the number format became the shortest round-trip decimal (issue 15), the values did not change.
 add_test(NAME sil_paper_trace_is_byte_identical_to_baseline
-  COMMAND sh -c "test -f \"$1\" || exit 77; \"$0\" run --scenario synchronous-faults --controller apid-smc --out \"$2\" >/dev/null && cmp \"$2/trace.csv\" \"$1\""
-          $<TARGET_FILE:sftc-sil> ${SFTC_PAPER_BASELINE_TRACE} ${CMAKE_CURRENT_BINARY_DIR}/paper_baseline)
+  COMMAND sh -c "test -f \"$1\" || exit 77; \"$0\" run --scenario synchronous-faults --controller apid-smc --out \"$2\" >/dev/null && \"$3\" \"$4\" \"$2/trace.csv\" \"$1\""
+          $<TARGET_FILE:sftc-sil> ${SFTC_PAPER_BASELINE_TRACE} ${CMAKE_CURRENT_BINARY_DIR}/paper_baseline
+          ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/experiment/trace_values_equal.py)
 # Label baseline: Release only (tools/run-tests.sh), the build that recorded the baseline.
 set_tests_properties(sil_paper_trace_is_byte_identical_to_baseline PROPERTIES SKIP_RETURN_CODE 77
   LABELS baseline)

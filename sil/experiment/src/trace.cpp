@@ -1,5 +1,6 @@
 #include "experiment/trace.hpp"
 
+#include <charconv>
 #include <cstdio>
 #include <cstdlib>
 #include <istream>
@@ -20,26 +21,44 @@ std::vector<std::string> trace_columns() {
   return cols;
 }
 
-void write_trace_csv(std::ostream& out, const Trace& trace) {
+namespace {
+
+/// Appends `v` as the shortest decimal that reads back to the same double (std::to_chars): the
+/// same values as %.17g, at a fraction of its cost. NaN and infinities as printf spells them
+/// ("nan", "-nan", "inf", "-inf"), which the reader parses as before.
+char* put_number(char* p, char* end, double v) {
+  return std::to_chars(p, end, v).ptr;
+}
+
+}  // namespace
+
+void write_trace_csv_header(std::ostream& out) {
   const auto cols = trace_columns();
   for (std::size_t i = 0; i < cols.size(); ++i) out << (i ? "," : "") << cols[i];
   out << '\n';
-  char buf[32];
+}
+
+void write_trace_csv_row(std::ostream& out, const TraceRow& r) {
+  // 50 columns of at most 24 characters each (sign, 17 digits, point, exponent) and a comma.
+  char line[50 * 26];
+  char* const end = line + sizeof line;
+  char* p = put_number(line, end, r.t_s);
   const auto put = [&](double v) {
-    // %.17g round-trips a double exactly, so traces can be compared bit for bit.
-    std::snprintf(buf, sizeof buf, ",%.17g", v);
-    out << buf;
+    *p++ = ',';
+    p = put_number(p, end, v);
   };
-  for (const TraceRow& r : trace) {
-    std::snprintf(buf, sizeof buf, "%.17g", r.t_s);
-    out << buf;
-    for (double v : r.x) put(v);
-    for (const auto* group : {&r.spool_cmd_m, &r.rho, &r.pressure_ref_pa, &r.rho_hat, &r.road_m}) {
-      for (double v : *group) put(v);
-    }
-    for (double v : r.body_accel) put(v);
-    out << '\n';
+  for (double v : r.x) put(v);
+  for (const auto* group : {&r.spool_cmd_m, &r.rho, &r.pressure_ref_pa, &r.rho_hat, &r.road_m}) {
+    for (double v : *group) put(v);
   }
+  for (double v : r.body_accel) put(v);
+  *p++ = '\n';
+  out.write(line, p - line);
+}
+
+void write_trace_csv(std::ostream& out, const Trace& trace) {
+  write_trace_csv_header(out);
+  for (const TraceRow& r : trace) write_trace_csv_row(out, r);
 }
 
 }  // namespace sftc::sil
@@ -57,10 +76,12 @@ std::string read_trace_csv(std::istream& in, const std::string& file_name, Trace
   for (std::size_t number = 2; std::getline(in, line); ++number) {
     std::size_t col = 0;
     const char* p = line.c_str();
+    const char* const line_end = p + line.size();
     while (col < width) {
-      char* end = nullptr;
-      v[col++] = std::strtod(p, &end);
-      if (end == p)
+      // from_chars reads what to_chars (and, before it, %.17g) wrote to the same bits: the
+      // shortest or a 17-digit decimal, "nan", "-nan", "inf", "-inf".
+      const auto [end, ec] = std::from_chars(p, line_end, v[col++]);
+      if (ec != std::errc{} || end == p)
         return file_name + ":" + std::to_string(number) + ": column " + std::to_string(col) +
                " is not a number";
       p = end;

@@ -23,7 +23,12 @@ using Trace = std::vector<TraceRow>;
 /// Column names in file order.
 std::vector<std::string> trace_columns();
 void write_trace_csv(std::ostream& out, const Trace& trace);
-/// Read what write_trace_csv wrote (exactly: %.17g round-trips); "FILE:LINE: what" on error.
+/// The same file a row at a time, for a writer that streams while the run goes.
+void write_trace_csv_header(std::ostream& out);
+void write_trace_csv_row(std::ostream& out, const TraceRow& row);
+/// Read what write_trace_csv wrote, exactly (each number is the shortest decimal that reads back
+/// to the same double; files of earlier commits, %.17g, read to the same bits);
+/// "FILE:LINE: what" on error.
 std::string read_trace_csv(std::istream& in, const std::string& file_name, Trace& trace);
 
 }  // namespace sftc::sil
