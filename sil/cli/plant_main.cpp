@@ -1,8 +1,9 @@
 // sftc-plant: the plant on a CAN bus. Lockstep: it owns simulated time; each period it publishes
 // the sensor frames and SYNC, waits for that cycle's valve command (to an absolute deadline),
-// applies it with zero-order hold, and writes DIR/trace.csv at the end. Real time: it follows the
+// applies it with zero-order hold, and writes DIR/trace.csv as it goes. Real time: it follows the
 // wall clock on absolute deadlines, applying each command from its arrival time on.
 #include <CLI/CLI.hpp>
+#include <array>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -10,6 +11,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
+#include <vector>
 
 #include "bus/plant_link.hpp"
 #include "bus/realtime_loops.hpp"
@@ -74,6 +77,55 @@ bool write_whole(const std::string& path, Write write) {
   }
   return true;
 }
+/// Lockstep: trace.csv written while the run goes, in constant memory. Rows wait in a short queue
+/// and are formatted while the plant waits for the ECU's answer (PlantLink's wait), so the
+/// writing is off the critical path; written to path.partial and renamed when whole.
+class StreamingTrace {
+ public:
+  static constexpr std::size_t kMaxPending = 64;  ///< then written at once (no wait came)
+  bool open(const std::string& path) {
+    path_ = path;
+    out_.rdbuf()->pubsetbuf(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
+    out_.open(path + ".partial");
+    pending_.reserve(kMaxPending);
+    if (out_) sil::write_trace_csv_header(out_);
+    return static_cast<bool>(out_);
+  }
+  void add(const sil::TraceRow& row) {
+    pending_.push_back(row);
+    if (pending_.size() >= kMaxPending) write_pending();
+  }
+  void write_pending() {
+    for (const sil::TraceRow& r : pending_) sil::write_trace_csv_row(out_, r);
+    pending_.clear();
+  }
+  /// Whole file renamed over path; false (said on stderr, partial removed) on a write failure.
+  bool finish() {
+    write_pending();
+    out_.flush();
+    const bool ok = static_cast<bool>(out_);
+    out_.close();
+    std::error_code ec;
+    if (ok) std::filesystem::rename(path_ + ".partial", path_, ec);
+    if (ok && !ec) return true;
+    std::cerr << "sftc-plant: cannot write " << path_ << ": "
+              << (ok ? ec.message() : std::string("write failed (disk full?)")) << "\n";
+    discard();
+    return false;
+  }
+  void discard() {
+    if (out_.is_open()) out_.close();
+    std::error_code ec;
+    std::filesystem::remove(path_ + ".partial", ec);
+  }
+
+ private:
+  std::array<char, 1 << 20> buffer_{};
+  std::ofstream out_;
+  std::vector<sil::TraceRow> pending_;
+  std::string path_;
+};
+
 int run(int argc, char** argv) {
   CLI::App app{"sftc-plant: the 22-state plant on a CAN bus (lockstep: owns simulated time)"};
   sil::NodeOptions opt;
@@ -129,6 +181,20 @@ int run(int argc, char** argv) {
     std::cerr << "sftc-plant: no go from the harness (it is gone, or a signal came)\n";
     return kExitStopped;
   }
+  const std::string dir = opt.run.out_dir ? *opt.run.out_dir : "out/plant-node";
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    std::cerr << "sftc-plant: cannot create " << dir << ": " << ec.message() << "\n";
+    return 1;
+  }
+  const bool lockstep = mode != "realtime";
+  auto streamed = std::make_unique<StreamingTrace>();
+  if (lockstep && !streamed->open(dir + "/trace.csv")) {
+    std::cerr << "sftc-plant: cannot write " << dir
+              << "/trace.csv.partial: " << std::strerror(errno) << "\n";
+    return 1;
+  }
   const int fd = port->read_fd();
   // Each period's wait ends at one absolute deadline: datagrams that are not the answer (a flood,
   // another run's) cannot keep extending it. No frame at all from the ECU for the peer timeout:
@@ -137,6 +203,7 @@ int run(int argc, char** argv) {
   std::uint64_t deadline_ns = 0, last_heard_ns = hal::rt::monotonic_ns(), heard = 0;
   sil::PlantLink* link_ptr = nullptr;
   sil::PlantLink link(*port, [&] {
+    streamed->write_pending();  // the ECU is computing its answer: format the rows meanwhile
     const std::uint64_t now = hal::rt::monotonic_ns();
     if (link_ptr->counters().frames_heard != heard) {
       heard = link_ptr->counters().frames_heard;
@@ -163,35 +230,35 @@ int run(int argc, char** argv) {
       hal::rt::enter_realtime("sftc-plant", priority);
       result = sil::run_plant_realtime(sil::run_config(e), *port, {}, g_stop, rt);
     } else {
-      result = sil::run_loop(sil::run_config(e), std::ref(link));
+      sil::RunConfig config = sil::run_config(e);
+      config.on_row = [&](const sil::TraceRow& row) { streamed->add(row); };
+      result = sil::run_loop(config, std::ref(link));
     }
   } catch (const std::invalid_argument& err) {
+    streamed->discard();
     std::cerr << "sftc-plant: " << err.what() << "\n";
     return 2;
   } catch (const PeerLost&) {
+    streamed->discard();
     std::cerr << "sftc-plant: no frame from the ECU for " << peer_timeout_ms << " ms at step "
               << link.step() << ": the ECU is gone; giving up (" << transport_rejects(*port)
               << ")\n";
     return kExitPeerLost;
   } catch (const Stopped&) {
+    streamed->discard();
     std::cerr << "sftc-plant: stopped by a signal at step " << link.step() << "\n";
     return kExitStopped;
   }
   if (g_stop != 0) {  // realtime: the loop ended early
+    streamed->discard();
     std::cerr << "sftc-plant: stopped by a signal\n";
     return kExitStopped;
   }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const std::string dir = opt.run.out_dir ? *opt.run.out_dir : "out/plant-node";
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) {
-    std::cerr << "sftc-plant: cannot create " << dir << ": " << ec.message() << "\n";
-    return 1;
-  }
-  if (!write_whole(dir + "/trace.csv",
-                   [&](std::ostream& out) { sil::write_trace_csv(out, result.trace); }))
+  if (lockstep ? !streamed->finish() : !write_whole(dir + "/trace.csv", [&](std::ostream& out) {
+        sil::write_trace_csv(out, result.trace);
+      }))
     return 1;
   if (mode == "realtime") {
     const std::uint64_t periods = rt.wake_lateness_us.count();

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <future>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 
 #include "bus/bus_harness.hpp"
@@ -56,6 +57,7 @@ int run_command(const RunOptions& o) {
   const std::string out_dir =
       o.out_dir ? *o.out_dir : "out/run/" + e.scenario.name + "-" + e.controller;
   RunResult run, passive, nominal, conventional;
+  std::optional<TraceFileWriter> trace_writer;  // in process: trace.csv written as the run goes
   const bool faults = e.scenario.faults.any_fault();
   // A road scenario's ride criteria are also given as ratios to the conventional car.
   const bool road = is_road_scenario(e.scenario);
@@ -83,14 +85,29 @@ int run_command(const RunOptions& o) {
     } else if (o.bus) {
       BusRunRequest request{*o.bus, child_args(o, e), out_dir, o.mode == "realtime", o.inject};
       if (const int rc = run_over_bus(request, run); rc != 0) return rc;
-    } else {
+    } else if (o.trace_format == "binary") {
       run = run_in_process(run_config(e));
+    } else {
+      // trace.csv is written behind the run by a second thread (the rows stay for the metrics).
+      RunConfig config = run_config(e);
+      std::filesystem::create_directories(out_dir);
+      Trace trace;
+      const auto rows =
+          static_cast<std::size_t>(e.scenario.duration_s / config.record_period_s) + 2;
+      trace_writer.emplace(out_dir + "/trace.csv", trace, rows);
+      config.on_row = [&](const TraceRow& row) { trace_writer->add(row); };
+      run = run_in_process(config);
+      trace_writer->finish();
+      run.trace = std::move(trace);
     }
     passive = passive_f.get();
     nominal = nominal_f.get();
     conventional = conventional_f.get();
   } catch (
       const std::invalid_argument& err) {  // e.g. a period that is no multiple of the plant step
+    std::cerr << "error: " << err.what() << "\n";
+    return 2;
+  } catch (const std::runtime_error& err) {  // trace.csv could not be written
     std::cerr << "error: " << err.what() << "\n";
     return 2;
   }
@@ -100,13 +117,22 @@ int run_command(const RunOptions& o) {
                   {passive.ride, conventional.ride});
   const std::string& dir = out_dir;
   try {
-    write_run_files(dir, record, &run.trace);
+    // Over a process bus sftc-plant has written trace.csv already (the run's trace was read
+    // from it, to the same doubles): only metrics.json is left to write.
+    const bool binary = o.trace_format == "binary";
+    const bool plant_wrote_trace = o.bus && *o.bus != "inproc";
+    write_run_files(dir, record,
+                    (plant_wrote_trace || trace_writer) && !binary ? nullptr : &run.trace, binary);
+    std::error_code ec;  // binary: the trace is trace.bin alone (the plant wrote the csv)
+    if (binary) std::filesystem::remove(dir + "/trace.csv", ec);
+    if (!binary) std::filesystem::remove(dir + "/trace.bin", ec);
   } catch (const std::exception& err) {
     std::cerr << "error: " << err.what() << "\n";
     return 2;
   }
   print_summary(std::cout, record);
-  std::cout << "wrote " << dir << "/trace.csv, " << dir << "/metrics.json\n";
+  std::cout << "wrote " << dir << (o.trace_format == "binary" ? "/trace.bin, " : "/trace.csv, ")
+            << dir << "/metrics.json\n";
   if (!passive.finite) std::cerr << "warning: the passive reference run is non-finite\n";
   if (faults && !nominal.finite) std::cerr << "warning: the nominal reference run is non-finite\n";
   return record.finite ? 0 : 1;

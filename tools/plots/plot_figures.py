@@ -40,6 +40,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import matplotlib.ticker  # noqa: E402,F401
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from trace_bin import read_trace_bin_numpy  # noqa: E402
+
 CORNERS = ("fr", "fl", "rr", "rl")
 CORE = ("passive", "smc", "apid-smc")
 NICE = {"passive": "passive", "smc": "SMC", "apid-smc": "APID-SMC"}
@@ -68,11 +71,16 @@ class Run:
     def __init__(self, folder):
         self.folder = folder
         self.trace = os.path.join(folder, "trace.csv")
+        binary = os.path.join(folder, "trace.bin")  # sftc-sil run --trace-format binary
         try:
-            with open(self.trace, encoding="utf-8-sig") as f, warnings.catch_warnings():
-                warnings.simplefilter("ignore")  # "input contained no data" -> caught below
-                names = [h.strip().strip('"') for h in f.readline().split(",")]
-                data = np.loadtxt(f, delimiter=",", ndmin=2)
+            if not os.path.exists(self.trace) and os.path.exists(binary):
+                self.trace = binary
+                names, data = read_trace_bin_numpy(binary)
+            else:
+                with open(self.trace, encoding="utf-8-sig") as f, warnings.catch_warnings():
+                    warnings.simplefilter("ignore")  # "input contained no data" -> caught below
+                    names = [h.strip().strip('"') for h in f.readline().split(",")]
+                    data = np.loadtxt(f, delimiter=",", ndmin=2)
         except (OSError, ValueError) as e:
             raise InputError(f"{self.trace}: {e}") from None
         if data.shape[0] < 2 or data.shape[1] != len(names):
@@ -130,7 +138,7 @@ class Campaign:
         """Run or None if its trace.csv does not exist."""
         folder = self.folder(ctrl, scen)
         if folder not in self.cache:
-            ok = os.path.exists(os.path.join(folder, "trace.csv"))
+            ok = any(os.path.exists(os.path.join(folder, n)) for n in ("trace.csv", "trace.bin"))
             self.cache[folder] = Run(folder) if ok else None
         return self.cache[folder]
 

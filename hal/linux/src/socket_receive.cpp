@@ -3,6 +3,7 @@
 #include <sys/socket.h>
 #include <sys/time.h>
 
+#include <array>
 #include <cstring>
 
 #include "hal/linux/realtime.hpp"
@@ -30,17 +31,12 @@ std::uint64_t realtime_to_monotonic_us(const timeval& stamp) {
 
 }  // namespace
 
-ssize_t receive_with_metadata(int fd, void* buffer, std::size_t capacity, ReceiveMetadata& meta) {
-  iovec iov{buffer, capacity};
-  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timeval)) + CMSG_SPACE(sizeof(std::uint32_t))];
-  msghdr msg{};
-  msg.msg_iov = &iov;
-  msg.msg_iovlen = 1;
-  msg.msg_control = control;
-  msg.msg_controllen = sizeof(control);
-  const ssize_t size = recvmsg(fd, &msg, MSG_DONTWAIT);
-  if (size < 0) return size;
-  meta = ReceiveMetadata{};
+namespace {
+
+using Control = char[CMSG_SPACE(sizeof(timeval)) + CMSG_SPACE(sizeof(std::uint32_t))];
+
+ReceiveMetadata parse_metadata(msghdr& msg) {
+  ReceiveMetadata meta;
   meta.truncated = (msg.msg_flags & MSG_TRUNC) != 0;
   bool stamped = false;
   for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
@@ -56,7 +52,43 @@ ssize_t receive_with_metadata(int fd, void* buffer, std::size_t capacity, Receiv
     }
   }
   if (!stamped) meta.timestamp_us = rt::clock_ns(CLOCK_MONOTONIC) / 1000ULL;
+  return meta;
+}
+
+}  // namespace
+
+ssize_t receive_with_metadata(int fd, void* buffer, std::size_t capacity, ReceiveMetadata& meta) {
+  iovec iov{buffer, capacity};
+  alignas(cmsghdr) Control control;
+  msghdr msg{};
+  msg.msg_iov = &iov;
+  msg.msg_iovlen = 1;
+  msg.msg_control = control;
+  msg.msg_controllen = sizeof(control);
+  const ssize_t size = recvmsg(fd, &msg, MSG_DONTWAIT);
+  if (size < 0) return size;
+  meta = parse_metadata(msg);
   return size;
+}
+
+int receive_batch_with_metadata(int fd, ReceiveSlot* slots, std::size_t count) {
+  if (count > kMaxReceiveBatch) count = kMaxReceiveBatch;
+  std::array<iovec, kMaxReceiveBatch> iov{};
+  std::array<mmsghdr, kMaxReceiveBatch> msgs{};
+  alignas(cmsghdr) Control control[kMaxReceiveBatch];
+  for (std::size_t i = 0; i < count; ++i) {
+    iov[i] = iovec{slots[i].buffer, slots[i].capacity};
+    msgs[i].msg_hdr.msg_iov = &iov[i];
+    msgs[i].msg_hdr.msg_iovlen = 1;
+    msgs[i].msg_hdr.msg_control = control[i];
+    msgs[i].msg_hdr.msg_controllen = sizeof(control[i]);
+  }
+  const int n = recvmmsg(fd, msgs.data(), static_cast<unsigned>(count), MSG_DONTWAIT, nullptr);
+  for (int i = 0; i < n; ++i) {
+    slots[i].size = msgs[static_cast<std::size_t>(i)].msg_len;
+    slots[i].meta = parse_metadata(msgs[static_cast<std::size_t>(i)].msg_hdr);
+  }
+  return n;
 }
 
 void accumulate_drops(const ReceiveMetadata& meta, std::uint32_t& last_seen, std::uint64_t& total) {

@@ -170,24 +170,54 @@ ErrorCode UdpCanPort::send_batch(const CanFrame* frames, std::size_t count) {
   return ErrorCode::kOk;
 }
 
+bool UdpCanPort::next_datagram(std::size_t& index) {
+  if (received_next_ < received_count_) {
+    index = received_next_++;
+    return true;
+  }
+  std::array<detail::ReceiveSlot, kReceiveBatch> slots{};
+  for (std::size_t i = 0; i < kReceiveBatch; ++i)
+    slots[i] = detail::ReceiveSlot{received_[i].data.data(), received_[i].data.size(), 0, {}};
+  const int n = detail::receive_batch_with_metadata(fd_, slots.data(), kReceiveBatch);
+  if (n <= 0) return false;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
+    Received& r = received_[i];
+    r.size = slots[i].size;
+    r.timestamp_us = slots[i].meta.timestamp_us;
+    r.has_drop_count = slots[i].meta.has_drop_count;
+    r.drop_count = slots[i].meta.drop_count;
+    r.truncated = slots[i].meta.truncated;
+  }
+  received_count_ = static_cast<std::size_t>(n);
+  received_next_ = 1;
+  index = 0;
+  return true;
+}
+
 ErrorCode UdpCanPort::receive(CanFrame& frame) {
   if (fd_ < 0) return ErrorCode::kNotOpen;
-  // One byte more than the largest valid datagram, so an oversized one shows as a bad length.
-  std::array<std::uint8_t, kUdpCanMaxDatagramBytes + 1> buffer{};
+  // Datagrams come a batch per recvmmsg: a lockstep cycle's frames in one system call instead of
+  // one each (the recorder's thousand a second in a few dozen).
   for (;;) {
-    detail::ReceiveMetadata meta;
-    const ssize_t size = detail::receive_with_metadata(fd_, buffer.data(), buffer.size(), meta);
-    if (size < 0) {
+    std::size_t index = 0;
+    if (!next_datagram(index)) {
       if (errno == EAGAIN || errno == EWOULDBLOCK) return ErrorCode::kEmpty;
       if (errno == EINTR || errno == ECONNREFUSED) continue;
       ++counters_.errors;
       return ErrorCode::kIoError;
     }
+    const Received& r = received_[index];
+    detail::ReceiveMetadata meta;
+    meta.timestamp_us = r.timestamp_us;
+    meta.has_drop_count = r.has_drop_count;
+    meta.drop_count = r.drop_count;
+    meta.truncated = r.truncated;
+    const std::uint8_t* buffer = r.data.data();
+    const std::size_t size = r.size;
     detail::accumulate_drops(meta, kernel_drops_seen_, counters_.rx_dropped);
-    const DatagramVerdict verdict =
-        meta.truncated ? DatagramVerdict::kBadLength
-                       : decode_udp_can_datagram(buffer.data(), static_cast<std::size_t>(size),
-                                                 frame, session_);
+    const DatagramVerdict verdict = meta.truncated
+                                        ? DatagramVerdict::kBadLength
+                                        : decode_udp_can_datagram(buffer, size, frame, session_);
     switch (verdict) {
       case DatagramVerdict::kValid:
         frame.timestamp_us = meta.timestamp_us;

@@ -244,9 +244,9 @@ std::string await_ready(std::vector<ReadyPipe*> pipes, std::uint64_t timeout_ns)
 
 /// Outputs a bus run writes into DIR: a run into an existing DIR removes the previous run's, so a
 /// failed run never leaves them beside its own.
-constexpr const char* kRunOutputs[] = {"bus.log",          "trace.csv",        "metrics.json",
-                                       "bus_latency.json", "ecu_timing.json",  "plant_timing.json",
-                                       "bus.log.partial",  "trace.csv.partial"};
+constexpr const char* kRunOutputs[] = {"bus.log",          "trace.csv",         "metrics.json",
+                                       "bus_latency.json", "ecu_timing.json",   "plant_timing.json",
+                                       "bus.log.partial",  "trace.csv.partial", "trace.bin"};
 
 }  // namespace
 

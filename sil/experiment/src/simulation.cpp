@@ -79,7 +79,7 @@ RunResult run_loop(const RunConfig& config, const ControlFn& control) {
       ticks(static_cast<double>(config.controller.period_s), h, "control period");
   const std::int64_t per_record = ticks(config.record_period_s, h, "record period");
   const auto total = static_cast<std::int64_t>(std::llround(sc.duration_s / h));
-  result.trace.reserve(static_cast<std::size_t>(total / per_record + 1));
+  if (!config.on_row) result.trace.reserve(static_cast<std::size_t>(total / per_record + 1));
   std::optional<RideCriteria> ride;
   if (is_road_scenario(sc)) ride.emplace(sc.ride);
 
@@ -97,7 +97,10 @@ RunResult run_loop(const RunConfig& config, const ControlFn& control) {
     const Eigen::Vector4d& spool_cmd = out.spool_cmd_m;
     const Eigen::Vector4d rho = sc.faults.rho(t);
     if (n % per_record == 0) {
-      result.trace.push_back(trace_row(t, plant, spool_cmd, rho, out));
+      if (config.on_row)
+        config.on_row(trace_row(t, plant, spool_cmd, rho, out));
+      else
+        result.trace.push_back(trace_row(t, plant, spool_cmd, rho, out));
       // Each record-period sample stands for the interval after it: the criteria cover [0, T).
       if (ride && n < total) ride->add(ride_sample(plant), config.record_period_s);
     }

@@ -1,5 +1,6 @@
 #include "report/run_output.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -116,24 +117,80 @@ Json metrics_json(const RunRecord& r) {
   return j;
 }
 
-void write_run_files(const std::string& dir, const RunRecord& record, const Trace* trace) {
+void write_run_files(const std::string& dir, const RunRecord& record, const Trace* trace,
+                     bool binary_trace) {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error(dir + ": cannot create the output folder: " + ec.message());
   const auto write = [](const std::string& path, auto&& body) {
-    std::ofstream out(path);
+    std::ofstream out(path, std::ios::binary);
     if (!out) throw std::runtime_error(path + ": cannot open for writing");
     body(out);
     out.flush();
     if (!out) throw std::runtime_error(path + ": write failed");
   };
-  if (trace != nullptr) {
+  if (trace != nullptr && binary_trace) {
+    write((fs::path(dir) / "trace.bin").string(),
+          [&](std::ostream& o) { write_trace_binary(o, *trace); });
+  } else if (trace != nullptr) {
     write((fs::path(dir) / "trace.csv").string(),
           [&](std::ostream& o) { write_trace_csv(o, *trace); });
   }
   write((fs::path(dir) / "metrics.json").string(),
         [&](std::ostream& o) { o << metrics_json(record).dump(2) << '\n'; });
+}
+
+TraceFileWriter::TraceFileWriter(const std::string& path, Trace& trace, std::size_t rows)
+    : path_(path), trace_(trace) {
+  trace_.clear();
+  trace_.reserve(rows);
+  out_.open(path);
+  if (!out_) throw std::runtime_error(path + ": cannot open for writing");
+  write_trace_csv_header(out_);
+  writer_ = std::thread([this] { write_behind(); });
+}
+
+TraceFileWriter::~TraceFileWriter() {
+  stop_writer();
+}
+
+void TraceFileWriter::add(const TraceRow& row) {
+  if (trace_.size() == trace_.capacity()) stop_writer();  // the next push moves the rows
+  trace_.push_back(row);
+  if (!writer_.joinable()) return;
+  published_.store(trace_.size(), std::memory_order_release);
+  if (trace_.size() % kWakeEvery == 0) wake_.notify_one();
+}
+
+void TraceFileWriter::write_behind() {
+  for (;;) {
+    const std::size_t ready = published_.load(std::memory_order_acquire);
+    for (; written_ < ready; ++written_) write_trace_csv_row(out_, trace_[written_]);
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (stopping_ && written_ == published_.load(std::memory_order_acquire)) return;
+    wake_.wait_for(lock, std::chrono::milliseconds(2), [&] {
+      return stopping_ || published_.load(std::memory_order_acquire) >= written_ + kWakeEvery;
+    });
+  }
+}
+
+void TraceFileWriter::stop_writer() {
+  if (!writer_.joinable()) return;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_one();
+  writer_.join();
+}
+
+void TraceFileWriter::finish() {
+  stop_writer();
+  for (; written_ < trace_.size(); ++written_) write_trace_csv_row(out_, trace_[written_]);
+  out_.flush();
+  if (!out_) throw std::runtime_error(path_ + ": write failed");
+  out_.close();
 }
 
 namespace {

@@ -155,7 +155,7 @@ TEST_CASE("NaN and infinities read back from trace.csv as they did from %.17g", 
 }
 
 TEST_CASE("A trace row is never longer than the row buffer of the writer", "[trace]") {
-  // Property: the longest numbers (17 significant digits, sign, 3-digit exponent) in all 50
+  // Property: the longest numbers (17 significant digits, sign, 3-digit exponent) in all 46
   // columns are written whole and read back.
   const double longest = -1.2345678901234567e-300;
   sil::Trace written{row_of(longest)};
@@ -164,4 +164,46 @@ TEST_CASE("A trace row is never longer than the row buffer of the writer", "[tra
   const sil::Trace now = read(out.str());
   REQUIRE(now.size() == 1);
   CHECK(bits(now[0].body_accel[2]) == bits(longest));
+}
+
+TEST_CASE("The binary trace holds the very doubles of the csv trace", "[trace]") {
+  // Property: write_trace_binary then read_trace_binary gives back every value bit for bit
+  // (NaN signs and payload-free NaNs included), the same as trace.csv reads to.
+  std::vector<double> values = hard_values();
+  values.push_back(std::numeric_limits<double>::quiet_NaN());
+  values.push_back(-std::numeric_limits<double>::infinity());
+  sil::Trace written;
+  for (double v : values) written.push_back(row_of(v));
+  written[3].x[5] = 42.0;  // a row whose columns differ, so the column order is checked
+  std::ostringstream bin;
+  sil::write_trace_binary(bin, written);
+  std::istringstream in(bin.str());
+  sil::Trace back;
+  const std::string error = sil::read_trace_binary(in, "trace.bin", back);
+  INFO(error);
+  REQUIRE(error.empty());
+  REQUIRE(back.size() == written.size());
+  std::ostringstream csv;
+  sil::write_trace_csv(csv, written);
+  const sil::Trace from_csv = read(csv.str());
+  std::size_t mismatches = 0;
+  for (std::size_t i = 0; i < written.size(); ++i) {
+    if (bits(back[i].t_s) != bits(written[i].t_s) || bits(back[i].x[5]) != bits(written[i].x[5]) ||
+        bits(back[i].body_accel[2]) != bits(from_csv[i].body_accel[2]))
+      ++mismatches;
+  }
+  CHECK(mismatches == 0);
+  CHECK(back[3].x[5] == 42.0);
+  CHECK(back[3].x[4] == written[3].x[4]);
+}
+
+TEST_CASE("A truncated binary trace is an error naming the file", "[trace]") {
+  // Property: a file cut inside a row is rejected, not read short.
+  sil::Trace written{row_of(1.0), row_of(2.0)};
+  std::ostringstream bin;
+  sil::write_trace_binary(bin, written);
+  const std::string text = bin.str();
+  std::istringstream in(text.substr(0, text.size() - 3));
+  sil::Trace back;
+  CHECK(sil::read_trace_binary(in, "trace.bin", back) == "trace.bin: a truncated row after 1 rows");
 }

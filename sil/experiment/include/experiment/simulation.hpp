@@ -19,6 +19,9 @@ struct RunConfig {
   fw::ControllerParams controller{};
   std::uint64_t seed = 1;
   double record_period_s = 1e-3;  ///< trace row spacing
+  /// When set, run_loop hands each trace row here as it makes it and keeps none (constant
+  /// memory: a writer that streams the trace while the run goes); RunResult::trace stays empty.
+  std::function<void(const TraceRow&)> on_row;
 };
 
 struct RunResult {

@@ -26,6 +26,18 @@ void write_trace_csv(std::ostream& out, const Trace& trace);
 /// The same file a row at a time, for a writer that streams while the run goes.
 void write_trace_csv_header(std::ostream& out);
 void write_trace_csv_row(std::ostream& out, const TraceRow& row);
+/// trace.bin, the binary trace (`sftc-sil run --trace-format binary`), all little-endian:
+///   bytes 0-7   magic "SFTCTRB1"
+///   bytes 8-11  uint32 column count C (46)
+///   bytes 12-15 uint32 header length H
+///   H bytes     the column names, comma-separated ASCII: trace.csv's header line, no newline
+///   then        rows of C IEEE-754 binary64 values in column order, to the end of the file
+/// The same doubles as trace.csv, bit for bit; tools/plots read both.
+inline constexpr char kTraceBinaryMagic[8] = {'S', 'F', 'T', 'C', 'T', 'R', 'B', '1'};
+void write_trace_binary(std::ostream& out, const Trace& trace);
+/// Read what write_trace_binary wrote; "FILE: what" on error.
+std::string read_trace_binary(std::istream& in, const std::string& file_name, Trace& trace);
+
 /// Read what write_trace_csv wrote, exactly (each number is the shortest decimal that reads back
 /// to the same double; files of earlier commits, %.17g, read to the same bits);
 /// "FILE:LINE: what" on error.

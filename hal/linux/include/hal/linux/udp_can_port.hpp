@@ -8,10 +8,12 @@
 // sees each frame and the sender does not, as on a vcan with CAN_RAW_RECV_OWN_MSGS off.
 // `--bus udp:PORT` gives the base port. Only 127.0.0.0/8 addresses are accepted: this transport
 // must never put frames on a real network.
+#include <array>
 #include <cstdint>
 #include <string>
 
 #include "hal/linux/pollable_can_port.hpp"
+#include "hal/linux/udp_can_datagram.hpp"
 
 namespace sftc::hal {
 
@@ -50,6 +52,9 @@ class UdpCanPort final : public PollableCanPort {
 
   ErrorCode send(const CanFrame& frame) override;
   ErrorCode send_all(const CanFrame* frames, std::size_t count) override;
+  /// Takes up to kReceiveBatch datagrams per system call and hands them out one by one: a
+  /// caller that waits on read_fd() must first receive() until kEmpty (as every loop here does),
+  /// or it waits for frames already taken from the socket.
   ErrorCode receive(CanFrame& frame) override;
   BusState state() const override { return BusState::kErrorActive; }  // no bus errors on UDP
   const CanCounters& counters() const override { return counters_; }
@@ -57,7 +62,20 @@ class UdpCanPort final : public PollableCanPort {
 
  private:
   static constexpr std::size_t kMaxBatchFrames = 4;
+  /// Datagrams one recvmmsg takes: a lockstep cycle's frames, or a recorder's millisecond.
+  static constexpr std::size_t kReceiveBatch = 32;
   ErrorCode send_batch(const CanFrame* frames, std::size_t count);
+  /// The next received datagram, from the batch or from one recvmmsg; false with errno.
+  bool next_datagram(std::size_t& index);
+  struct Received {
+    std::array<std::uint8_t, kUdpCanMaxDatagramBytes + 1> data{};  ///< + 1: oversize shows
+    std::size_t size = 0;
+    std::uint64_t timestamp_us = 0;
+    bool has_drop_count = false, truncated = false;
+    std::uint32_t drop_count = 0;
+  };
+  std::array<Received, kReceiveBatch> received_{};
+  std::size_t received_count_ = 0, received_next_ = 0;
 
   int fd_ = -1;
   std::uint32_t address_ = 0;  ///< network byte order
