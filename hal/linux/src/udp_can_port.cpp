@@ -179,6 +179,7 @@ bool UdpCanPort::next_datagram(std::size_t& index) {
   for (std::size_t i = 0; i < kReceiveBatch; ++i)
     slots[i] = detail::ReceiveSlot{received_[i].data.data(), received_[i].data.size(), 0, {}};
   const int n = detail::receive_batch_with_metadata(fd_, slots.data(), kReceiveBatch);
+  if (n == 0) errno = EAGAIN;  // not seen with MSG_DONTWAIT; never a stale errno
   if (n <= 0) return false;
   for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
     Received& r = received_[i];
