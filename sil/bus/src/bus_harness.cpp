@@ -204,7 +204,7 @@ struct ReadyPipe {
 
 /// Waits until every child in `pipes` has said it is bound; otherwise the failure naming the
 /// child that never did (and why), "interrupted", or empty on success.
-std::string await_ready(std::vector<ReadyPipe*> pipes, std::uint64_t timeout_ns) {
+std::string await_ready(const std::vector<ReadyPipe*>& pipes, std::uint64_t timeout_ns) {
   const std::uint64_t until = hal::rt::monotonic_ns() + timeout_ns;
   for (;;) {
     std::vector<pollfd> fds;

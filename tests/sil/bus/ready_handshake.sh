@@ -13,8 +13,9 @@ port=$((41000 + ($$ % 1500) * 16))
 fail() { echo "ready_handshake: $*" >&2; exit 1; }
 
 # Property: with a proxy that starts 0.5 s late, drop:command@300-309 drops exactly the answers to
-# SYNC 300..309: the plant misses 10 commands, and the commands on its side of the bus count
-# 0..299 then resume at 310.
+# SYNC 300..309: the ECU hears every one of the 1001 sensor frames, and the commands on the
+# plant's side of the bus count 0..299 then resume at 310. (The plant's own "missing" count is
+# not the check: under load a command can also come after its 50 ms timeout.)
 cp "$bin/sftc-sil" "$work/slow/"
 ln -s "$bin/sftc-plant" "$bin/sftc-ecu" "$work/slow/"
 printf '#!/bin/sh\nsleep 0.5\nexec "%s/sftc-can-proxy" "$@"\n' "$bin" >"$work/slow/sftc-can-proxy"
@@ -22,8 +23,8 @@ chmod +x "$work/slow/sftc-can-proxy"
 "$work/slow/sftc-sil" run --scenario nominal --controller apid-smc --duration 1 \
   --bus "udp:$port" --inject drop:command@300-309 --out "$work/slow-run" \
   >"$work/slow.out" 2>"$work/slow.err" || { cat "$work/slow.err"; fail "slow-proxy run failed"; }
-grep -q "sftc-plant: 991 commands applied, 10 missing" "$work/slow.err" ||
-  { cat "$work/slow.err"; fail "the plant did not miss exactly the 10 injected commands"; }
+grep -q "sftc-ecu: 1001 commands, 1001 sensor frames" "$work/slow.err" ||
+  { cat "$work/slow.err"; fail "the ECU did not hear every sensor frame from the first"; }
 "$python" - "$work/slow-run/bus.log" <<'PY' || fail "the dropped commands are not 300..309"
 import sys
 alive = []
