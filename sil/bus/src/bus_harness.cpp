@@ -308,7 +308,11 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
   if (request.realtime)
     common.insert(common.end(), {"--mode", "realtime", "--out", request.out_dir});
   auto plant_args = common;
-  if (!request.realtime) plant_args.insert(plant_args.end(), {"--out", request.out_dir});
+  // The harness sees a dead or stopped ECU itself (waitpid, /proc) and ends the run within a
+  // second; the plant's own peer timeout is only its backstop here. At 1 s (the default, for a
+  // plant started by hand) a loaded 2-core machine has ended healthy runs (CI, ASan).
+  if (!request.realtime)
+    plant_args.insert(plant_args.end(), {"--out", request.out_dir, "--peer-timeout", "10000"});
   pid_t proxy = -1;
   std::vector<std::string> proxy_args;
   if (!request.inject.empty()) {
@@ -321,10 +325,8 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
     if (udp) proxy_args.insert(proxy_args.end(), {"--session", std::to_string(session)});
     for (const auto& r : request.inject) proxy_args.insert(proxy_args.end(), {"--inject", r});
     common[1] = ecu_bus;
-    // Commands the proxy drops must not stall the lockstep plant for the default second. While
-    // they are dropped the plant hears only ECU_STATUS, one per 10 cycles of 50 ms: a peer
-    // timeout of 1 s would leave a 2x margin, which a loaded machine under ASan has eaten (CI).
-    plant_args.insert(plant_args.end(), {"--command-timeout", "50", "--peer-timeout", "10000"});
+    // Commands the proxy drops must not stall the lockstep plant for the default second.
+    plant_args.insert(plant_args.end(), {"--command-timeout", "50"});
   }
   // Every child starts at once and says when its endpoint is bound (--ready-fd); the plant sends
   // its first frame only when all have (--go-fd): no frame of the run is sent into the void, so
