@@ -5,7 +5,8 @@ target_link_libraries of the tree: a layer includes and links only the layers be
   hal (interfaces) <- hal/inmemory <- hal/linux, hal/cortex_m
   firmware: vehicle <- control, protocol <- app <- image (with hal/cortex_m)
   plant (on vehicle only)
-  sil: canlog (on hal) <- experiment (plant, control) <- bus (app, hal/linux) <- report <- cli;
+  sil: canlog (on hal) <- experiment (plant, control) <- bus (app, hal/linux) <- report
+       <- campaign <- cli;
        replay (canlog, experiment, app, hal/linux)
 tests/ may use anything; tools/ holds scripts only (no C++).
 
@@ -23,14 +24,14 @@ FOLDERS = {
     "firmware/app": "app", "firmware/image": "image",
     "plant": "plant",
     "sil/canlog": "canlog", "sil/experiment": "experiment", "sil/bus": "bus", "sil/report": "report",
-    "sil/cli": "cli", "sil/replay": "replay",
+    "sil/campaign": "campaign", "sil/cli": "cli", "sil/replay": "replay",
 }
 # Layer of an include: its first path component(s).
 INCLUDE_PREFIXES = [
     ("hal/inmemory/", "hal/inmemory"), ("hal/linux/", "hal/linux"), ("hal/cortex_m/", "hal/cortex_m"),
     ("hal/", "hal"), ("vehicle/", "vehicle"), ("control/", "control"), ("protocol/", "protocol"),
     ("app/", "app"), ("plant/", "plant"), ("canlog/", "canlog"), ("experiment/", "experiment"),
-    ("bus/", "bus"), ("report/", "report"), ("replay/", "replay"),
+    ("bus/", "bus"), ("report/", "report"), ("campaign/", "campaign"), ("replay/", "replay"),
 ]
 # What each layer may use directly (besides itself).
 ALLOWED = {
@@ -49,7 +50,8 @@ ALLOWED = {
     "bus": {"experiment", "canlog", "app", "control", "protocol", "plant", "vehicle", "hal",
             "hal/inmemory", "hal/linux"},
     "report": {"experiment", "control", "plant", "vehicle"},
-    "cli": {"bus", "report", "experiment", "canlog", "app", "control", "protocol", "plant",
+    "campaign": {"report", "experiment", "control", "plant", "vehicle"},
+    "cli": {"bus", "report", "campaign", "experiment", "canlog", "app", "control", "protocol", "plant",
             "vehicle", "hal", "hal/inmemory", "hal/linux"},
     "replay": {"canlog", "experiment", "app", "control", "protocol", "plant", "vehicle", "hal",
                "hal/linux"},
@@ -60,7 +62,7 @@ TARGETS = {
     "sftc_hal_cortex_m": "hal/cortex_m", "sftc_vehicle": "vehicle", "sftc_control": "control",
     "sftc_protocol": "protocol", "sftc_ecu_app": "app", "sftc_ecu_skeleton": "image",
     "sftc_plant": "plant", "sftc_canlog": "canlog", "sftc_experiment": "experiment",
-    "sftc_bus": "bus", "sftc_report": "report", "sftc_cli": "cli", "sftc-sil": "cli",
+    "sftc_bus": "bus", "sftc_report": "report", "sftc_campaign": "campaign", "sftc_cli": "cli", "sftc-sil": "cli",
     "sftc-ecu": "cli", "sftc-plant": "cli", "sftc-can-proxy": "cli", "sftc_replay": "replay",
     "sftc-replay": "replay", "sftc_bench_playback": "replay",
 }

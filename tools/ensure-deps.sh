@@ -3,12 +3,14 @@
 # apt-get line and fail. Usage: tools/ensure-deps.sh [extra-package ...]
 set -euo pipefail
 packages=(cmake ninja-build g++ libeigen3-dev catch2 libcli11-dev nlohmann-json3-dev
-          libtomlplusplus-dev zlib1g-dev libdeflate-dev pkg-config python3 python3-numpy python3-matplotlib python3-can clang-format clang-tidy
+          libtomlplusplus-dev libsqlite3-dev zlib1g-dev libdeflate-dev pkg-config python3 python3-numpy python3-matplotlib python3-can clang-format clang-tidy
           # cross targets (ECU images under qemu, aarch64 Linux tests)
           gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
           g++-aarch64-linux-gnu qemu-user
           # real SocketCAN inside a VM (tools/vcan-vm.py) and fuzzing (libFuzzer)
-          qemu-system-x86 busybox-static can-utils cpio clang libclang-rt-14-dev "$@")
+          qemu-system-x86 busybox-static can-utils cpio clang libclang-rt-14-dev
+          # a one-node Slurm for the campaign's job-array test (tools/slurm-local.sh)
+          slurmctld slurmd slurm-client munge "$@")
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

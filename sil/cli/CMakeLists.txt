@@ -1,8 +1,8 @@
 # The command-line layer: sftc-sil (run, plant, campaign) and the bus processes sftc-ecu,
 # sftc-plant and sftc-can-proxy. Exceptions of the layers below stop here.
-add_library(sftc_cli STATIC run_command.cpp plant_cli.cpp campaign.cpp)
+add_library(sftc_cli STATIC run_command.cpp plant_cli.cpp campaign.cpp campaign_slurm.cpp)
 target_include_directories(sftc_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sftc_cli PUBLIC sftc_bus sftc_report CLI11::CLI11 PRIVATE sftc_warnings)
+target_link_libraries(sftc_cli PUBLIC sftc_bus sftc_report sftc_campaign CLI11::CLI11 PRIVATE sftc_warnings)
 # campaign locates tools/plots/plot_figures.py in the source tree.
 target_compile_definitions(sftc_cli PRIVATE SFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

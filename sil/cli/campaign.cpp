@@ -1,27 +1,27 @@
-// sftc-sil campaign: every controller × built-in scenario (× seeds), in parallel, then report.md.
-// Three phases, so that every run finds its references ready:
-//   1. nominal, every controller (also each controller's y_nominal for recovery times);
-//   2. passive on every other scenario and seed (the RMS ratios' and recovery band's reference);
-//   3. the other controllers on every other scenario and seed.
+// sftc-sil campaign: a campaign file or the shorthand flags → a plan of independent runs (each
+// with its own references, as `sftc-sil run` does) → this machine's shard of it over threads →
+// campaign.sqlite and report.md. `campaign merge` assembles shards; --slurm runs the shards as a
+// job array (campaign_slurm.cpp).
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <map>
-#include <mutex>
 #include <thread>
 
+#include "campaign/campaign_file.hpp"
+#include "campaign/plan.hpp"
+#include "campaign/runner.hpp"
+#include "campaign_slurm.hpp"
 #include "commands.hpp"
 #include "experiment/controller_variant.hpp"
 #include "experiment/experiment.hpp"
 #include "report/campaign_report.hpp"
-#include "report/run_output.hpp"
 
 #ifndef SFTC_SOURCE_DIR
 #define SFTC_SOURCE_DIR "."
@@ -31,50 +31,12 @@ namespace sftc::sil {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 
-struct Job {
-  std::string controller;
-  std::string scenario;
-  std::uint64_t seed = 0;  ///< 0: deterministic scenario (folder seed-0)
-};
-
-class Progress {
- public:
-  explicit Progress(std::size_t total) : total_(total), tty_(isatty(STDERR_FILENO) != 0) {}
-  void tick() {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    ++done_;
-    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-    const auto step = static_cast<int>(20 * done_ / total_);
-    if (tty_ || step != last_step_ || done_ == total_) {
-      std::fprintf(stderr, "%s[%zu/%zu] %.1f s elapsed%s", tty_ ? "\r" : "", done_, total_, elapsed,
-                   tty_ && done_ < total_ ? "" : "\n");
-      last_step_ = step;
-    }
-  }
-  double elapsed_s() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
-
- private:
-  std::mutex mutex_;
-  std::size_t total_, done_ = 0;
-  bool tty_;
-  int last_step_ = -1;
-  Clock::time_point start_ = Clock::now();
-};
-
-/// Run `work(i)` for i in [0, n) over `jobs` threads.
-template <typename Work>
-void parallel_for(std::size_t n, unsigned jobs, Work work) {
-  std::atomic<std::size_t> next{0};
-  std::vector<std::thread> pool;
-  const unsigned threads = std::max(1U, std::min<unsigned>(jobs, static_cast<unsigned>(n)));
-  for (unsigned k = 0; k < threads; ++k) {
-    pool.emplace_back([&] {
-      for (std::size_t i; (i = next++) < n;) work(i);
-    });
-  }
-  for (auto& t : pool) t.join();
+std::atomic<bool> g_stop{false};
+extern "C" void on_interrupt(int) {
+  g_stop.store(true);
+  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends at once (still resumable)
+  std::signal(SIGTERM, SIG_DFL);
 }
 
 std::string shell_quote(const std::string& s) {
@@ -124,21 +86,18 @@ PlotOutcome run_plots(const std::string& dir) {
   return p;
 }
 
-}  // namespace
-
-int campaign_command(const CampaignOptions& o) {
+/// The shorthand flags as a campaign: every controller × built-in scenario × seeds, as before.
+int shorthand_spec(const CampaignOptions& o, CampaignSpec& spec) {
   if (o.seeds && *o.seeds < 1) {
     std::cerr << "error: --seeds expects an integer >= 1\n";
     return 2;
   }
-  const unsigned jobs = o.jobs != 0 ? o.jobs : std::max(1U, std::thread::hardware_concurrency());
   const auto seeds_for = [&](const std::string& scenario) -> int {
     if (o.quick) return 3;
     if (o.seeds) return *o.seeds;
     if (builtin_scenario(scenario)->road_seeded) return 3;  // three road seeds
     return scenario == "synchronous-faults" ? 50 : 10;
   };
-
   const auto wanted = [](const std::vector<std::string>& subset, const std::string& name,
                          const char* always) {
     return subset.empty() || name == always ||
@@ -157,9 +116,6 @@ int campaign_command(const CampaignOptions& o) {
       return 2;
     }
   }
-
-  std::vector<Job> phase1, phase2, phase2b, phase3;
-  std::map<std::string, Scenario> scenarios;
   std::vector<std::string> names;
   for (const char* const* n = builtin_scenario_names(); *n != nullptr; ++n) names.emplace_back(*n);
   for (const char* const* n = builtin_road_scenario_names(); *n != nullptr; ++n)
@@ -168,198 +124,209 @@ int campaign_command(const CampaignOptions& o) {
     return std::find(o.scenarios.begin(), o.scenarios.end(), n) != o.scenarios.end() ||
            (o.roads && std::find(names.begin(), names.end(), n) != names.end());
   };
+  spec.source = "sftc-sil campaign flags";
+  spec.tau_s = o.tau_s;
+  spec.period_s = o.period_s;
   for (const std::string& n : names) {
     const Scenario sc = *builtin_scenario(n);
     const bool road = is_road_scenario(sc);
-    if (road ? !road_wanted(n) : !wanted(o.scenarios, n, "nominal")) continue;
     // --roads alone keeps the paper's scenarios; --roads with --scenarios adds the roads to them.
-    scenarios[n] = sc;
-    std::vector<std::uint64_t> seeds{0};
-    if (is_seeded(sc)) {
-      seeds.clear();
-      for (int s = 1; s <= seeds_for(n); ++s) seeds.push_back(static_cast<std::uint64_t>(s));
-    }
+    if (road ? !road_wanted(n) : !wanted(o.scenarios, n, "nominal")) continue;
+    CampaignScenario cs;
+    cs.ref = n;
+    cs.where = "--scenarios " + n;
+    for (int s = 1; s <= seeds_for(n); ++s) cs.seeds.push_back(static_cast<std::uint64_t>(s));
     for (const std::string& c : controller_variant_names()) {
       if (!wanted(o.controllers, c, "passive") && !(road && c == kConventional)) continue;
       // The paper's scenarios run the conventional car only when asked for by name.
       const bool named =
           std::find(o.controllers.begin(), o.controllers.end(), c) != o.controllers.end();
       if (!road && c == kConventional && !named) continue;
-      for (std::uint64_t s : seeds) {
-        // A road scenario's conventional run is a reference too (the ride criteria's ratios).
-        auto& phase = sc.name == "nominal"           ? phase1
-                      : c == "passive"               ? phase2
-                      : (road && c == kConventional) ? phase2b
-                                                     : phase3;
-        phase.push_back({c, sc.name, s});
-      }
+      cs.controllers.push_back(c);
     }
+    spec.scenarios.push_back(cs);
   }
-  if (scenarios.count("nominal") == 0) {
-    std::cerr << "error: the campaign needs the built-in nominal scenario\n";
-    return 2;
-  }
+  spec.seeds_text = o.quick   ? "1..3 (--quick)"
+                    : o.seeds ? "1.." + std::to_string(*o.seeds)
+                              : "1..10, synchronous-faults 1..50";
+  const bool any_road =
+      std::any_of(spec.scenarios.begin(), spec.scenarios.end(),
+                  [](const CampaignScenario& s) { return builtin_scenario(s.ref)->road_seeded; });
+  if (any_road && !o.quick && !o.seeds) spec.seeds_text += ", ISO road scenarios 1..3 (road seeds)";
+  // The plots read the traces of seed 1 and of the deterministic runs.
+  spec.keep_traces = {"*/seed-0", "*/seed-1", "*/seed-0/*", "*/seed-1/*"};
+  return 0;
+}
 
-  // Runs of an earlier campaign (other seeds, say) would mix into the plots: start afresh.
-  std::error_code ec;
-  fs::remove_all(fs::path(o.out_dir) / "runs", ec);
-  if (ec) {
-    std::cerr << "error: " << (fs::path(o.out_dir) / "runs").string()
-              << ": cannot clear: " << ec.message() << "\n";
-    return 2;
-  }
-  const std::size_t total = phase1.size() + phase2.size() + phase2b.size() + phase3.size();
-  std::fprintf(stderr, "campaign: %zu runs on %u threads -> %s\n", total, jobs, o.out_dir.c_str());
-  Progress progress(total);
-  std::mutex mutex;
-  std::vector<RunRecord> records;
-  std::vector<std::string> errors;
-  std::map<std::string, RunResult> nominal_runs;                     // by controller
-  std::map<std::pair<std::string, std::uint64_t>, Metrics> passive;  // by scenario, seed
-  using RideMap = std::map<std::pair<std::string, std::uint64_t>, RideResults>;
-  RideMap locked_ride, conventional_ride;  // the road scenarios' reference cars
-  const auto ride_refs = [&](const Job& j) {
-    RideReferences refs;
-    const std::lock_guard<std::mutex> lock(mutex);
-    if (const auto it = locked_ride.find({j.scenario, j.seed}); it != locked_ride.end())
-      refs.locked = it->second;
-    if (const auto it = conventional_ride.find({j.scenario, j.seed}); it != conventional_ride.end())
-      refs.conventional = it->second;
-    return refs;
-  };
-
-  const auto experiment = [&](const Job& j) {
-    return make_experiment(scenarios.at(j.scenario), j.controller, j.seed == 0 ? 1 : j.seed,
-                           o.tau_s, o.period_s, {});
-  };
-  const auto run_dir = [&](const Job& j) {
-    return fs::path(o.out_dir) / "runs" / j.controller / j.scenario /
-           ("seed-" + std::to_string(j.seed));
-  };
-  const auto finish = [&](const Job& j, const Experiment& e, const RunResult& run,
-                          const Metrics& pm, const RunResult* nominal) {
-    const RunRecord rec = make_record(e, run, pm, nominal, ride_refs(j));
-    const fs::path dir = run_dir(j);
-    write_run_files(dir.string(), rec, j.seed <= 1 ? &run.trace : nullptr);
-    const std::lock_guard<std::mutex> lock(mutex);
-    records.push_back(rec);
-  };
-  const auto guarded = [&](const Job& j, auto&& body) {
-    try {
-      body();
-    } catch (const std::exception& e) {
-      const std::lock_guard<std::mutex> lock(mutex);
-      errors.push_back(j.controller + "/" + j.scenario + "/seed-" + std::to_string(j.seed) + ": " +
-                       e.what());
-    }
-    progress.tick();
-  };
-
-  // Phase 1: nominal traces of every controller; their passive reference is the passive one.
-  std::vector<RunResult> phase1_runs(phase1.size());
-  parallel_for(phase1.size(), jobs, [&](std::size_t i) {
-    guarded(phase1[i], [&] { phase1_runs[i] = run_in_process(run_config(experiment(phase1[i]))); });
-  });
-  for (std::size_t i = 0; i < phase1.size(); ++i)
-    nominal_runs[phase1[i].controller] = std::move(phase1_runs[i]);
-  if (nominal_runs.count("passive") != 0 && errors.empty()) {
-    const Metrics pm = compute_metrics(nominal_runs.at("passive").trace);
-    passive[{"nominal", 0}] = pm;
-    for (const Job& j : phase1) {
-      try {
-        finish(j, experiment(j), nominal_runs.at(j.controller), pm, nullptr);
-      } catch (const std::exception& e) {
-        errors.push_back(j.controller + "/nominal: " + e.what());
-      }
-    }
-  }
-  if (!errors.empty()) {
-    for (const auto& e : errors) std::cerr << "error: " << e << "\n";
-    return 2;
-  }
-
-  // Phase 2: passive everywhere else; 2b: the conventional car on the road scenarios (the two ride
-  // references). Phase 3: the controllers.
-  const auto run_phase = [&](const std::vector<Job>& phase, bool is_passive) {
-    parallel_for(phase.size(), jobs, [&](std::size_t i) {
-      const Job& j = phase[i];
-      guarded(j, [&] {
-        const Experiment e = experiment(j);
-        RunResult run = run_in_process(run_config(e));
-        Metrics pm;
-        if (run.ride) {
-          const std::lock_guard<std::mutex> lock(mutex);
-          if (is_passive) locked_ride[{j.scenario, j.seed}] = *run.ride;
-          if (j.controller == kConventional) conventional_ride[{j.scenario, j.seed}] = *run.ride;
-        }
-        if (is_passive) {
-          pm = compute_metrics(run.trace);
-          const std::lock_guard<std::mutex> lock(mutex);
-          passive[{j.scenario, j.seed}] = pm;
-        } else {
-          const std::lock_guard<std::mutex> lock(mutex);
-          const auto it = passive.find({j.scenario, j.seed});
-          if (it == passive.end()) throw std::runtime_error("its passive reference run failed");
-          pm = it->second;
-        }
-        const auto nom = nominal_runs.find(j.controller);  // needed only with faults
-        finish(j, e, run, pm, nom == nominal_runs.end() ? nullptr : &nom->second);
-      });
-    });
-  };
-  run_phase(phase2, true);
-  run_phase(phase2b, false);
-  // The locked car's records learn their conventional reference now that it has run.
-  for (RunRecord& rec : records) {
-    if (rec.controller != "passive" || !rec.ride) continue;
-    const Job j{rec.controller, rec.scenario, rec.seed ? *rec.seed : 0};
-    rec.ride_conventional = ride_refs(j).conventional;
-    try {
-      write_run_files(run_dir(j).string(), rec, nullptr);
-    } catch (const std::exception& e) {
-      errors.push_back(j.controller + "/" + j.scenario + ": " + e.what());
-    }
-  }
-  run_phase(phase3, false);
-
+/// campaign.sqlite → report.md (and figures); the exit status of a finished campaign.
+int report_campaign(const std::vector<std::string>& dirs, const std::string& out, bool plots_on,
+                    bool require_plots, const std::string& timing) {
   CampaignInfo info;
-  info.tau_s = o.tau_s;
-  info.period_s = o.period_s;
-  info.jobs = jobs;
-  info.elapsed_s = progress.elapsed_s();
-  info.errors = errors;
-  info.seeds = o.quick   ? "1..3 (--quick)"
-               : o.seeds ? "1.." + std::to_string(*o.seeds)
-                         : "1..10, synchronous-faults 1..50";
-  const bool any_road = std::any_of(scenarios.begin(), scenarios.end(),
-                                    [](const auto& kv) { return kv.second.road_seeded; });
-  if (any_road && !o.quick && !o.seeds) info.seeds += ", ISO road scenarios 1..3 (road seeds)";
+  const std::vector<CampaignRun> runs = assemble_campaign(dirs, out, info);
+  info.timing = timing;
   PlotOutcome plots;
-  if (o.plots) {
+  if (plots_on) {
     std::fprintf(stderr, "campaign: plotting\n");
-    plots = run_plots(o.out_dir);
+    plots = run_plots(out);
     if (!plots.ok) std::cerr << "warning: plots: " << plots.message << "\n";
   } else {
     plots.message = "skipped (--no-plots)";
   }
-  const std::string report_path = (fs::path(o.out_dir) / "report.md").string();
-  std::ofstream report(report_path);
-  report << campaign_report_markdown(records, info, plots);
-  report.flush();
-  if (!report) {
-    std::cerr << "error: " << report_path << ": cannot write\n";
+  const std::string report_path = (fs::path(out) / "report.md").string();
+  write_file_atomically(report_path, campaign_report_markdown(runs, info, plots));
+  const auto diverged =
+      std::count_if(runs.begin(), runs.end(), [](const CampaignRun& r) { return !r.finite; });
+  std::size_t failing = 0;
+  for (const CampaignRun& r : runs) {
+    for (const GoalCheck& g : run_goals(r)) {
+      if (!g.pass) {
+        ++failing;
+        break;
+      }
+    }
+  }
+  std::fprintf(stderr,
+               "campaign: %zu of %zu runs, %zd non-finite, %zu missing a goal, %zu without a "
+               "result; wrote %s and %s/campaign.sqlite\n",
+               runs.size(), info.planned, static_cast<std::ptrdiff_t>(diverged), failing,
+               info.errors.size(), report_path.c_str(), out.c_str());
+  if (!info.errors.empty()) return 2;
+  if (diverged > 0) return 1;
+  if (plots_on && require_plots && !plots.ok) return 3;
+  return 0;
+}
+
+/// Make `out` hold this plan: a new campaign starts afresh there, a resumed one must be the same.
+int prepare_out_dir(const CampaignOptions& o, const Plan& plan) {
+  const fs::path out(o.out_dir);
+  const fs::path plan_path = out / "plan.json";
+  std::error_code ec;
+  const bool sharded = o.shard_n > 1;
+  if (fs::exists(plan_path, ec)) {
+    std::string fingerprint;
+    try {
+      fingerprint = read_plan_json(plan_path.string()).fingerprint;
+    } catch (const std::exception&) {
+    }
+    const bool same = fingerprint == plan.fingerprint;
+    if (!same && (o.resume || sharded)) {
+      std::cerr << "error: " << o.out_dir
+                << " holds another campaign (its plan.json differs from this one's); give "
+                   "another --out, or remove it\n";
+      return 2;
+    }
+    if (!o.resume && !sharded) {
+      // Runs of an earlier campaign (other seeds, say) would mix into the report: start afresh.
+      for (const char* p : {"runs", "results", "campaign.sqlite", "report.md"}) {
+        fs::remove_all(out / p, ec);
+        if (ec) {
+          std::cerr << "error: " << (out / p).string() << ": cannot clear: " << ec.message()
+                    << "\n";
+          return 2;
+        }
+      }
+    }
+  }
+  if (sharded && !o.resume) {
+    const std::string own = shard_results_path(o.out_dir, o.shard_k, o.shard_n);
+    for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(own + suffix, ec);
+  }
+  fs::create_directories(out, ec);
+  if (ec) {
+    std::cerr << "error: " << o.out_dir << ": cannot create: " << ec.message() << "\n";
     return 2;
   }
-  const auto diverged =
-      std::count_if(records.begin(), records.end(), [](const RunRecord& r) { return !r.finite; });
-  std::fprintf(stderr, "campaign: %zu runs, %zd non-finite, %zu errors, %.1f s; wrote %s\n",
-               records.size(), static_cast<std::ptrdiff_t>(diverged), errors.size(), info.elapsed_s,
-               report_path.c_str());
-  for (const auto& e : errors) std::cerr << "error: " << e << "\n";
-  if (!errors.empty()) return 2;
-  if (diverged > 0) return 1;
-  if (o.plots && o.require_plots && !plots.ok) return 3;
+  write_file_atomically(plan_path.string(), plan_json(plan));
   return 0;
+}
+
+}  // namespace
+
+int build_campaign_plan(const CampaignOptions& o, Plan& plan) {
+  CampaignSpec spec;
+  try {
+    if (o.file) {
+      spec = load_campaign_file(*o.file);
+    } else if (const int rc = shorthand_spec(o, spec); rc != 0) {
+      return rc;
+    }
+    plan = make_plan(spec);
+  } catch (const CampaignFileError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  }
+  if (plan.runs.empty()) {
+    std::cerr << "error: the campaign has no runs\n";
+    return 2;
+  }
+  return 0;
+}
+
+int campaign_command(const CampaignOptions& o) {
+  if (o.shard_n < 1 || o.shard_k < 1 || o.shard_k > o.shard_n) {
+    std::cerr << "error: --shard expects K/N with 1 <= K <= N\n";
+    return 2;
+  }
+  Plan plan;
+  if (const int rc = build_campaign_plan(o, plan); rc != 0) return rc;
+  if (o.slurm) return slurm_campaign(o, plan);
+  if (const int rc = prepare_out_dir(o, plan); rc != 0) return rc;
+
+  const unsigned jobs = o.jobs != 0 ? o.jobs : std::max(1U, std::thread::hardware_concurrency());
+  RunnerOptions ro;
+  ro.out_dir = o.out_dir;
+  ro.jobs = jobs;
+  ro.shard_k = o.shard_k;
+  ro.shard_n = o.shard_n;
+  ro.stop = &g_stop;
+  ro.progress = o.progress;
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
+  const std::string shard =
+      o.shard_n > 1 ? " (shard " + std::to_string(o.shard_k) + "/" + std::to_string(o.shard_n) + ")"
+                    : "";
+  std::fprintf(stderr, "campaign: %zu runs%s on %u threads -> %s\n", plan.runs.size(),
+               shard.c_str(), jobs, o.out_dir.c_str());
+  const RunnerOutcome r = run_plan(plan, ro);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  std::fprintf(stderr,
+               "campaign: %zu runs in this shard, %zu had results, %zu run now (%zu miss a goal), "
+               "%zu errors, %.1f s\n",
+               r.in_shard, r.skipped, r.done, r.missing_goal, r.errors.size(), r.elapsed_s);
+  for (const auto& e : r.errors) std::cerr << "error: " << e << "\n";
+  if (r.interrupted) {
+    std::fprintf(stderr,
+                 "campaign: interrupted with %zu of %zu runs done; add --resume to the same "
+                 "command to finish it\n",
+                 r.skipped + r.done, r.in_shard);
+    return 130;
+  }
+  if (o.shard_n > 1) {
+    std::fprintf(
+        stderr, "campaign: shard %u/%u done; assemble with `sftc-sil campaign merge %s --out %s`\n",
+        o.shard_k, o.shard_n, o.out_dir.c_str(), o.out_dir.c_str());
+    return r.errors.empty() ? 0 : 2;
+  }
+  char timing[160];
+  std::snprintf(timing, sizeof timing,
+                "Timing: %zu runs run now, %zu had results; %u threads, %.1f s.", r.done, r.skipped,
+                jobs, r.elapsed_s);
+  return report_campaign({o.out_dir}, o.out_dir, o.plots, o.require_plots, timing);
+}
+
+int campaign_merge_command(const CampaignMergeOptions& o) {
+  return campaign_merge_command_timed(
+      o, "Timing: merged from " + std::to_string(o.dirs.size()) + " folder(s).");
+}
+
+int campaign_merge_command_timed(const CampaignMergeOptions& o, const std::string& timing) {
+  try {
+    return report_campaign(o.dirs, o.out_dir, o.plots, o.require_plots, timing);
+  } catch (const std::runtime_error& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  }
 }
 
 }  // namespace sftc::sil

@@ -26,6 +26,7 @@ struct PlantCliOptions {
 int plant_command(const PlantCliOptions& options);
 
 struct CampaignOptions {
+  std::optional<std::string> file;  ///< a campaign file (README "Campaigns"); else the flags below
   std::string out_dir = "out/campaign";
   std::optional<int>
       seeds;          ///< seeds per uncertain scenario; default 50 synchronous-faults, 10 others
@@ -38,7 +39,23 @@ struct CampaignOptions {
   bool roads = false;  ///< also every built-in road scenario
   bool plots = true;
   bool require_plots = false;
+  unsigned shard_k = 1, shard_n = 1;  ///< --shard K/N
+  bool resume = false;
+  bool progress = true;
+  // --slurm: one array task per shard, submitted, waited for, merged (campaign_slurm.cpp).
+  bool slurm = false, emit_only = false;
+  std::optional<std::string> partition, time_limit;
+  unsigned tasks = 0;  ///< array tasks (shards); 0: one per ~60 s of runs, at most the runs' cells
+  std::vector<std::string> argv;  ///< how this campaign was asked for (for the array's tasks)
 };
 int campaign_command(const CampaignOptions& options);
+
+struct CampaignMergeOptions {
+  std::vector<std::string> dirs;
+  std::string out_dir;
+  bool plots = true;
+  bool require_plots = false;
+};
+int campaign_merge_command(const CampaignMergeOptions& options);
 
 }  // namespace sftc::sil

@@ -2,11 +2,13 @@
 // This file is only the command line; the subcommands live in run_command.cpp, plant_cli.cpp and
 // campaign.cpp.
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <new>
 #include <string>
 
+#include "campaign/campaign_file.hpp"
 #include "commands.hpp"
 #include "experiment/controller_config.hpp"
 #include "experiment/controller_variant.hpp"
@@ -135,10 +137,32 @@ int run(int argc, char** argv) {
 
   CampaignOptions campaign;
   int seeds = 0;
+  std::string campaign_file, shard;
   auto* c = app.add_subcommand(
-      "campaign", "every controller x built-in scenario (x seeds), in parallel, report.md");
+      "campaign",
+      "a campaign file, or every controller x built-in scenario (x seeds): in parallel, shards, "
+      "Slurm; campaign.sqlite and report.md");
+  auto* o_file = c->add_option("CAMPAIGN.toml", campaign_file,
+                               "campaign file (README \"Campaigns\"); without it the flags below");
   c->add_option("--out", campaign.out_dir,
-                "output folder (default out/campaign; its runs/ is replaced)");
+                "output folder (default out/campaign; a new campaign replaces its runs/ and "
+                "results/)");
+  auto* o_shard = c->add_option("--shard", shard,
+                                "K/N: run only shard K of N (the cells whose index is K-1 mod N)");
+  c->add_flag("--resume", campaign.resume,
+              "keep the results in --out and run only the runs that have none");
+  bool no_progress = false;
+  c->add_flag("--no-progress", no_progress, "no progress line even on a terminal");
+  c->add_flag("--slurm", campaign.slurm,
+              "run the shards as one Slurm job array (sbatch), wait, merge and report; the same "
+              "command again resumes");
+  c->add_option("--partition", campaign.partition, "--slurm: the partition");
+  c->add_option("--tasks", campaign.tasks,
+                "--slurm: array tasks = shards (default: about 100 runs each)");
+  c->add_option("--time", campaign.time_limit,
+                "--slurm: time limit per array task (sbatch --time)");
+  c->add_flag("--emit-only", campaign.emit_only,
+              "--slurm: only write DIR/slurm/campaign.sbatch and print the sbatch line");
   auto* o_seeds =
       c->add_option("--seeds", seeds,
                     "seeds 1..N per seeded scenario (default 50 for "
@@ -160,8 +184,18 @@ int run(int argc, char** argv) {
   bool no_plots = false;
   c->add_flag("--no-plots", no_plots, "do not run tools/plots/plot_figures.py");
   c->add_flag("--require-plots", campaign.require_plots, "exit 3 if the plots fail");
+  CampaignMergeOptions merge;
+  bool merge_no_plots = false;
+  auto* m = c->add_subcommand("merge",
+                              "assemble the results of shard folders into one campaign.sqlite "
+                              "and report.md (the same report as one machine's run)");
+  m->add_option("DIR", merge.dirs, "campaign folders (of the same campaign)")->required();
+  m->add_option("--out", merge.out_dir, "where campaign.sqlite and report.md go")->required();
+  m->add_flag("--no-plots", merge_no_plots, "do not run tools/plots/plot_figures.py");
+  m->add_flag("--require-plots", merge.require_plots, "exit 3 if the plots fail");
   c->footer(
-      "Controllers: " + controller_variant_list() + ". Scenarios: " + scenario_names() +
+      campaign_file_keys_help() + "\n" + "Controllers: " + controller_variant_list() +
+      ". Scenarios: " + scenario_names() +
       ".\nWrites DIR/runs/<controller>/<scenario>/seed-<N>/{metrics.json, trace.csv (seed 1 and "
       "deterministic runs, seed-0, only)}, DIR/report.md and, via plot_figures.py "
       "(SFTC_PLOT_SCRIPT "
@@ -191,8 +225,24 @@ int run(int argc, char** argv) {
       plant.road = !no_road;
       return plant_command(plant);
     }
+    if (m->parsed()) {
+      merge.plots = !merge_no_plots;
+      return campaign_merge_command(merge);
+    }
     if (*o_seeds) campaign.seeds = seeds;
+    if (*o_file) campaign.file = campaign_file;
+    if (*o_shard) {
+      unsigned k = 0, n = 0;
+      char tail = 0;
+      if (std::sscanf(shard.c_str(), "%u/%u%c", &k, &n, &tail) != 2 || k < 1 || k > n) {
+        std::cerr << "error: --shard expects K/N with 1 <= K <= N, got '" << shard << "'\n";
+        return 2;
+      }
+      campaign.shard_k = k;
+      campaign.shard_n = n;
+    }
     campaign.plots = !no_plots;
+    campaign.progress = !no_progress;
     return campaign_command(campaign);
   } catch (const std::filesystem::filesystem_error& e) {
     std::cerr << "error: " << e.path1().string() << ": " << e.code().message() << "\n";

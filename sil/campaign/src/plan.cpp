@@ -1,0 +1,195 @@
+#include "campaign/plan.hpp"
+
+#include <fnmatch.h>
+
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "experiment/scenario.hpp"
+#include "experiment/scenario_file.hpp"
+
+namespace sftc::sil {
+namespace {
+
+std::string quoted(const std::string& s) {
+  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                        "0123456789_-./=,:+") == std::string::npos)
+    return s;
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string exact(double v) {
+  char buf[40];
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+
+std::uint64_t fnv1a(std::uint64_t h, const std::string& s) {
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  return h ^ 0xff;
+}
+
+/// The grid of sweep points: each a list of (key, value) and its label.
+std::vector<std::vector<std::pair<std::string, std::string>>> grid(const CampaignSpec& spec) {
+  std::vector<std::vector<std::pair<std::string, std::string>>> points{{}};
+  for (const SweepKey& k : spec.sweep) {
+    std::vector<std::vector<std::pair<std::string, std::string>>> next;
+    for (const auto& p : points) {
+      for (const std::string& v : k.values) {
+        auto q = p;
+        q.emplace_back(k.key, v);
+        next.push_back(q);
+      }
+    }
+    points = next;
+  }
+  return points;
+}
+
+}  // namespace
+
+bool in_shard(std::size_t cell, unsigned shard_k, unsigned shard_n) {
+  return shard_n <= 1 || cell % shard_n == shard_k - 1;
+}
+
+Plan make_plan(const CampaignSpec& spec) {
+  Plan plan;
+  plan.source = spec.source;
+  plan.seeds_text = spec.seeds_text;
+  plan.tau_s = spec.tau_s;
+  plan.period_s = spec.period_s;
+  // Whether each scenario is seeded (files were checked by the campaign file reader).
+  std::vector<bool> seeded;
+  std::vector<std::string> names;
+  for (const CampaignScenario& s : spec.scenarios) {
+    Scenario sc;
+    if (const auto b = builtin_scenario(s.ref)) {
+      sc = *b;
+    } else {
+      try {
+        sc = load_scenario_file(s.ref).scenario;
+      } catch (const ScenarioFileError& e) {
+        throw CampaignFileError(s.where + ": " + e.what());
+      }
+    }
+    seeded.push_back(is_seeded(sc));
+    names.push_back(sc.name);
+  }
+  const auto points = grid(spec);
+  for (const auto& point : points) {
+    std::string label;
+    for (const auto& [k, v] : point) label += (label.empty() ? "" : ",") + k + "=" + v;
+    for (std::size_t si = 0; si < spec.scenarios.size(); ++si) {
+      const CampaignScenario& s = spec.scenarios[si];
+      std::vector<std::uint64_t> seeds{0};
+      if (seeded[si]) seeds = s.seeds;
+      // Every controller at this point resolves here, before any run starts.
+      for (const std::string& c : s.controllers) {
+        RunOptions o;
+        o.scenario = s.ref;
+        o.controller = c;
+        o.tau_s = spec.tau_s;
+        o.period_s = spec.period_s;
+        o.duration_s = spec.duration_s;
+        for (const auto& [k, v] : point) o.sets.push_back(k + "=" + v);
+        try {
+          resolve_experiment(o);
+        } catch (const std::exception& e) {
+          throw CampaignFileError(s.where + ": " + c + (label.empty() ? "" : " at " + label) +
+                                  ": " + e.what());
+        }
+      }
+      for (const std::uint64_t seed : seeds) {
+        std::vector<std::size_t> cell;
+        for (const std::string& c : s.controllers) {
+          PlannedRun r;
+          r.point = label;
+          r.id = c + "/" + names[si] + "/seed-" + std::to_string(seed) +
+                 (label.empty() ? "" : "/" + label);
+          r.options.scenario = s.ref;
+          r.options.controller = c;
+          if (seeded[si]) r.options.seed = seed;
+          r.options.tau_s = spec.tau_s;
+          r.options.period_s = spec.period_s;
+          r.options.duration_s = spec.duration_s;
+          std::string line = "sftc-sil run --scenario " + quoted(s.ref) + " --controller " + c;
+          if (seeded[si]) line += " --seed " + std::to_string(seed);
+          if (spec.duration_s) line += " --duration " + exact(*spec.duration_s);
+          if (spec.tau_s != kDefaultTau) line += " --tau " + exact(spec.tau_s);
+          if (spec.period_s != kDefaultPeriod) line += " --period " + exact(spec.period_s);
+          for (const auto& [k, v] : point) {
+            r.options.sets.push_back(k + "=" + v);
+            line += " --set " + quoted(k + "=" + v);
+          }
+          r.reproduce = line;
+          for (const std::string& pattern : spec.keep_traces)
+            r.keep_trace = r.keep_trace || fnmatch(pattern.c_str(), r.id.c_str(), 0) == 0;
+          r.cell = plan.cells.size();
+          cell.push_back(plan.runs.size());
+          plan.runs.push_back(std::move(r));
+        }
+        if (!cell.empty()) plan.cells.push_back(std::move(cell));
+      }
+    }
+  }
+  std::uint64_t h = 14695981039346656037ULL;
+  h = fnv1a(h, plan.source + "|" + plan.seeds_text + "|" + exact(plan.tau_s) + "|" +
+                   exact(plan.period_s));
+  for (const PlannedRun& r : plan.runs) h = fnv1a(fnv1a(h, r.id), r.reproduce);
+  char hex[20];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  plan.fingerprint = hex;
+  return plan;
+}
+
+std::string plan_json(const Plan& plan) {
+  nlohmann::ordered_json j;
+  j["fingerprint"] = plan.fingerprint;
+  j["source"] = plan.source;
+  j["seeds"] = plan.seeds_text;
+  j["tau_s"] = plan.tau_s;
+  j["period_s"] = plan.period_s;
+  nlohmann::ordered_json runs = nlohmann::ordered_json::array();
+  for (const PlannedRun& r : plan.runs)
+    runs.push_back(
+        {{"id", r.id}, {"point", r.point}, {"reproduce", r.reproduce}, {"cell", r.cell}});
+  j["runs"] = runs;
+  return j.dump(1) + "\n";
+}
+
+Plan read_plan_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open (not a campaign folder?)");
+  Plan plan;
+  try {
+    const auto j = nlohmann::json::parse(in);
+    plan.fingerprint = j.at("fingerprint").get<std::string>();
+    plan.source = j.at("source").get<std::string>();
+    plan.seeds_text = j.at("seeds").get<std::string>();
+    plan.tau_s = j.at("tau_s").get<double>();
+    plan.period_s = j.at("period_s").get<double>();
+    for (const auto& r : j.at("runs")) {
+      PlannedRun p;
+      p.id = r.at("id").get<std::string>();
+      p.point = r.at("point").get<std::string>();
+      p.reproduce = r.at("reproduce").get<std::string>();
+      p.cell = r.at("cell").get<std::size_t>();
+      plan.runs.push_back(std::move(p));
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(path + ": not a plan.json: " + e.what());
+  }
+  return plan;
+}
+
+}  // namespace sftc::sil

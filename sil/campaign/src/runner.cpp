@@ -1,0 +1,314 @@
+#include "campaign/runner.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <list>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "campaign/result_store.hpp"
+#include "experiment/controller_variant.hpp"
+#include "experiment/experiment.hpp"
+#include "report/run_output.hpp"
+
+namespace sftc::sil {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// The line on a terminal: runs done, rate, ETA, failing runs; nothing when not a terminal.
+class Progress {
+ public:
+  Progress(std::size_t total, bool enabled)
+      : total_(total), tty_(enabled && isatty(STDERR_FILENO) != 0) {}
+  void tick(bool failing) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    ++done_;
+    failing_ += failing ? 1 : 0;
+    if (!tty_) return;
+    const double t = seconds_since(start_);
+    if (t - last_ < 0.25 && done_ < total_) return;
+    last_ = t;
+    const double rate = static_cast<double>(done_) / std::max(t, 1e-9);
+    const double eta = static_cast<double>(total_ - done_) / std::max(rate, 1e-9);
+    std::fprintf(stderr, "\r[%zu/%zu] %.1f runs/s, ETA %dm%02ds, %zu failing   ", done_, total_,
+                 rate, static_cast<int>(eta) / 60, static_cast<int>(eta) % 60, failing_);
+    if (done_ == total_) std::fprintf(stderr, "\n");
+  }
+  void end() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (tty_ && done_ < total_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  std::mutex mutex_;
+  std::size_t total_, done_ = 0, failing_ = 0;
+  bool tty_;
+  double last_ = -1;
+  Clock::time_point start_ = Clock::now();
+};
+
+/// The nominal reference runs (same controller, fault-free nominal vehicle), least recently used
+/// dropped past a few dozen (each holds a whole trace).
+class NominalCache {
+ public:
+  std::shared_ptr<const RunResult> get(const Experiment& e, const RunOptions& o) {
+    std::string key = e.controller + "|" + o.scenario + "|" + std::to_string(e.tau_s) + "|" +
+                      std::to_string(e.period_s) + "|" + std::to_string(e.scenario.duration_s);
+    for (const auto& s : o.sets) key += "|" + s;
+    // The seed reaches a fault-free nominal run only through a seeded road or sensor noise.
+    if (e.scenario.road_seeded || e.scenario.sensors.enabled()) key += "|" + std::to_string(e.seed);
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      for (auto it = entries_.begin(); it != entries_.end(); ++it) {
+        if (it->first == key) {
+          entries_.splice(entries_.begin(), entries_, it);
+          return it->second;
+        }
+      }
+    }
+    auto run = std::make_shared<const RunResult>(run_in_process(nominal_config(e)));
+    const std::lock_guard<std::mutex> lock(mutex_);
+    entries_.emplace_front(key, run);
+    if (entries_.size() > kCapacity) entries_.pop_back();
+    return run;
+  }
+
+ private:
+  static constexpr std::size_t kCapacity = 24;
+  std::mutex mutex_;
+  std::list<std::pair<std::string, std::shared_ptr<const RunResult>>> entries_;
+};
+
+}  // namespace
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".partial." + std::to_string(getpid()) + "." +
+                          std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id()));
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) throw std::runtime_error(tmp + ": cannot open for writing");
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error(tmp + ": write failed");
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw std::runtime_error(path + ": cannot rename into place: " + ec.message());
+}
+
+std::string shard_results_path(const std::string& out_dir, unsigned k, unsigned n) {
+  return (fs::path(out_dir) / "results" /
+          ("shard-" + std::to_string(k) + "-of-" + std::to_string(n) + ".sqlite"))
+      .string();
+}
+
+std::vector<std::string> results_files(const std::string& out_dir) {
+  std::vector<std::string> files;
+  std::error_code ec;
+  const fs::path dir = fs::path(out_dir) / "results";
+  if (!fs::is_directory(dir, ec)) return files;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.size() > 7 && name.compare(name.size() - 7, 7, ".sqlite") == 0)
+      files.push_back(e.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
+  const auto t0 = Clock::now();
+  RunnerOutcome out;
+  fs::create_directories(fs::path(o.out_dir) / "results");
+  // What is done already, by any shard of any earlier attempt.
+  std::set<std::string> done;
+  const std::string own = shard_results_path(o.out_dir, o.shard_k, o.shard_n);
+  const std::string same_n = "-of-" + std::to_string(o.shard_n) + ".sqlite";
+  for (const std::string& f : results_files(o.out_dir)) {
+    // Another shard of the same count holds other cells only (and may be running right now, on
+    // another node): only the files of earlier attempts with another shard count are read.
+    if (f == own || (f.size() > same_n.size() &&
+                     f.compare(f.size() - same_n.size(), same_n.size(), same_n) == 0))
+      continue;
+    ResultStore other(f);
+    for (auto& id : other.ids()) done.insert(std::move(id));
+  }
+  ResultStore store(own, true);
+  for (auto& id : store.ids()) done.insert(std::move(id));
+
+  std::vector<std::size_t> cells;
+  for (std::size_t c = 0; c < plan.cells.size(); ++c) {
+    if (!in_shard(c, o.shard_k, o.shard_n)) continue;
+    std::size_t todo = 0;
+    for (const std::size_t i : plan.cells[c]) {
+      ++out.in_shard;
+      if (done.count(plan.runs[i].id) != 0)
+        ++out.skipped;
+      else
+        ++todo;
+    }
+    if (todo > 0) cells.push_back(c);
+  }
+  const std::size_t total = out.in_shard - out.skipped;
+  Progress progress(total, o.progress);
+  NominalCache nominal_cache;
+  std::mutex mutex;
+  std::atomic<std::size_t> next{0};
+  const auto stopped = [&] { return o.stop != nullptr && o.stop->load(); };
+  const auto error = [&](const std::string& id, const std::string& what) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    out.errors.push_back(id + ": " + what);
+  };
+
+  const auto do_cell = [&](const std::vector<std::size_t>& cell) {
+    std::vector<std::size_t> todo;
+    std::vector<Experiment> exps;
+    for (const std::size_t i : cell) {
+      if (done.count(plan.runs[i].id) != 0) continue;
+      try {
+        exps.push_back(resolve_experiment(plan.runs[i].options));
+        todo.push_back(i);
+      } catch (const std::exception& e) {
+        error(plan.runs[i].id, e.what());
+        progress.tick(true);
+      }
+    }
+    if (todo.empty()) return;
+    const Experiment& e0 = exps.front();
+    const bool road = is_road_scenario(e0.scenario);
+    const bool faults = e0.scenario.faults.any_fault();
+    RunResult passive, conventional;
+    Metrics passive_metrics;
+    try {
+      passive = run_in_process(passive_config(e0));
+      if (road) conventional = run_in_process(conventional_config(e0));
+      passive_metrics = compute_metrics(passive.trace);
+    } catch (const std::exception& e) {
+      for (const std::size_t i : todo) {
+        error(plan.runs[i].id, std::string("reference run: ") + e.what());
+        progress.tick(true);
+      }
+      return;
+    }
+    for (std::size_t k = 0; k < todo.size(); ++k) {
+      if (stopped()) return;
+      const PlannedRun& pr = plan.runs[todo[k]];
+      const Experiment& e = exps[k];
+      bool failing = true;
+      try {
+        RunResult own_run;
+        const RunResult* run = &own_run;
+        if (e.controller == "passive")
+          run = &passive;
+        else if (road && e.controller == kConventional)
+          run = &conventional;
+        else
+          own_run = run_in_process(run_config(e));
+        std::shared_ptr<const RunResult> nominal;
+        if (faults) nominal = nominal_cache.get(e, pr.options);
+        const RunRecord rec =
+            make_record(e, *run, passive_metrics, nominal.get(), {passive.ride, conventional.ride});
+        const fs::path dir = fs::path(o.out_dir) / "runs" / pr.id;
+        fs::create_directories(dir);
+        if (pr.keep_trace) {
+          std::ostringstream csv;
+          write_trace_csv(csv, run->trace);
+          write_file_atomically((dir / "trace.csv").string(), csv.str());
+        }
+        write_file_atomically((dir / "metrics.json").string(), metrics_json(rec).dump(2) + "\n");
+        const CampaignRun row = campaign_run(rec, run->trace, pr.id, pr.point, pr.reproduce);
+        failing = false;
+        for (const GoalCheck& g : run_goals(row)) failing = failing || !g.pass;
+        store.insert(row, todo[k]);  // the run counts as done from here
+        const std::lock_guard<std::mutex> lock(mutex);
+        ++out.done;
+        out.missing_goal += failing ? 1 : 0;
+      } catch (const std::exception& err) {
+        error(pr.id, err.what());
+      }
+      progress.tick(failing);
+    }
+  };
+
+  std::vector<std::thread> pool;
+  const unsigned threads = std::max(
+      1U,
+      std::min<unsigned>(o.jobs, static_cast<unsigned>(std::max<std::size_t>(cells.size(), 1))));
+  for (unsigned t = 0; t < threads; ++t) {
+    pool.emplace_back([&] {
+      for (std::size_t i; !stopped() && (i = next++) < cells.size();) do_cell(plan.cells[cells[i]]);
+    });
+  }
+  for (auto& t : pool) t.join();
+  progress.end();
+  out.interrupted = stopped() && out.skipped + out.done < out.in_shard;
+  out.elapsed_s = seconds_since(t0);
+  return out;
+}
+
+std::vector<CampaignRun> assemble_campaign(const std::vector<std::string>& dirs,
+                                           const std::string& out, CampaignInfo& info) {
+  if (dirs.empty()) throw std::runtime_error("merge: no campaign folders given");
+  Plan plan;
+  std::vector<std::string> files;
+  for (std::size_t d = 0; d < dirs.size(); ++d) {
+    const Plan p = read_plan_json((fs::path(dirs[d]) / "plan.json").string());
+    if (d == 0)
+      plan = p;
+    else if (p.fingerprint != plan.fingerprint)
+      throw std::runtime_error("merge: " + dirs[d] + " holds another campaign than " + dirs[0] +
+                               " (plan " + p.fingerprint + " vs " + plan.fingerprint + ")");
+    for (const std::string& f : results_files(dirs[d])) files.push_back(f);
+  }
+  fs::create_directories(out);
+  const fs::path out_path = fs::weakly_canonical(out);
+  for (const std::string& d : dirs) {
+    // A shard's runs/ (metrics.json, kept traces) into the merged folder.
+    if (fs::weakly_canonical(d) == out_path) continue;
+    const fs::path runs = fs::path(d) / "runs";
+    std::error_code ec;
+    if (fs::is_directory(runs, ec))
+      fs::copy(runs, out_path / "runs",
+               fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+  }
+  {
+    std::ifstream in((fs::path(dirs[0]) / "plan.json").string(), std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (fs::weakly_canonical(dirs[0]) != out_path)
+      write_file_atomically((out_path / "plan.json").string(), text.str());
+  }
+  const std::string db = (out_path / "campaign.sqlite").string();
+  merge_results(files, db);
+  ResultStore store(db);
+  std::vector<CampaignRun> runs = store.load();
+  info = CampaignInfo{};
+  info.tau_s = plan.tau_s;
+  info.period_s = plan.period_s;
+  info.seeds = plan.seeds_text;
+  info.source = plan.source;
+  info.planned = plan.runs.size();
+  std::set<std::string> have;
+  for (const CampaignRun& r : runs) have.insert(r.id);
+  for (const PlannedRun& p : plan.runs)
+    if (have.count(p.id) == 0)
+      info.errors.push_back(p.id + ": no result (reproduce: `" + p.reproduce + "`)");
+  return runs;
+}
+
+}  // namespace sftc::sil
