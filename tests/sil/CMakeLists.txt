@@ -74,3 +74,4 @@ catch_discover_tests(sftc_bus_degradation_tests PROPERTIES LABELS bus)
 
 
 add_subdirectory(replay)
+add_subdirectory(campaign)

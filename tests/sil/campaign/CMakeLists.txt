@@ -1,0 +1,10 @@
+# Campaigns: campaign files and plans (unit), shards/merge/resume through sftc-sil (script).
+add_executable(sftc_campaign_tests test_campaign_file.cpp)
+target_link_libraries(sftc_campaign_tests PRIVATE sftc_campaign sftc_catch_main sftc_warnings)
+catch_discover_tests(sftc_campaign_tests)
+
+add_test(NAME sil_campaign_shards_merge_and_resume_match_one_machine
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaign_shards.sh $<TARGET_FILE:sftc-sil>
+          ${CMAKE_CURRENT_BINARY_DIR}/shards)
+set_tests_properties(sil_campaign_shards_merge_and_resume_match_one_machine PROPERTIES
+  LABELS campaign)
