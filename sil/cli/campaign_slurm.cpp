@@ -50,7 +50,9 @@ std::vector<std::string> campaign_args(const CampaignOptions& o) {
   std::vector<std::string> a;
   char buf[40];
   if (o.file) {
-    a.push_back(fs::absolute(*o.file).lexically_normal().string());
+    // As given: the tasks start in this folder (--chdir), and the plan (its source, its
+    // scenario paths) must be the very one this command made.
+    a.push_back(*o.file);
     return a;
   }
   if (o.quick) a.emplace_back("--quick");

@@ -8,3 +8,11 @@ add_test(NAME sil_campaign_shards_merge_and_resume_match_one_machine
           ${CMAKE_CURRENT_BINARY_DIR}/shards)
 set_tests_properties(sil_campaign_shards_merge_and_resume_match_one_machine PROPERTIES
   LABELS campaign)
+
+# Label slurm: a one-node Slurm (tools/slurm-local.sh, root and Debian's slurm packages); skipped
+# (exit 77) where it cannot start.
+add_test(NAME sil_campaign_slurm_job_array_matches_local
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaign_slurm.sh $<TARGET_FILE:sftc-sil> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/slurm)
+set_tests_properties(sil_campaign_slurm_job_array_matches_local PROPERTIES LABELS slurm
+  SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
