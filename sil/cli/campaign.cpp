@@ -308,6 +308,9 @@ int campaign_command(const CampaignOptions& o) {
         o.shard_k, o.shard_n, o.out_dir.c_str(), o.out_dir.c_str());
     return r.errors.empty() ? 0 : 2;
   }
+  // The report phase holds every result row; the plan is no longer needed (memory per run).
+  std::vector<PlannedRun>().swap(plan.runs);
+  std::vector<std::vector<std::size_t>>().swap(plan.cells);
   char timing[160];
   std::snprintf(timing, sizeof timing,
                 "Timing: %zu runs run now, %zu had results; %u threads, %.1f s.", r.done, r.skipped,
