@@ -3,7 +3,7 @@
 # apt-get line and fail. Usage: tools/ensure-deps.sh [extra-package ...]
 set -euo pipefail
 packages=(cmake ninja-build g++ libeigen3-dev catch2 libcli11-dev nlohmann-json3-dev
-          libtomlplusplus-dev libsqlite3-dev zlib1g-dev libdeflate-dev pkg-config python3 python3-numpy python3-matplotlib python3-can clang-format clang-tidy
+          libtomlplusplus-dev libsqlite3-dev sqlite3 zlib1g-dev libdeflate-dev pkg-config python3 python3-numpy python3-matplotlib python3-can clang-format clang-tidy
           # cross targets (ECU images under qemu, aarch64 Linux tests)
           gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
           g++-aarch64-linux-gnu qemu-user

@@ -294,6 +294,10 @@ int campaign_command(const CampaignOptions& o) {
                "campaign: %zu runs in this shard, %zu had results, %zu run now (%zu miss a goal), "
                "%zu errors, %.1f s\n",
                r.in_shard, r.skipped, r.done, r.missing_goal, r.errors.size(), r.elapsed_s);
+  if (r.simulation_s > 0) {
+    std::fprintf(stderr, "campaign: workers %.2f s, of which simulation %.2f s: overhead %.1f %%\n",
+                 r.worker_s, r.simulation_s, 100.0 * (r.worker_s / r.simulation_s - 1.0));
+  }
   for (const auto& e : r.errors) std::cerr << "error: " << e << "\n";
   if (r.interrupted) {
     std::fprintf(stderr,

@@ -196,13 +196,14 @@ int run(int argc, char** argv) {
   c->footer(
       campaign_file_keys_help() + "\n" + "Controllers: " + controller_variant_list() +
       ". Scenarios: " + scenario_names() +
-      ".\nWrites DIR/runs/<controller>/<scenario>/seed-<N>/{metrics.json, trace.csv (seed 1 and "
-      "deterministic runs, seed-0, only)}, DIR/report.md and, via plot_figures.py "
-      "(SFTC_PLOT_SCRIPT "
-      "overrides its path), DIR/figs/.\n"
+      ".\nWrites DIR/plan.json (the runs), DIR/runs/<run id>/{metrics.json, trace.csv (the flags: "
+      "seed 1 and deterministic runs, seed-0; a file: [keep] traces)}, "
+      "DIR/results/shard-K-of-N.sqlite, DIR/campaign.sqlite, DIR/report.md and, via "
+      "plot_figures.py (SFTC_PLOT_SCRIPT overrides its path), DIR/figs/. Run ids: "
+      "controller/scenario/seed-N[/key=value,...].\n"
       "Exit status: 0 all runs finite, 1 some run non-finite (report still written), 2 usage or "
       "I/O "
-      "error, 3 --require-plots and the plots failed.");
+      "error, 3 --require-plots and the plots failed, 130 interrupted (add --resume to finish).");
 
   try {
     app.parse(argc, argv);

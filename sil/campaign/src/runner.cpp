@@ -175,6 +175,15 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
     out.errors.push_back(id + ": " + what);
   };
 
+  double simulation_s = 0, worker_s = 0;
+  const auto timed = [&](const RunConfig& config) {
+    const auto t = Clock::now();
+    RunResult result = run_in_process(config);
+    const double dt = seconds_since(t);
+    const std::lock_guard<std::mutex> lock(mutex);
+    simulation_s += dt;
+    return result;
+  };
   const auto do_cell = [&](const std::vector<std::size_t>& cell) {
     std::vector<std::size_t> todo;
     std::vector<Experiment> exps;
@@ -195,8 +204,8 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
     RunResult passive, conventional;
     Metrics passive_metrics;
     try {
-      passive = run_in_process(passive_config(e0));
-      if (road) conventional = run_in_process(conventional_config(e0));
+      passive = timed(passive_config(e0));
+      if (road) conventional = timed(conventional_config(e0));
       passive_metrics = compute_metrics(passive.trace);
     } catch (const std::exception& e) {
       for (const std::size_t i : todo) {
@@ -218,7 +227,7 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
         else if (road && e.controller == kConventional)
           run = &conventional;
         else
-          own_run = run_in_process(run_config(e));
+          own_run = timed(run_config(e));
         std::shared_ptr<const RunResult> nominal;
         if (faults) nominal = nominal_cache.get(e, pr.options);
         const RunRecord rec =
@@ -251,13 +260,19 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
       std::min<unsigned>(o.jobs, static_cast<unsigned>(std::max<std::size_t>(cells.size(), 1))));
   for (unsigned t = 0; t < threads; ++t) {
     pool.emplace_back([&] {
+      const auto started = Clock::now();
       for (std::size_t i; !stopped() && (i = next++) < cells.size();) do_cell(plan.cells[cells[i]]);
+      const double dt = seconds_since(started);
+      const std::lock_guard<std::mutex> lock(mutex);
+      worker_s += dt;
     });
   }
   for (auto& t : pool) t.join();
   progress.end();
   out.interrupted = stopped() && out.skipped + out.done < out.in_shard;
   out.elapsed_s = seconds_since(t0);
+  out.simulation_s = simulation_s;
+  out.worker_s = worker_s;
   return out;
 }
 
