@@ -153,32 +153,48 @@ Plan make_plan(const CampaignSpec& spec) {
 }
 
 std::string plan_json(const Plan& plan) {
-  nlohmann::ordered_json j;
-  j["fingerprint"] = plan.fingerprint;
-  j["source"] = plan.source;
-  j["seeds"] = plan.seeds_text;
-  j["tau_s"] = plan.tau_s;
-  j["period_s"] = plan.period_s;
-  nlohmann::ordered_json runs = nlohmann::ordered_json::array();
-  for (const PlannedRun& r : plan.runs)
-    runs.push_back(
-        {{"id", r.id}, {"point", r.point}, {"reproduce", r.reproduce}, {"cell", r.cell}});
-  j["runs"] = runs;
-  return j.dump(1) + "\n";
+  // One run per line, so that reading it back holds one run's document at a time.
+  nlohmann::ordered_json head;
+  head["fingerprint"] = plan.fingerprint;
+  head["source"] = plan.source;
+  head["seeds"] = plan.seeds_text;
+  head["tau_s"] = plan.tau_s;
+  head["period_s"] = plan.period_s;
+  std::string text = head.dump();
+  text.pop_back();  // the closing brace
+  text += ",\"runs\":[\n";
+  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+    const PlannedRun& r = plan.runs[i];
+    const nlohmann::ordered_json j{
+        {"id", r.id}, {"point", r.point}, {"reproduce", r.reproduce}, {"cell", r.cell}};
+    text += j.dump() + (i + 1 < plan.runs.size() ? ",\n" : "\n");
+  }
+  return text + "]}\n";
 }
 
 Plan read_plan_json(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open (not a campaign folder?)");
   Plan plan;
+  std::size_t line_no = 1;
   try {
-    const auto j = nlohmann::json::parse(in);
-    plan.fingerprint = j.at("fingerprint").get<std::string>();
-    plan.source = j.at("source").get<std::string>();
-    plan.seeds_text = j.at("seeds").get<std::string>();
-    plan.tau_s = j.at("tau_s").get<double>();
-    plan.period_s = j.at("period_s").get<double>();
-    for (const auto& r : j.at("runs")) {
+    std::string line;
+    std::getline(in, line);
+    const auto head = nlohmann::json::parse(line + "]}");
+    plan.fingerprint = head.at("fingerprint").get<std::string>();
+    plan.source = head.at("source").get<std::string>();
+    plan.seeds_text = head.at("seeds").get<std::string>();
+    plan.tau_s = head.at("tau_s").get<double>();
+    plan.period_s = head.at("period_s").get<double>();
+    bool closed = false;
+    while (std::getline(in, line)) {
+      ++line_no;
+      if (line == "]}") {
+        closed = true;
+        break;
+      }
+      if (!line.empty() && line.back() == ',') line.pop_back();
+      const auto r = nlohmann::json::parse(line);
       PlannedRun p;
       p.id = r.at("id").get<std::string>();
       p.point = r.at("point").get<std::string>();
@@ -186,8 +202,10 @@ Plan read_plan_json(const std::string& path) {
       p.cell = r.at("cell").get<std::size_t>();
       plan.runs.push_back(std::move(p));
     }
+    if (!closed) throw std::runtime_error(path + ": cut short (no closing line)");
   } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(path + ": not a plan.json: " + e.what());
+    throw std::runtime_error(path + ":" + std::to_string(line_no) +
+                             ": not a plan.json line: " + e.what());
   }
   return plan;
 }
