@@ -19,7 +19,9 @@ echo "== tests: default (Release)" >&2
 ctest --preset default -j "$jobs"
 echo "== tests: debug (ASan + UBSan, Eigen runtime no-malloc)" >&2
 # The fault tests (label faults) time how fast processes stop: Release only, like closed-loop.
-ctest --preset debug -j "$jobs" -LE "closed-loop|lint|vm|baseline|faults"
+# The campaign and slurm labels run hundreds of simulations through sftc-sil (8 min under the
+# sanitizers for the shard test alone); the campaign code's unit tests run here.
+ctest --preset debug -j "$jobs" -LE "closed-loop|lint|vm|baseline|faults|campaign|slurm"
 # Cross targets (tests/target): Cortex-M4F/M7 images under qemu-system-arm (golden vectors, costs,
 # no-heap proof, CAN port skeleton) and the firmware tests under qemu-aarch64. The golden vectors
 # come from the Release host tree built above.
