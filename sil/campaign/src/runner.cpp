@@ -146,10 +146,12 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
                      f.compare(f.size() - same_n.size(), same_n.size(), same_n) == 0))
       continue;
     ResultStore other(f);
-    for (auto& id : other.ids()) done.insert(std::move(id));
+    const std::set<std::string> ids = other.ids();
+    done.insert(ids.begin(), ids.end());
   }
   ResultStore store(own, true);
-  for (auto& id : store.ids()) done.insert(std::move(id));
+  const std::set<std::string> own_ids = store.ids();
+  done.insert(own_ids.begin(), own_ids.end());
 
   std::vector<std::size_t> cells;
   for (std::size_t c = 0; c < plan.cells.size(); ++c) {
