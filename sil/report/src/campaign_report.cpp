@@ -472,6 +472,7 @@ class Report {
           std::stable_sort(v.begin(), v.end(),
                            [](const auto& a, const auto& b) { return a.first < b.first; });
           std::vector<double> x;
+          x.reserve(v.size());
           for (const auto& e : v) x.push_back(e.first);
           rows << "| " << s << " | " << g.label() << " | " << metric << " | " << x.size() << " | "
                << num(quantile_sorted(x, 0.5)) << " | " << num(quantile_sorted(x, 0.05)) << " | "
