@@ -31,6 +31,9 @@ catch_discover_tests(sftc_closed_loop_tests PROPERTIES LABELS closed-loop)
 # Benchmark, reported not asserted (README "Measured"): build only.
 add_executable(sftc_bench_in_process bench/bench_in_process.cpp)
 target_link_libraries(sftc_bench_in_process PRIVATE sftc_experiment sftc_warnings)
+# The dead-corner goals on many unseen vehicles, with and without the bypass (issue 11): reported.
+add_executable(sftc_dead_corner_sweep bench/dead_corner_sweep.cpp)
+target_link_libraries(sftc_dead_corner_sweep PRIVATE sftc_experiment sftc_warnings)
 
 # All C++ follows the top-level .clang-format; clang-tidy runs on every translation unit with the
 # top-level .clang-tidy (firmware) or its host folder's (tools/lint.sh).

@@ -81,6 +81,9 @@ State Plant::derivative(const State& x, const Eigen::Vector4d& u, const Eigen::V
     dx[ix::pressure(i)] = -p.beta_per_s * pressure -
                           p.alpha_n_per_m5 * p.piston_area_m2 * (vs - vu) +
                           p.gamma_flow * valve_flow_term(pressure, xv) * xv;
+    if (options_.bypass.enabled && bypass_open_[c]) {
+      dx[ix::pressure(i)] -= p.alpha_n_per_m5 * options_.bypass.conductance_m3_per_s_pa * pressure;
+    }
     dx[ix::spool(i)] = (u[i] - xv) / p.spool_tau_s;
     const double body_force = actuator - suspension;
     force_sum += body_force;

@@ -106,6 +106,10 @@ int run(int argc, char** argv) {
                 "replace the scenario's road: TYPE[:CLASS][,key=value...] with the [road] keys, "
                 "e.g. iso8608:C, iso8608:D,speed_mps=30, bump,height_m=0.08,track=left, "
                 "profile,file=road.csv (any road but paper turns bump stops and tyre lift-off on)");
+  r->add_option("--bypass", run.bypass,
+                "a bypass valve per actuator (README \"The plant's bypass\"): on or off; default: "
+                "the scenario's plant.bypass, else off (the paper's car)")
+      ->check(CLI::IsMember({"on", "off"}));
   r->add_option("--bus", run.bus,
                 "run over CAN in lockstep: 'inproc' (in-memory bus, every signal through the DBC "
                 "codec), 'udp:PORT' (sftc-plant and sftc-ecu over the loopback transport) or a "

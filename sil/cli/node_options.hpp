@@ -45,6 +45,8 @@ struct NodeOptions {
   std::string sensors;
   CLI::Option* o_sensors = nullptr;
   std::string road;
+  std::string bypass;
+  CLI::Option* o_bypass = nullptr;
   CLI::Option* o_road = nullptr;
 
   void add_to(CLI::App& app) {
@@ -64,6 +66,7 @@ struct NodeOptions {
     o_sensors = app.add_option("--sensors", sensors,
                                "off or datasheet (sensor noise; default: the scenario's)");
     o_road = app.add_option("--road", road, "the road, as sftc-sil run --road");
+    o_bypass = app.add_option("--bypass", bypass, "on or off, as sftc-sil run --bypass");
   }
   /// Copies what was given into `run` (call after parsing).
   void finish() {
@@ -77,6 +80,7 @@ struct NodeOptions {
     if (*o_out) run.out_dir = out_dir;
     if (*o_sensors) run.sensors = sensors;
     if (*o_road) run.road = road;
+    if (*o_bypass) run.bypass = bypass;
   }
 };
 

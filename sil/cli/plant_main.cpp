@@ -140,7 +140,7 @@ int run(int argc, char** argv) {
         deadline_ns, last_heard_ns + static_cast<std::uint64_t>(peer_timeout_ms) * 1000000ULL);
     return hal::rt::wait_readable_spin_until_ns(fd, until, &g_stop) || g_stop != 0 ||
            hal::rt::monotonic_ns() < deadline_ns;
-  });
+  }, sil::PlantLink::kDefaultHoldCycles, e.scenario.plant.bypass.open_on_timeout);
   link_ptr = &link;
   sil::PlantRealtimeReport rt;
   const auto t0 = std::chrono::steady_clock::now();

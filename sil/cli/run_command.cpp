@@ -34,6 +34,7 @@ std::vector<std::string> child_args(const RunOptions& o, const Experiment& e) {
   for (const auto& s : o.sets) a.insert(a.end(), {"--set", s});
   if (o.sensors) a.insert(a.end(), {"--sensors", *o.sensors});
   if (o.road) a.insert(a.end(), {"--road", *o.road});
+  if (o.bypass) a.insert(a.end(), {"--bypass", *o.bypass});
   return a;
 }
 

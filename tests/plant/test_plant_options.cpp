@@ -199,3 +199,76 @@ TEST_CASE("Bump stop counts entries into contact per corner", "[plant][bump-stop
   plant.step(Eigen::Vector4d::Zero());
   CHECK(plant.bump_stop_contacts()[0] == 2);
 }
+
+// Property: an open bypass adds exactly −α·G_b·P to the pressure rate (the laminar orifice across
+// the piston) and nothing else; a closed one, or a bypass command to a plant without the option,
+// leaves every derivative bit-identical to the paper's plant.
+TEST_CASE("Bypass valve open leaks the load pressure through its conductance, closed changes nothing",
+          "[plant][bypass]") {
+  constexpr double kPressure_pa = 2e6;
+  State x = State::Zero();
+  for (int i = 0; i < 4; ++i) {
+    x[ix::pressure(i)] = kPressure_pa;
+    x[ix::wheel_velocity(i)] = 0.1;
+  }
+  const Eigen::Vector4d u = Eigen::Vector4d::Constant(1e-3);
+  const Plant paper(kNominalVehicle, flat());
+  PlantOptions with_bypass;
+  with_bypass.bypass.enabled = true;
+  Plant bypass(kNominalVehicle, flat(), with_bypass);
+  const State reference = paper.derivative(x, u, Eigen::Vector4d::Zero());
+  CHECK(bypass.derivative(x, u, Eigen::Vector4d::Zero()) == reference);  // fitted, closed
+
+  Plant ignoring(kNominalVehicle, flat());
+  ignoring.set_bypass_open({true, true, true, true});
+  CHECK(ignoring.derivative(x, u, Eigen::Vector4d::Zero()) == reference);  // no valve fitted
+
+  bypass.set_bypass_open({false, true, false, false});  // fl only
+  const State open = bypass.derivative(x, u, Eigen::Vector4d::Zero());
+  const double leak = kNominalVehicle.alpha_n_per_m5 * with_bypass.bypass.conductance_m3_per_s_pa *
+                      kPressure_pa;
+  for (int i = 0; i < 4; ++i) {
+    for (int k = 0; k < 4; ++k) {
+      const int j = 4 * i + k;
+      const double expected = (i == 1 && j == ix::pressure(1)) ? reference[j] - leak : reference[j];
+      CHECK(open[j] == Approx(expected).epsilon(1e-12));
+    }
+  }
+}
+
+// Property: with every bypass open and the spools closed the strut is a damper c_b = A_p²/G_b in
+// parallel with k_s and c_s: released from a heave offset, the symmetric car's body follows the
+// conventional car with dampers c_s + c_b to within 2 % of the offset over 2 s (the Maxwell
+// corner k_h/c_b ≈ 2.9 kHz is far above the body and wheel modes), and the RK4 step integrates the
+// bypass pole stably (finite, decayed).
+TEST_CASE("Bypass open makes the strut the conventional spring and damper plus c_b",
+          "[plant][bypass]") {
+  const VehicleParams v = symmetric_vehicle();
+  PlantOptions with_bypass;
+  with_bypass.bypass.enabled = true;
+  const double area = v.piston_area_m2;
+  const double c_b = area * area / with_bypass.bypass.conductance_m3_per_s_pa;
+  CHECK(c_b == Approx(280.6).epsilon(0.01));  // the documented value (plant.hpp)
+  VehicleParams conventional_equivalent = v;
+  for (std::size_t i = 0; i < 4; ++i) conventional_equivalent.damper_ns_per_m[i] += c_b;
+
+  // The same initial heave on both cars; compare the body's heave over 2 s.
+  constexpr double kHeave_m = 0.01;
+  Plant bypassed(v, flat(), with_bypass);
+  bypassed.set_bypass_open({true, true, true, true});
+  Plant reference(conventional_equivalent, flat(), conventional());
+  State x0 = State::Zero();
+  x0[ix::kHeave] = kHeave_m;
+  bypassed.set_state(x0);
+  reference.set_state(x0);
+  double worst = 0.0;
+  for (int n = 0; n < 20000; ++n) {
+    bypassed.step(Eigen::Vector4d::Zero());
+    reference.step(Eigen::Vector4d::Zero());
+    REQUIRE(bypassed.state().allFinite());
+    worst = std::max(worst, std::abs(bypassed.state()[ix::kHeave] - reference.state()[ix::kHeave]));
+  }
+  // The Maxwell spring adds a phase lag of order ω·c_b/k_h ≈ 3e-3 at the body mode: 2 % bound.
+  CHECK(worst <= 0.02 * kHeave_m);
+  CHECK(std::abs(bypassed.state()[ix::kHeave]) < 0.05 * kHeave_m);
+}

@@ -105,8 +105,12 @@ void EcuApp::run_cycle(std::uint32_t step, std::uint64_t now_us, hal::CanPort& p
     for (std::size_t i = 0; i < protocol::kCorners; ++i) {
       command.spool_cmd_m[i] = out.spool_cmd_m[static_cast<Eigen::Index>(i)];
     }
+    command.bypass_open = out.bypass_open;  // the corners the controller declared dead
   } else {
     controller_.reset();  // INIT or SAFE: spools closed, loops restart clean on recovery
+    // SAFE fails to passive: every bypass open, so the struts are springs and dampers, not locked
+    // (a car without bypass valves ignores the bits: its struts lock, the paper's passive car).
+    if (supervisor_.mode() == protocol::EcuMode::kSafe) command.bypass_open.fill(true);
   }
   // Status before the command: the plant stops waiting at the command, so it then has both on
   // every transport (lockstep determinism).

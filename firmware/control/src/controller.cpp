@@ -47,7 +47,12 @@ void Controller::reset() {
 
 BodyReference Controller::body_reference(const SensorSample& y) {
   if (!params_.faults.follow_dead_corner) return BodyReference{};  // level body (model.md §4.1)
-  return dead_corner_ref_.update(y.pose, y.pressure_pa, out_.effectiveness, params_.period_s);
+  // A bypassed corner is a conventional one, not rigid: nothing to follow.
+  Vec4 rigid_rho = out_.effectiveness;
+  for (std::size_t i = 0; i < kCorners; ++i) {
+    if (out_.bypass_open[i]) rigid_rho[static_cast<Eigen::Index>(i)] = Real(1);
+  }
+  return dead_corner_ref_.update(y.pose, y.pressure_pa, rigid_rho, params_.period_s);
 }
 
 Vec4 Controller::pressure_reference_pa(const Vec3& forces, const Vec4& pressure_pa) {
@@ -57,9 +62,14 @@ Vec4 Controller::pressure_reference_pa(const Vec3& forces, const Vec4& pressure_
   if (params_.faults.reallocate) {
     // A weak corner's force is whatever its locked strut transmits: count it as given and share the
     // rest among the corners in proportion to their effectiveness.
-    const Vec4 weakness = Vec4::Ones() - out_.effectiveness;
+    // A bypassed corner gives no actuator force, only its measured passive (bypass) force.
+    Vec4 rho = out_.effectiveness;
+    for (std::size_t i = 0; i < kCorners; ++i) {
+      if (out_.bypass_open[i]) rho[static_cast<Eigen::Index>(i)] = Real(0);
+    }
+    const Vec4 weakness = Vec4::Ones() - rho;
     demand -= w_ * (area * weakness.cwiseProduct(pressure_pa));
-    q = out_.effectiveness.cwiseMax(params_.faults.q_min);
+    q = rho.cwiseMax(params_.faults.q_min);
   }
   // The 3x3 inverse only when some corner is weak; healthy, W⁺ is a constant.
   const Mat43 w_plus = (q.array() == Real(1)).all() ? w_plus_all_healthy_
@@ -82,10 +92,13 @@ const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_u
     return out_;
   }
   if (params_.guards.reject_non_finite && !all_finite(y)) {
-    // A corrupt sample cannot be trusted for one period or for the loop memories built from it.
+    // A corrupt sample cannot be trusted for one period or for the loop memories built from it;
+    // a corner declared dead stays so (the bypass latch is not a loop memory).
+    const std::array<bool, kCorners> bypass = out_.bypass_open;
     reset();
     out_.time_us = now_us;
     out_.flags = kInputRejected;
+    out_.bypass_open = bypass;
     return out_;
   }
   const Real dt = params_.period_s;
@@ -108,11 +121,17 @@ const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_u
     s.meas_rate_mpa_per_s = meas_rate_[i].update(s.meas_mpa, dt);
     const SpoolCommand cmd = params_.kind == ControllerKind::kApidSmc ? apid_[i].step(s, dt, adapt)
                                                                       : pressure_smc_[i].step(s);
-    out_.spool_cmd_m[c] = cmd.spool_m;
-    if (cmd.saturated) out_.flags |= kSpoolSaturated;
+    out_.spool_cmd_m[c] = out_.bypass_open[i] ? Real(0) : cmd.spool_m;
+    if (cmd.saturated && !out_.bypass_open[i]) out_.flags |= kSpoolSaturated;
   }
   if (params_.faults.estimate_effectiveness) {
     out_.effectiveness = effectiveness_.update(ref_mpa - meas_mpa, dt);
+  }
+  if (params_.faults.bypass_dead_corner) {
+    for (std::size_t i = 0; i < kCorners; ++i) {
+      const bool dead = out_.effectiveness[static_cast<Eigen::Index>(i)] < params_.faults.bypass_below;
+      out_.bypass_open[i] = out_.bypass_open[i] || dead;
+    }
   }
   if (params_.guards.reject_non_finite &&
       !(out_.spool_cmd_m.allFinite() && out_.pressure_ref_pa.allFinite())) {

@@ -29,6 +29,8 @@ static_assert(signal_is(dbc::kSensors, dbc::sensor_signal::kPitchRate, "SNS_Pitc
 static_assert(signal_is(dbc::kSensors, dbc::sensor_signal::kRollRate, "SNS_RollRate"));
 static_assert(signal_is(dbc::kValveCommand, dbc::command_signal::kSpoolFr, "CMD_SpoolFr"));
 static_assert(signal_is(dbc::kValveCommand, dbc::command_signal::kSpoolFr + 3U, "CMD_SpoolRl"));
+static_assert(signal_is(dbc::kValveCommand, dbc::command_signal::kBypassFr, "CMD_BypassFr"));
+static_assert(signal_is(dbc::kValveCommand, dbc::command_signal::kBypassFr + 3U, "CMD_BypassRl"));
 static_assert(signal_is(dbc::kEcuStatus, dbc::status_signal::kMode, "STS_Mode"));
 static_assert(signal_is(dbc::kEcuStatus, dbc::status_signal::kFaultFlags, "STS_FaultFlags"));
 static_assert(signal_is(dbc::kEcuStatus, dbc::status_signal::kEffectivenessFr,
@@ -148,6 +150,9 @@ CodecStatus encode(const ValveCommandFrame& frame, std::uint8_t alive, std::uint
   for (std::size_t corner = 0; corner < kCorners; ++corner) {
     writer.physical(dbc::command_signal::kSpoolFr + corner, frame.spool_cmd_m[corner]);
   }
+  for (std::size_t corner = 0; corner < kCorners; ++corner) {
+    writer.integer(dbc::command_signal::kBypassFr + corner, frame.bypass_open[corner] ? 1 : 0);
+  }
   return writer.finish(alive);
 }
 
@@ -199,6 +204,9 @@ CodecStatus decode(const std::uint8_t* payload, std::size_t size_bytes, ValveCom
   Reader reader(dbc::kValveCommand, payload);
   for (std::size_t corner = 0; corner < kCorners; ++corner) {
     frame.spool_cmd_m[corner] = reader.physical(dbc::command_signal::kSpoolFr + corner);
+  }
+  for (std::size_t corner = 0; corner < kCorners; ++corner) {
+    frame.bypass_open[corner] = reader.integer(dbc::command_signal::kBypassFr + corner) != 0;
   }
   alive = reader.alive();
   return reader.status();

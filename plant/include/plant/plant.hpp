@@ -46,6 +46,28 @@ struct BumpStopOptions {
   double stiffness_n_per_m = 5e5;
 };
 
+/// A bypass valve per actuator: an orifice across the piston (chamber 1 <-> chamber 2), hardware
+/// the paper's car does not have. Open, it leaks the load pressure through a laminar conductance
+/// G_b: Ṗ gains −α·G_b·P (model.md §3's pressure equation with Q_b = G_b·P). The strut is then
+/// k_s ∥ c_s ∥ (k_h = αA_p² in series with c_b = A_p²/G_b): below the Maxwell corner k_h/c_b the
+/// actuator is a damper c_b, and the strut is the conventional car's spring and damper plus c_b.
+/// The default G_b is the largest conductance (the strut closest to the conventional one) the
+/// 0.1 ms RK4 step integrates stably on every uncertain vehicle: the bypass pole λ_b = α·G_b is
+/// 18 060 1/s, h·λ_b = 1.81 nominal and 2.17 at α + 20 % (RK4's real-axis limit is 2.785), so
+/// c_b = 281 N·s/m (28 % of the front c_s, 26 % of the rear), k_h/c_b = 18 000 rad/s = 2.9 kHz,
+/// ≈ 24 L/min at 1 MPa. Off: the paper's plant (no bypass, a command is ignored).
+struct BypassOptions {
+  bool enabled = false;
+  double conductance_m3_per_s_pa = 4.0e-10;  ///< G_b
+  /// The plant's own fallback when commands stop (held `hold` periods, then): true opens the
+  /// bypasses with the spools closed (a normally-open valve, de-energised); false closes the
+  /// spools only (the paper's car, the struts lock). Without a bypass both are closed spools.
+  bool open_on_timeout = true;
+};
+
+/// The bypass state of each corner (fr, fl, rr, rl): true = open.
+using BypassState = std::array<bool, 4>;
+
 /// Standard gravity: the static tyre loads.
 inline constexpr double kGravity_mps2 = 9.80665;
 
@@ -59,6 +81,7 @@ struct PlantOptions {
   /// The tyre cannot pull on the road: the total tyre force F_static + k_u·(z_r − z_u) is clipped
   /// at 0 (the wheel flies, loaded by its static share only). Off: the paper's linear tyre.
   bool tyre_lift_off = false;
+  BypassOptions bypass{};
 };
 
 /// Per-corner quantities of the current state (fr, fl, rr, rl), for the ride criteria.
@@ -79,6 +102,9 @@ class Plant {
                    const Eigen::Vector4d& road_m) const;
   /// One RK4 step from t_n to t_{n+1}; the road is evaluated at every stage time.
   void step(const Eigen::Vector4d& u_applied_m);
+  /// The bypass valves from now on (held until changed); ignored unless options().bypass.enabled.
+  void set_bypass_open(const BypassState& open) { bypass_open_ = open; }
+  const BypassState& bypass_open() const { return bypass_open_; }
 
   double time_s() const { return static_cast<double>(steps_) * options_.step_s; }
   std::int64_t steps() const { return steps_; }
@@ -108,6 +134,7 @@ class Plant {
   PlantOptions options_;
   State x_ = State::Zero();
   Eigen::Vector4d last_u_ = Eigen::Vector4d::Zero();
+  BypassState bypass_open_{};
   std::int64_t steps_ = 0;
   Eigen::Vector4d cached_road_ = Eigen::Vector4d::Zero();
   std::int64_t cached_road_step_ = -1;  ///< step index whose start time cached_road_ belongs to

@@ -41,8 +41,12 @@ class StepClock final : public hal::MonotonicClock {
 
 }  // namespace
 
-PlantLink::PlantLink(hal::CanPort& port, std::function<bool()> wait, std::uint32_t hold_cycles)
-    : port_(port), wait_(std::move(wait)), hold_cycles_(hold_cycles) {}
+PlantLink::PlantLink(hal::CanPort& port, std::function<bool()> wait, std::uint32_t hold_cycles,
+                     bool open_bypass_on_timeout)
+    : port_(port),
+      wait_(std::move(wait)),
+      hold_cycles_(hold_cycles),
+      open_bypass_on_timeout_(open_bypass_on_timeout) {}
 
 void PlantLink::on_frame(const hal::CanFrame& frame, std::uint8_t expected_alive,
                          bool& got_command) {
@@ -57,6 +61,7 @@ void PlantLink::on_frame(const hal::CanFrame& frame, std::uint8_t expected_alive
     if (alive != expected_alive) return;  // a late command of an earlier cycle
     for (int i = 0; i < 4; ++i)
       command_[i] = static_cast<double>(cmd.spool_cmd_m[static_cast<std::size_t>(i)]);
+    bypass_ = cmd.bypass_open;
     got_command = true;
   } else if (frame.id == protocol::dbc::kEcuStatus.can_id) {
     protocol::EcuStatusFrame status;
@@ -90,9 +95,13 @@ void PlantLink::operator()(const plant::Outputs& y, std::uint64_t /*t_us*/, Cont
     ++counters_.commands;
   } else {
     ++counters_.missing_commands;
-    if (++missed_ > hold_cycles_) command_.setZero();  // held too long: close the spools
+    if (++missed_ > hold_cycles_) {  // held too long: close the spools, open the bypasses
+      command_.setZero();
+      bypass_.fill(open_bypass_on_timeout_);
+    }
   }
   out.spool_cmd_m = command_;
+  out.bypass_open = bypass_;
   out.pressure_ref_pa.setConstant(std::numeric_limits<double>::quiet_NaN());  // not on the bus
   out.rho_hat = rho_hat_;
   ++step_;
@@ -120,7 +129,8 @@ RunResult run_lockstep_in_process(const RunConfig& config, std::ostream* log) {
     drain_recorder();
     return ran;
   };
-  PlantLink link(plant_port, run_ecu);
+  PlantLink link(plant_port, run_ecu, PlantLink::kDefaultHoldCycles,
+                 config.scenario.plant.bypass.open_on_timeout);
   RunResult result =
       run_loop(config, [&](const plant::Outputs& y, std::uint64_t t_us, ControlSample& out) {
         clock.set(t_us);

@@ -126,6 +126,7 @@ RunResult run_plant_realtime(const RunConfig& config, hal::CanPort& port,
   ControlSample control;
   control.pressure_ref_pa.setConstant(std::numeric_limits<double>::quiet_NaN());  // not on the bus
   Eigen::Vector4d pending = Eigen::Vector4d::Zero();
+  plant::BypassState pending_bypass{};
   std::uint64_t pending_arrival_ns = 0;
   bool has_pending = false;
   std::uint32_t missed = 0;
@@ -153,6 +154,7 @@ RunResult run_plant_realtime(const RunConfig& config, hal::CanPort& port,
         }
         for (int i = 0; i < 4; ++i)
           pending[i] = static_cast<double>(cmd.spool_cmd_m[static_cast<std::size_t>(i)]);
+        pending_bypass = cmd.bypass_open;
         // Kernel receive time on CLOCK_MONOTONIC [us]: when the command reached the actuator.
         // Of two commands in one period the later-received one wins (a ZOH valve driver).
         pending_arrival_ns = f.timestamp_us * 1000ULL;
@@ -185,7 +187,11 @@ RunResult run_plant_realtime(const RunConfig& config, hal::CanPort& port,
       missed = 0;
     } else {
       ++report.missing_commands;
-      if (++missed > o.hold_cycles) control.spool_cmd_m.setZero();  // held too long: close
+      if (++missed > o.hold_cycles) {  // held too long: the plant's own fallback
+        control.spool_cmd_m.setZero();
+        control.bypass_open.fill(sc.plant.bypass.open_on_timeout);
+        plant.set_bypass_open(control.bypass_open);
+      }
     }
     // [t_{k-1}, t_k]: the old command until the new one arrived, the new one after.
     const std::uint64_t interval_start_ns = deadline_ns - period_ns;
@@ -195,6 +201,8 @@ RunResult run_plant_realtime(const RunConfig& config, hal::CanPort& port,
       if (has_pending &&
           pending_arrival_ns <= interval_start_ns + static_cast<std::uint64_t>(j) * step_ns) {
         control.spool_cmd_m = pending;
+        control.bypass_open = pending_bypass;
+        plant.set_bypass_open(control.bypass_open);
         has_pending = false;
       }
       const Eigen::Vector4d rho = sc.faults.rho(t);
@@ -204,6 +212,8 @@ RunResult run_plant_realtime(const RunConfig& config, hal::CanPort& port,
     }
     if (has_pending) {  // arrived within the last RK4 step: it acts from t_k
       control.spool_cmd_m = pending;
+      control.bypass_open = pending_bypass;
+      plant.set_bypass_open(control.bypass_open);
       has_pending = false;
     }
     if (!plant.state().allFinite()) {

@@ -131,6 +131,11 @@ Experiment resolve_experiment(const RunOptions& o) {
     else
       throw UsageError("--sensors must be off or datasheet, got '" + *o.sensors + "'");
   }
+  if (o.bypass) {
+    if (*o.bypass != "on" && *o.bypass != "off")
+      throw UsageError("--bypass must be on or off, got '" + *o.bypass + "'");
+    scenario.plant.bypass.enabled = *o.bypass == "on";
+  }
   std::optional<std::uint64_t> road_seed;
   if (o.road) {
     try {

@@ -37,7 +37,7 @@ const std::map<std::string, std::vector<std::string>>& sections() {
       {"faults", {"fr", "fl", "rr", "rl", "preset"}},
       {"plant",
        {"step_s", "reverse_flow", "bump_stop", "travel_limit_m", "bump_stop_stiffness_n_per_m",
-        "tyre_lift_off"}},
+        "tyre_lift_off", "bypass", "bypass_conductance_m3_per_s_pa", "fallback"}},
   };
   return s;
 }
@@ -522,6 +522,21 @@ class Reader {
       }
       if (const auto* n = pl->get("tyre_lift_off"))
         sc.plant.tyre_lift_off = boolean("plant.tyre_lift_off", *n);
+      if (const auto* n = pl->get("bypass")) sc.plant.bypass.enabled = boolean("plant.bypass", *n);
+      if (const auto* n = pl->get("bypass_conductance_m3_per_s_pa")) {
+        // RK4 stability of the bypass pole α·G_b at the step (README "The plant's bypass").
+        const double limit = 2.2 / (kNominalVehicle.alpha_n_per_m5 * 1.2 * sc.plant.step_s);
+        sc.plant.bypass.conductance_m3_per_s_pa =
+            number("plant.bypass_conductance_m3_per_s_pa", *n, 0.0, limit, true,
+                   "a conductance in m^3/(s*Pa) in (0, " + show(limit) + "] at this step_s");
+      }
+      if (const auto* n = pl->get("fallback")) {
+        const std::string v = string("plant.fallback", *n, "\"open-bypass\" or \"close\"");
+        if (v != "open-bypass" && v != "close") {
+          fail(n->source(), "'plant.fallback' must be \"open-bypass\" or \"close\", got '" + v + "'");
+        }
+        sc.plant.bypass.open_on_timeout = v == "open-bypass";
+      }
     }
     if (const auto* n = root.get("gains")) gains(*n, sf);
     if (const auto* sens = section(root, "sensors")) sensors(*sens, sc.sensors);

@@ -64,6 +64,7 @@ RunResult run_in_process(const RunConfig& config) {
                     out.spool_cmd_m = o.spool_cmd_m.cast<double>();
                     out.pressure_ref_pa = o.pressure_ref_pa.cast<double>();
                     out.rho_hat = o.effectiveness.cast<double>();
+                    out.bypass_open = o.bypass_open;
                   });
 }
 
@@ -93,6 +94,7 @@ RunResult run_loop(const RunConfig& config, const ControlFn& control) {
     if (n % per_control == 0) {
       control(sensed ? sensors.measure(plant.outputs()) : plant.outputs(),
               static_cast<std::uint64_t>(std::llround(t * 1e6)), out);
+      plant.set_bypass_open(out.bypass_open);
     }
     const Eigen::Vector4d& spool_cmd = out.spool_cmd_m;
     const Eigen::Vector4d rho = sc.faults.rho(t);

@@ -143,6 +143,13 @@ bool spools_exactly_zero(const proto::ValveCommandFrame& c) {
   return true;
 }
 
+bool all_bypasses(const proto::ValveCommandFrame& c, bool open) {
+  for (const bool b : c.bypass_open) {
+    if (b != open) return false;
+  }
+  return true;
+}
+
 /// Runs `n` good cycles from `step` on; returns the next step.
 std::uint32_t run_good(Rig& rig, std::uint32_t step, std::uint32_t n) {
   for (std::uint32_t k = 0; k < n; ++k) rig.cycle(step++);
@@ -185,9 +192,11 @@ TEST_CASE("ECU on good frames is ACTIVE, commands every cycle and reports every 
 }
 
 // Property: corrupted SENSORS frames are each counted as bad CRC; the ECU holds for 3 cycles
-// (ACTIVE), is DEGRADED from the 4th, SAFE after 3 + 50 with the spools commanded exactly 0 and
-// ECU_STATUS reporting SAFE with the bad-CRC flag; 10 accepted cycles bring it back to ACTIVE.
-TEST_CASE("ECU degrades on corrupted sensor frames, goes SAFE with closed spools, recovers",
+// (ACTIVE), is DEGRADED from the 4th, SAFE after 3 + 50 with the spools commanded exactly 0, every
+// bypass commanded open (fail to passive) and ECU_STATUS reporting SAFE with the bad-CRC flag; the
+// bypasses stay closed before SAFE and again once 10 accepted cycles bring it back to ACTIVE.
+TEST_CASE("ECU degrades on corrupted sensor frames, goes SAFE with closed spools and open bypasses, "
+          "recovers",
           "[ecu_app]") {
   Rig rig;
   std::uint32_t step = run_good(rig, 0, 1);  // step 0 ends INIT
@@ -203,10 +212,12 @@ TEST_CASE("ECU degrades on corrupted sensor frames, goes SAFE with closed spools
     } else if (bad < kSafeAfter) {
       CHECK(rig.ecu().mode() == EcuMode::kDegraded);
       degraded_commanded = degraded_commanded || (r.got_command && !spools_exactly_zero(r.command));
+      if (r.got_command) CHECK(all_bypasses(r.command, false));
     } else {
       CHECK(rig.ecu().mode() == EcuMode::kSafe);
       REQUIRE(r.got_command);
       CHECK(spools_exactly_zero(r.command));
+      CHECK(all_bypasses(r.command, true));
     }
     if (r.got_status && rig.ecu().mode() == EcuMode::kSafe) {
       saw_safe_status = true;
@@ -230,6 +241,7 @@ TEST_CASE("ECU degrades on corrupted sensor frames, goes SAFE with closed spools
   const CycleResult r = rig.cycle(step++);
   CHECK(rig.ecu().mode() == EcuMode::kActive);
   CHECK(r.got_command);
+  CHECK(all_bypasses(r.command, false));
 }
 
 // Property: after an outage of any length the first intact SENSORS frame is accepted (the E2E

@@ -155,6 +155,35 @@ TEST_CASE(
   }
 }
 
+TEST_CASE("valve command frame carries each corner's bypass bit on its own, spools unchanged") {
+  // Property: every one of the 16 bypass patterns decodes to itself, next to full-scale spools
+  // that decode as they do without bypass bits (the bits share no raw field with the spools).
+  const std::array<float, 4> spools{0.01F, -0.01F, 0.02F, -0.02F};
+  proto::ValveCommandFrame plain;
+  plain.spool_cmd_m = spools;
+  std::uint8_t plain_payload[dbc::kValveCommand.length_bytes] = {};
+  REQUIRE(proto::encode(plain, 5, plain_payload) == CodecStatus::kOk);
+  proto::ValveCommandFrame plain_decoded;
+  std::uint8_t alive = 0;
+  REQUIRE(proto::decode(plain_payload, sizeof plain_payload, plain_decoded, alive) ==
+          CodecStatus::kOk);
+  for (unsigned pattern = 0; pattern < 16U; ++pattern) {
+    proto::ValveCommandFrame command;
+    command.spool_cmd_m = spools;
+    for (std::size_t corner = 0; corner < proto::kCorners; ++corner) {
+      command.bypass_open[corner] = ((pattern >> corner) & 1U) != 0U;
+    }
+    std::uint8_t payload[dbc::kValveCommand.length_bytes] = {};
+    REQUIRE(proto::encode(command, 5, payload) == CodecStatus::kOk);
+    proto::ValveCommandFrame decoded;
+    REQUIRE(proto::decode(payload, sizeof payload, decoded, alive) == CodecStatus::kOk);
+    CHECK(decoded.bypass_open == command.bypass_open);
+    CHECK(decoded.spool_cmd_m == plain_decoded.spool_cmd_m);
+    // Bits 64..67 in byte 8, low nibble.
+    CHECK(payload[8] == pattern);
+  }
+}
+
 TEST_CASE("sync frame round-trips the step counter exactly over its full range") {
   // Property: 0, 1 and 2^32 − 1 survive unchanged (no float on the way).
   for (const std::uint32_t step : {0U, 1U, 123456789U, 4294967295U}) {
@@ -227,8 +256,8 @@ TEST_CASE("decode rejects a payload of the wrong length") {
 }
 
 TEST_CASE("encode sends unused bits as zero") {
-  // Property: the status frame's last byte and the sync frame's bits 12..15 carry no signal and
-  // are 0, so a frame's bytes depend only on its values (deterministic logs).
+  // Property: the status frame's last byte, the sync frame's bits 12..15 and the valve command's
+  // bits 68..95 carry no signal and are 0, so a frame's bytes depend only on its values (deterministic logs).
   proto::EcuStatusFrame status;
   status.fault_flags = 0xFFFFU;
   status.rejected_frames = 0xFFFFU;
@@ -240,6 +269,16 @@ TEST_CASE("encode sends unused bits as zero") {
   for (auto& byte : sync) byte = 0xAAU;
   REQUIRE(proto::encode(proto::SyncFrame{0xFFFFFFFFU}, 15, sync) == CodecStatus::kOk);
   CHECK((sync[1] & 0xF0U) == 0U);
+  // The valve command's bits 68..95 (after the bypass bits) carry nothing either.
+  proto::ValveCommandFrame command;
+  command.bypass_open = {true, true, true, true};
+  std::uint8_t valve[dbc::kValveCommand.length_bytes];
+  for (auto& byte : valve) byte = 0xAAU;
+  REQUIRE(proto::encode(command, 15, valve) == CodecStatus::kOk);
+  CHECK(valve[8] == 0x0FU);
+  CHECK(valve[9] == 0U);
+  CHECK(valve[10] == 0U);
+  CHECK(valve[11] == 0U);
 }
 
 TEST_CASE("encode into a larger CAN buffer fills only the frame and refuses a short one") {

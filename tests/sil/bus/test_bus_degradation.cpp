@@ -32,6 +32,7 @@ struct BusRun {
   int exit_code = -1;
   std::vector<Status> status;
   std::vector<std::pair<double, std::array<float, 4>>> commands;  ///< time, spool [m]
+  std::vector<std::array<bool, 4>> bypasses;  ///< each command's bypass bits (same order)
   sil::Trace trace;
   double max_heave_m = 0;
 };
@@ -76,6 +77,7 @@ BusRun run_with(const std::vector<std::string>& faults, double duration_s = 2.0)
       if (protocol::decode(lf.frame.data.data(), lf.frame.len, c, alive) ==
           protocol::CodecStatus::kOk) {
         r.commands.emplace_back(t, c.spool_cmd_m);
+        r.bypasses.push_back(c.bypass_open);
       }
     }
   }
@@ -128,7 +130,9 @@ TEST_CASE("A sensor gap within the hold budget keeps the ECU ACTIVE", "[bus][deg
 
 TEST_CASE("A long sensor gap goes DEGRADED, then SAFE with closed valves, then back to ACTIVE",
           "[bus][degradation][vm]") {
-  // Property: 80 missing frames: ACTIVE → DEGRADED → SAFE (commands 0) → ACTIVE after M good ones.
+  // Property: 80 missing frames: ACTIVE → DEGRADED → SAFE (spools 0, every bypass commanded open:
+  // a car that has them fails to passive, this one ignores the bits) → ACTIVE after M good ones,
+  // with the bypasses closed again.
   const BusRun r = run_with({"drop:sensors@600-679"});
   REQUIRE(r.exit_code == 0);
   const auto seq = mode_sequence(r);
@@ -148,13 +152,17 @@ TEST_CASE("A long sensor gap goes DEGRADED, then SAFE with closed valves, then b
   }
   REQUIRE(safe_from >= 0);
   int checked = 0;
-  for (const auto& [t, spool] : r.commands) {
+  for (std::size_t k = 0; k < r.commands.size(); ++k) {
+    const auto& [t, spool] = r.commands[k];
     if (t > safe_from && t < safe_to) {
       for (float u : spool) REQUIRE(u == 0.0F);
+      for (bool open : r.bypasses[k]) REQUIRE(open);
       ++checked;
     }
   }
   CHECK(checked > 0);
+  REQUIRE_FALSE(r.bypasses.empty());
+  for (bool open : r.bypasses.back()) CHECK_FALSE(open);  // ACTIVE again
   CHECK(r.max_heave_m < kBodyBound_m);
 }
 

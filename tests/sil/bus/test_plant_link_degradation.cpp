@@ -1,5 +1,6 @@
 // The plant's lockstep side (bus/plant_link.hpp) when the ECU stops answering: the last command is
-// held for hold_cycles missing periods, then the spools close; late commands are not applied.
+// held for hold_cycles missing periods, then the spools close and the bypasses open (or, with the
+// fallback set to close, stay closed); late commands are not applied.
 #include <catch2/catch.hpp>
 
 #include <cstdint>
@@ -18,7 +19,8 @@ namespace dbc = protocol::dbc;
 constexpr std::uint32_t kHoldCycles = 3;      // PlantLink default
 constexpr std::uint32_t kAnsweredCycles = 5;  // K: the ECU answers steps 0 .. K-1
 constexpr std::uint32_t kSilentCycles = 8;
-const protocol::ValveCommandFrame kCommand{{0.001F, -0.002F, 0.0005F, 0.003F}};
+const protocol::ValveCommandFrame kCommand{{0.001F, -0.002F, 0.0005F, 0.003F},
+                                           {false, true, false, false}};
 const protocol::ValveCommandFrame kLateCommand{{-0.004F, 0.004F, -0.001F, 0.002F}};
 
 class FixedClock final : public hal::MonotonicClock {
@@ -86,10 +88,16 @@ class FakeEcu {
 
 }  // namespace
 
-// Property: the commanded spools are applied while the ECU answers, held for exactly 3 periods
-// without a command, and exactly 0 from the 4th; every silent period counts as missing.
-TEST_CASE("PlantLink holds the last command for 3 missing cycles, then closes the spools",
+// Property: the commanded spools and bypasses are applied while the ECU answers, held for exactly
+// 3 periods without a command; from the 4th the spools are exactly 0 and every bypass is open
+// (the default fallback) or every bypass closed (fallback "close": hold-then-close, the locked
+// struts); every silent period counts as missing.
+TEST_CASE("PlantLink holds the last command for 3 missing cycles, then closes the spools and "
+          "opens the bypasses, or closes them too",
           "[bus][degradation]") {
+  const bool open_on_timeout = GENERATE(true, false);
+  const plant::BypassState fallback{open_on_timeout, open_on_timeout, open_on_timeout,
+                                    open_on_timeout};
   FixedClock clock;
   hal::InMemoryBus bus(clock);
   hal::CanPort& plant_port = *bus.attach(false);
@@ -97,7 +105,7 @@ TEST_CASE("PlantLink holds the last command for 3 missing cycles, then closes th
   FakeEcu ecu(ecu_port, [](std::uint32_t step) {
     return step < kAnsweredCycles ? Answer::kOnTime : Answer::kNone;
   });
-  sil::PlantLink link(plant_port, [&ecu] { return ecu(); });
+  sil::PlantLink link(plant_port, [&ecu] { return ecu(); }, kHoldCycles, open_on_timeout);
   const Eigen::Vector4d commanded = on_the_bus(kCommand);
   const plant::Outputs y = plant::Outputs::Zero();
 
@@ -106,8 +114,10 @@ TEST_CASE("PlantLink holds the last command for 3 missing cycles, then closes th
     link(y, std::uint64_t{step} * 1000U, out);
     if (step < kAnsweredCycles + kHoldCycles) {
       CHECK(out.spool_cmd_m == commanded);
+      CHECK(out.bypass_open == kCommand.bypass_open);
     } else {
       CHECK(out.spool_cmd_m == Eigen::Vector4d::Zero());
+      CHECK(out.bypass_open == fallback);
     }
     const std::uint32_t missing = step < kAnsweredCycles ? 0U : step - kAnsweredCycles + 1U;
     CHECK(link.counters().missing_commands == missing);

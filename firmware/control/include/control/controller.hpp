@@ -2,6 +2,7 @@
 // The firmware core: one step() per control period from the measured outputs y to four spool
 // commands. Chassis SMC → W⁺ allocation → pressure loop per corner (APID, or the baseline SMC).
 // Allocation-free: fixed-size Eigen only, no heap, no exceptions.
+#include <array>
 #include <cstdint>
 
 #include "control/adaptive_pid.hpp"
@@ -34,6 +35,8 @@ struct ControlOutput {
   Vec3 body_ref = Vec3::Zero();       ///< x_d = (z_d, θ_d, φ_d)
   std::uint64_t time_us = 0;
   std::uint8_t flags = 0;
+  /// Corners declared dead with their bypass opened (faults.bypass_dead_corner), latched.
+  std::array<bool, kCorners> bypass_open{};
 };
 
 class Controller {

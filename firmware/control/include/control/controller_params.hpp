@@ -85,6 +85,13 @@ struct FaultHandling {
   /// Blend the chassis SMC from its nominal gains to `smc_fault` by 1 − min ρ̂: a stiffer body loop
   /// against a locked corner, the smooth one (no 1 kHz roll limit cycle) when healthy.
   bool schedule_smc_gains = true;
+  /// The car has a bypass valve per actuator (plant.bypass): a corner whose ρ̂ falls below
+  /// `bypass_below` is declared dead, its bypass opened and latched until reset(). It is then a
+  /// conventional corner (spring, damper and the bypass damping), not a locked one: its spool is
+  /// closed, it gets no share of the demand and its measured force counts as given, and the body
+  /// does not follow it (the follow reference is for a rigid corner).
+  bool bypass_dead_corner = false;
+  Real bypass_below = to_real(0.5);
 };
 
 struct ControllerParams {

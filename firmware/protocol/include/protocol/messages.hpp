@@ -50,6 +50,7 @@ struct SensorFrame {
 
 struct ValveCommandFrame {
   std::array<float, kCorners> spool_cmd_m{};  ///< spool position commands [m]
+  std::array<bool, kCorners> bypass_open{};   ///< bypass valve across the piston: true = open
 };
 
 struct EcuStatusFrame {

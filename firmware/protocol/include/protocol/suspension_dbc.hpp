@@ -50,13 +50,17 @@ inline constexpr std::array<SignalDescriptor, 12> kSensorSignals{{
     {"SNS_RollRate", 172, 19, kLe, true, 6.25e-6, 0.0, -1.5, 1.5, "rad/s"},
 }};
 
-inline constexpr std::array<SignalDescriptor, 6> kValveCommandSignals{{
+inline constexpr std::array<SignalDescriptor, 10> kValveCommandSignals{{
     {"CMD_Crc", 0, 8, kLe, false, 1.0, 0.0, 0.0, 255.0, ""},
     {"CMD_AliveCounter", 8, 4, kLe, false, 1.0, 0.0, 0.0, 15.0, ""},
     {"CMD_SpoolFr", 12, 13, kLe, true, 5.0e-6, 0.0, -0.02, 0.02, "m"},
     {"CMD_SpoolFl", 25, 13, kLe, true, 5.0e-6, 0.0, -0.02, 0.02, "m"},
     {"CMD_SpoolRr", 38, 13, kLe, true, 5.0e-6, 0.0, -0.02, 0.02, "m"},
     {"CMD_SpoolRl", 51, 13, kLe, true, 5.0e-6, 0.0, -0.02, 0.02, "m"},
+    {"CMD_BypassFr", 64, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, ""},
+    {"CMD_BypassFl", 65, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, ""},
+    {"CMD_BypassRr", 66, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, ""},
+    {"CMD_BypassRl", 67, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, ""},
 }};
 
 inline constexpr std::array<SignalDescriptor, 9> kEcuStatusSignals{{
@@ -77,7 +81,7 @@ inline constexpr FrameDescriptor kSensors{
     "SENSORS", 0x100U, 24U, 1U, 0x1100U, true, kSensorSignals.data(), kSensorSignals.size()};
 inline constexpr FrameDescriptor kValveCommand{"VALVE_CMD",
                                                0x110U,
-                                               8U,
+                                               12U,
                                                1U,
                                                0x1110U,
                                                true,
@@ -109,8 +113,9 @@ constexpr std::size_t kPitchRate = 10;
 constexpr std::size_t kRollRate = 11;
 }  // namespace sensor_signal
 namespace command_signal {
-constexpr std::size_t kSpoolFr = 2;  ///< then Fl, Rr, Rl
-}
+constexpr std::size_t kSpoolFr = 2;   ///< then Fl, Rr, Rl
+constexpr std::size_t kBypassFr = 6;  ///< then Fl, Rr, Rl
+}  // namespace command_signal
 namespace status_signal {
 constexpr std::size_t kMode = 2;
 constexpr std::size_t kFaultFlags = 3;

@@ -2,7 +2,8 @@
 // The plant's side of the bus in lockstep: each control period it publishes y(t_k) as SENSORS and
 // then SYNC(k), waits for that cycle's VALVE_CMD (alive counter = k mod 16), and returns the
 // command to apply. A missing command: the last one is held for `hold_cycles`, then the spools
-// close.
+// close and, by default, the bypass valves open (a plant without them ignores that); with
+// `open_bypass_on_timeout` false the bypasses close too (hold-then-close, the locked struts).
 #include <cstdint>
 #include <functional>
 
@@ -26,7 +27,9 @@ class PlantLink {
  public:
   /// `wait` is called while no command has arrived; it returns false when the wait is over
   /// (in process: the ECU is driven right there; across processes: poll with a timeout).
-  PlantLink(hal::CanPort& port, std::function<bool()> wait, std::uint32_t hold_cycles = 3);
+  static constexpr std::uint32_t kDefaultHoldCycles = 3;
+  PlantLink(hal::CanPort& port, std::function<bool()> wait,
+            std::uint32_t hold_cycles = kDefaultHoldCycles, bool open_bypass_on_timeout = true);
 
   void operator()(const plant::Outputs& y, std::uint64_t t_us, ControlSample& out);
   const PlantLinkCounters& counters() const { return counters_; }
@@ -38,9 +41,11 @@ class PlantLink {
   hal::CanPort& port_;
   std::function<bool()> wait_;
   std::uint32_t hold_cycles_;
+  bool open_bypass_on_timeout_;
   std::uint32_t step_ = 0;
   std::uint32_t missed_ = 0;
   Eigen::Vector4d command_ = Eigen::Vector4d::Zero();
+  plant::BypassState bypass_{};
   Eigen::Vector4d rho_hat_ = Eigen::Vector4d::Ones();
   PlantLinkCounters counters_{};
 };

@@ -32,6 +32,7 @@ struct RunOptions {
   std::string mode = "lockstep";       ///< or "realtime" (bus processes on the wall clock)
   std::optional<std::string> sensors;  ///< "off" or "datasheet": replaces the scenario's [sensors]
   std::optional<std::string> road;  ///< --road SPEC: replaces the scenario's road (parse_road_spec)
+  std::optional<std::string> bypass;  ///< --bypass on|off: replaces the scenario's plant.bypass
   std::vector<std::string> inject;  ///< fault rules for sftc-can-proxy between plant and ECU
   std::optional<std::string> bus;   ///< none: the direct in-process run; "inproc": lockstep over
                                     ///< the in-memory CAN bus through the codec

@@ -44,6 +44,7 @@ struct ControlSample {
   Eigen::Vector4d spool_cmd_m = Eigen::Vector4d::Zero();
   Eigen::Vector4d pressure_ref_pa = Eigen::Vector4d::Zero();  ///< NaN where not observable
   Eigen::Vector4d rho_hat = Eigen::Vector4d::Ones();
+  plant::BypassState bypass_open{};  ///< bypass valve commands (a plant without them ignores them)
 };
 /// y(t_k) and t_k [us] in, this period's command out; called once per control period.
 using ControlFn =
