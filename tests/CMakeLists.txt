@@ -34,6 +34,9 @@ target_link_libraries(sftc_bench_in_process PRIVATE sftc_experiment sftc_warning
 # The dead-corner goals on many unseen vehicles, with and without the bypass (issue 11): reported.
 add_executable(sftc_dead_corner_sweep bench/dead_corner_sweep.cpp)
 target_link_libraries(sftc_dead_corner_sweep PRIVATE sftc_experiment sftc_warnings)
+# The SAFE state on every built-in road through the real ECU app (issue 11): reported.
+add_executable(sftc_safe_roads bench/safe_roads.cpp)
+target_link_libraries(sftc_safe_roads PRIVATE sftc_bus sftc_warnings)
 
 # All C++ follows the top-level .clang-format; clang-tidy runs on every translation unit with the
 # top-level .clang-tidy (firmware) or its host folder's (tools/lint.sh).

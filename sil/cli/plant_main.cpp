@@ -123,24 +123,27 @@ int run(int argc, char** argv) {
   std::uint32_t waiting_step = 0xFFFFFFFFU;
   std::uint64_t deadline_ns = 0, last_heard_ns = hal::rt::monotonic_ns(), heard = 0;
   sil::PlantLink* link_ptr = nullptr;
-  sil::PlantLink link(*port, [&] {
-    const std::uint64_t now = hal::rt::monotonic_ns();
-    if (link_ptr->counters().frames_heard != heard) {
-      heard = link_ptr->counters().frames_heard;
-      last_heard_ns = now;
-    }
-    if (g_stop != 0) throw Stopped{};
-    if (now - last_heard_ns >= static_cast<std::uint64_t>(peer_timeout_ms) * 1000000ULL)
-      throw PeerLost{};
-    if (link_ptr->step() != waiting_step) {
-      waiting_step = link_ptr->step();
-      deadline_ns = now + static_cast<std::uint64_t>(timeout_ms) * 1000000ULL;
-    }
-    const std::uint64_t until = std::min<std::uint64_t>(
-        deadline_ns, last_heard_ns + static_cast<std::uint64_t>(peer_timeout_ms) * 1000000ULL);
-    return hal::rt::wait_readable_spin_until_ns(fd, until, &g_stop) || g_stop != 0 ||
-           hal::rt::monotonic_ns() < deadline_ns;
-  }, sil::PlantLink::kDefaultHoldCycles, e.scenario.plant.bypass.open_on_timeout);
+  sil::PlantLink link(
+      *port,
+      [&] {
+        const std::uint64_t now = hal::rt::monotonic_ns();
+        if (link_ptr->counters().frames_heard != heard) {
+          heard = link_ptr->counters().frames_heard;
+          last_heard_ns = now;
+        }
+        if (g_stop != 0) throw Stopped{};
+        if (now - last_heard_ns >= static_cast<std::uint64_t>(peer_timeout_ms) * 1000000ULL)
+          throw PeerLost{};
+        if (link_ptr->step() != waiting_step) {
+          waiting_step = link_ptr->step();
+          deadline_ns = now + static_cast<std::uint64_t>(timeout_ms) * 1000000ULL;
+        }
+        const std::uint64_t until = std::min<std::uint64_t>(
+            deadline_ns, last_heard_ns + static_cast<std::uint64_t>(peer_timeout_ms) * 1000000ULL);
+        return hal::rt::wait_readable_spin_until_ns(fd, until, &g_stop) || g_stop != 0 ||
+               hal::rt::monotonic_ns() < deadline_ns;
+      },
+      sil::PlantLink::kDefaultHoldCycles, e.scenario.plant.bypass.open_on_timeout);
   link_ptr = &link;
   sil::PlantRealtimeReport rt;
   const auto t0 = std::chrono::steady_clock::now();

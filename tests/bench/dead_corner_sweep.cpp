@@ -31,9 +31,8 @@ constexpr double kHeaveMax = 0.5;
 struct Ratios {
   std::array<double, 6> r{};  // heave, pitch, roll, acc z, acc θ, acc φ
   bool pass() const {
-    return r[0] <= kHeaveMax && std::all_of(r.begin() + 1, r.end(), [](double v) {
-             return v <= 1.0;
-           });
+    return r[0] <= kHeaveMax &&
+           std::all_of(r.begin() + 1, r.end(), [](double v) { return v <= 1.0; });
   }
 };
 
@@ -68,10 +67,11 @@ struct Tally {
     for (std::size_t i = 0; i < 6; ++i) worst[i] = std::max(worst[i], x.r[i]);
   }
   void print(const char* name) const {
-    std::printf("%-10s pass %d / %d (%.2f %%); pitch and roll <= 0.6 on %d; worst heave %.3f pitch "
-                "%.3f roll %.3f acc z %.3f acc pitch %.3f acc roll %.3f\n",
-                name, pass, runs, runs ? 100.0 * pass / runs : 0.0, pitch_roll_06, worst[0],
-                worst[1], worst[2], worst[3], worst[4], worst[5]);
+    std::printf(
+        "%-10s pass %d / %d (%.2f %%); pitch and roll <= 0.6 on %d; worst heave %.3f pitch "
+        "%.3f roll %.3f acc z %.3f acc pitch %.3f acc roll %.3f\n",
+        name, pass, runs, runs ? 100.0 * pass / runs : 0.0, pitch_roll_06, worst[0], worst[1],
+        worst[2], worst[3], worst[4], worst[5]);
     for (const auto& f : failures) std::printf("  fail %s\n", f.c_str());
   }
 };
@@ -109,9 +109,9 @@ int main(int argc, char** argv) {
       const Ratios b = ratios(metrics_of(sc, bypass_hw, seed), p);
       const auto what = [&](const Ratios& x) {
         char buf[200];
-        std::snprintf(buf, sizeof buf, "%s seed %llu: %.3f %.3f %.3f %.3f %.3f %.3f",
-                      kScenarios[c], static_cast<unsigned long long>(seed), x.r[0], x.r[1],
-                      x.r[2], x.r[3], x.r[4], x.r[5]);
+        std::snprintf(buf, sizeof buf, "%s seed %llu: %.3f %.3f %.3f %.3f %.3f %.3f", kScenarios[c],
+                      static_cast<unsigned long long>(seed), x.r[0], x.r[1], x.r[2], x.r[3], x.r[4],
+                      x.r[5]);
         return std::string(buf);
       };
       const std::lock_guard<std::mutex> lock(mutex);
@@ -122,10 +122,11 @@ int main(int argc, char** argv) {
   std::vector<std::thread> threads;
   for (int j = 0; j < std::max(1, jobs); ++j) threads.emplace_back(worker);
   for (auto& t : threads) t.join();
-  std::printf("dead corner, %s, seeds %llu-%llu, 4 corners (ratios: heave pitch roll acc z acc "
-              "pitch acc roll, RMS over the locked passive car)\n",
-              controller.c_str(), static_cast<unsigned long long>(first),
-              static_cast<unsigned long long>(last));
+  std::printf(
+      "dead corner, %s, seeds %llu-%llu, 4 corners (ratios: heave pitch roll acc z acc "
+      "pitch acc roll, RMS over the locked passive car)\n",
+      controller.c_str(), static_cast<unsigned long long>(first),
+      static_cast<unsigned long long>(last));
   without.print("no bypass");
   with.print("bypass");
   return 0;

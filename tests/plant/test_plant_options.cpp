@@ -203,8 +203,9 @@ TEST_CASE("Bump stop counts entries into contact per corner", "[plant][bump-stop
 // Property: an open bypass adds exactly −α·G_b·P to the pressure rate (the laminar orifice across
 // the piston) and nothing else; a closed one, or a bypass command to a plant without the option,
 // leaves every derivative bit-identical to the paper's plant.
-TEST_CASE("Bypass valve open leaks the load pressure through its conductance, closed changes nothing",
-          "[plant][bypass]") {
+TEST_CASE(
+    "Bypass valve open leaks the load pressure through its conductance, closed changes nothing",
+    "[plant][bypass]") {
   constexpr double kPressure_pa = 2e6;
   State x = State::Zero();
   for (int i = 0; i < 4; ++i) {
@@ -225,8 +226,8 @@ TEST_CASE("Bypass valve open leaks the load pressure through its conductance, cl
 
   bypass.set_bypass_open({false, true, false, false});  // fl only
   const State open = bypass.derivative(x, u, Eigen::Vector4d::Zero());
-  const double leak = kNominalVehicle.alpha_n_per_m5 * with_bypass.bypass.conductance_m3_per_s_pa *
-                      kPressure_pa;
+  const double leak =
+      kNominalVehicle.alpha_n_per_m5 * with_bypass.bypass.conductance_m3_per_s_pa * kPressure_pa;
   for (int i = 0; i < 4; ++i) {
     for (int k = 0; k < 4; ++k) {
       const int j = 4 * i + k;

@@ -129,7 +129,8 @@ const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_u
   }
   if (params_.faults.bypass_dead_corner) {
     for (std::size_t i = 0; i < kCorners; ++i) {
-      const bool dead = out_.effectiveness[static_cast<Eigen::Index>(i)] < params_.faults.bypass_below;
+      const bool dead =
+          out_.effectiveness[static_cast<Eigen::Index>(i)] < params_.faults.bypass_below;
       out_.bypass_open[i] = out_.bypass_open[i] || dead;
     }
   }

@@ -68,7 +68,8 @@ Experiment make_experiment(const Scenario& scenario, const std::string& variant,
   ParamOverrides with_hardware;
   // The ECU is configured for the car it runs on: with bypass valves it opens a dead corner's
   // (an explicit faults.bypass_dead_corner override still wins, it comes later).
-  if (scenario.plant.bypass.enabled) with_hardware.emplace_back("faults.bypass_dead_corner", "true");
+  if (scenario.plant.bypass.enabled)
+    with_hardware.emplace_back("faults.bypass_dead_corner", "true");
   with_hardware.insert(with_hardware.end(), overrides.begin(), overrides.end());
   e.params = make_controller_params(variant, tau_s, e.period_s, with_hardware);
   return e;

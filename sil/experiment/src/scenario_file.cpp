@@ -533,7 +533,8 @@ class Reader {
       if (const auto* n = pl->get("fallback")) {
         const std::string v = string("plant.fallback", *n, "\"open-bypass\" or \"close\"");
         if (v != "open-bypass" && v != "close") {
-          fail(n->source(), "'plant.fallback' must be \"open-bypass\" or \"close\", got '" + v + "'");
+          fail(n->source(),
+               "'plant.fallback' must be \"open-bypass\" or \"close\", got '" + v + "'");
         }
         sc.plant.bypass.open_on_timeout = v == "open-bypass";
       }

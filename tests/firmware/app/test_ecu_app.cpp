@@ -195,9 +195,10 @@ TEST_CASE("ECU on good frames is ACTIVE, commands every cycle and reports every 
 // (ACTIVE), is DEGRADED from the 4th, SAFE after 3 + 50 with the spools commanded exactly 0, every
 // bypass commanded open (fail to passive) and ECU_STATUS reporting SAFE with the bad-CRC flag; the
 // bypasses stay closed before SAFE and again once 10 accepted cycles bring it back to ACTIVE.
-TEST_CASE("ECU degrades on corrupted sensor frames, goes SAFE with closed spools and open bypasses, "
-          "recovers",
-          "[ecu_app]") {
+TEST_CASE(
+    "ECU degrades on corrupted sensor frames, goes SAFE with closed spools and open bypasses, "
+    "recovers",
+    "[ecu_app]") {
   Rig rig;
   std::uint32_t step = run_good(rig, 0, 1);  // step 0 ends INIT
   REQUIRE(rig.ecu().mode() == EcuMode::kActive);

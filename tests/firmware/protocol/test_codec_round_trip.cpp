@@ -257,7 +257,8 @@ TEST_CASE("decode rejects a payload of the wrong length") {
 
 TEST_CASE("encode sends unused bits as zero") {
   // Property: the status frame's last byte, the sync frame's bits 12..15 and the valve command's
-  // bits 68..95 carry no signal and are 0, so a frame's bytes depend only on its values (deterministic logs).
+  // bits 68..95 carry no signal and are 0, so a frame's bytes depend only on its values
+  // (deterministic logs).
   proto::EcuStatusFrame status;
   status.fault_flags = 0xFFFFU;
   status.rejected_frames = 0xFFFFU;

@@ -92,9 +92,10 @@ class FakeEcu {
 // 3 periods without a command; from the 4th the spools are exactly 0 and every bypass is open
 // (the default fallback) or every bypass closed (fallback "close": hold-then-close, the locked
 // struts); every silent period counts as missing.
-TEST_CASE("PlantLink holds the last command for 3 missing cycles, then closes the spools and "
-          "opens the bypasses, or closes them too",
-          "[bus][degradation]") {
+TEST_CASE(
+    "PlantLink holds the last command for 3 missing cycles, then closes the spools and "
+    "opens the bypasses, or closes them too",
+    "[bus][degradation]") {
   const bool open_on_timeout = GENERATE(true, false);
   const plant::BypassState fallback{open_on_timeout, open_on_timeout, open_on_timeout,
                                     open_on_timeout};
@@ -105,7 +106,8 @@ TEST_CASE("PlantLink holds the last command for 3 missing cycles, then closes th
   FakeEcu ecu(ecu_port, [](std::uint32_t step) {
     return step < kAnsweredCycles ? Answer::kOnTime : Answer::kNone;
   });
-  sil::PlantLink link(plant_port, [&ecu] { return ecu(); }, kHoldCycles, open_on_timeout);
+  sil::PlantLink link(
+      plant_port, [&ecu] { return ecu(); }, kHoldCycles, open_on_timeout);
   const Eigen::Vector4d commanded = on_the_bus(kCommand);
   const plant::Outputs y = plant::Outputs::Zero();
 

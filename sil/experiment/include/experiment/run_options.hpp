@@ -33,9 +33,9 @@ struct RunOptions {
   std::optional<std::string> sensors;  ///< "off" or "datasheet": replaces the scenario's [sensors]
   std::optional<std::string> road;  ///< --road SPEC: replaces the scenario's road (parse_road_spec)
   std::optional<std::string> bypass;  ///< --bypass on|off: replaces the scenario's plant.bypass
-  std::vector<std::string> inject;  ///< fault rules for sftc-can-proxy between plant and ECU
-  std::optional<std::string> bus;   ///< none: the direct in-process run; "inproc": lockstep over
-                                    ///< the in-memory CAN bus through the codec
+  std::vector<std::string> inject;    ///< fault rules for sftc-can-proxy between plant and ECU
+  std::optional<std::string> bus;     ///< none: the direct in-process run; "inproc": lockstep over
+                                      ///< the in-memory CAN bus through the codec
 };
 
 /// Bad input in what a user asked for (an option, a scenario, a parameter).
