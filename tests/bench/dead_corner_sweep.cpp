@@ -5,7 +5,8 @@
 // passes when heave ≤ 0.5 and pitch, roll and the three accelerations ≤ 1 (RMS over passive), as
 // tests/closed_loop/test_fault_goals.cpp. Prints the pass counts, the worst ratios and the
 // failing runs.
-//   sftc_dead_corner_sweep FIRST LAST [CONTROLLER] [JOBS]
+// KEY=VALUE arguments after JOBS override controller parameters of the bypass runs only.
+//   sftc_dead_corner_sweep FIRST LAST [CONTROLLER] [JOBS] [KEY=VALUE...]
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -16,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "experiment/controller_config.hpp"
 #include "experiment/controller_variant.hpp"
 #include "experiment/metrics.hpp"
 #include "experiment/scenario.hpp"
@@ -92,6 +94,18 @@ int main(int argc, char** argv) {
   const fw::ControllerParams locked_hw = *sil::controller_variant(controller, tau);
   fw::ControllerParams bypass_hw = locked_hw;
   bypass_hw.faults.bypass_dead_corner = true;
+  for (int a = 5; a < argc; ++a) {
+    const std::string kv = argv[a];
+    const auto eq = kv.find('=');
+    const std::string err =
+        eq == std::string::npos
+            ? "expected KEY=VALUE"
+            : sil::set_controller_param(bypass_hw, kv.substr(0, eq), kv.substr(eq + 1));
+    if (!err.empty()) {
+      std::fprintf(stderr, "%s: %s\n", kv.c_str(), err.c_str());
+      return 2;
+    }
+  }
 
   std::vector<std::pair<std::size_t, std::uint64_t>> work;
   for (std::uint64_t s = first; s <= last; ++s)

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "control/controller.hpp"
+#include "experiment/sensor_link.hpp"
 #include "goal_runs.hpp"
 
 using namespace sftc;
@@ -60,6 +62,48 @@ TEST_CASE("one dead actuator: heave halved, pitch, roll and accelerations within
       const auto passive = test::run(scenario, "passive", s);
       INFO(scenario << " seed " << seed);
       REQUIRE(controlled.finite);
+      const auto r =
+          test::ratios(sil::compute_metrics(controlled.trace), sil::compute_metrics(passive.trace));
+      CHECK(r.heave <= kDeadCornerHeaveRatioMax);
+      CHECK(r.pitch <= 1.0);
+      CHECK(r.roll <= 1.0);
+      CHECK(r.acc_heave <= 1.0);
+      CHECK(r.acc_pitch <= 1.0);
+      CHECK(r.acc_roll <= 1.0);
+    }
+  }
+}
+
+TEST_CASE("one dead actuator with a bypass valve: the ECU opens it and meets the dead-corner goals",
+          "[closed-loop][bypass]") {
+  // Property: with plant.bypass on (the ECU configured for it, faults.bypass_dead_corner), on every
+  // corner and seed the dead corner's bypass is open at the end (ρ̂ also flags a healthy corner on
+  // some seeds, an isolation error of ρ̂, not asserted here), and RMS heave ≤ 50 % of the locked
+  // passive car's and every other RMS metric ≤ passive.
+  for (const std::string scenario : {"fault-fr", "fault-fl", "fault-rr", "fault-rl"}) {
+    for (int seed = 1; seed <= kDeadCornerSeeds; ++seed) {
+      const auto s = static_cast<std::uint64_t>(seed);
+      sil::RunConfig cfg;
+      cfg.scenario = *sil::builtin_scenario(scenario);
+      cfg.scenario.plant.bypass.enabled = true;
+      cfg.controller = *sil::controller_variant("apid-smc", test::kDefaultTau);
+      cfg.controller.faults.bypass_dead_corner = true;
+      cfg.seed = s;
+      fw::Controller controller(cfg.controller);
+      const auto controlled = sil::run_loop(
+          cfg, [&controller](const plant::Outputs& y, std::uint64_t t_us, sil::ControlSample& out) {
+            const fw::ControlOutput& o = controller.step(sil::to_sensor_sample(y), t_us);
+            out.spool_cmd_m = o.spool_cmd_m.cast<double>();
+            out.bypass_open = o.bypass_open;
+          });
+      const auto passive = test::run(scenario, "passive", s);
+      INFO(scenario << " seed " << seed);
+      REQUIRE(controlled.finite);
+      const std::size_t dead = static_cast<std::size_t>(scenario == "fault-fr"   ? 0
+                                                        : scenario == "fault-fl" ? 1
+                                                        : scenario == "fault-rr" ? 2
+                                                                                 : 3);
+      CHECK(controller.output().bypass_open[dead]);
       const auto r =
           test::ratios(sil::compute_metrics(controlled.trace), sil::compute_metrics(passive.trace));
       CHECK(r.heave <= kDeadCornerHeaveRatioMax);
