@@ -112,6 +112,10 @@ int run(int argc, char** argv) {
                 "csv (default: DIR/trace.csv) or binary (DIR/trace.bin: the same doubles, 8 bytes "
                 "each; format in sil/experiment/include/experiment/trace.hpp, read by tools/plots)")
       ->check(CLI::IsMember({"csv", "binary"}));
+  r->add_option("--bypass", run.bypass,
+                "a bypass valve per actuator (README \"The plant's bypass\"): on or off; default: "
+                "the scenario's plant.bypass, else off (the paper's car)")
+      ->check(CLI::IsMember({"on", "off"}));
   r->add_option("--bus", run.bus,
                 "run over CAN in lockstep: 'inproc' (in-memory bus, every signal through the DBC "
                 "codec), 'udp:PORT' (sftc-plant and sftc-ecu over the loopback transport) or a "
