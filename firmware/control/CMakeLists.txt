@@ -8,6 +8,7 @@ add_library(sftc_control
   src/pressure_smc.cpp
   src/effectiveness_estimator.cpp
   src/dead_corner_reference.cpp
+  src/ride_law.cpp
   src/controller.cpp)
 target_include_directories(sftc_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sftc_control PUBLIC Eigen3::Eigen sftc_vehicle PRIVATE sftc_warnings)

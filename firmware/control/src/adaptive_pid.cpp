@@ -22,7 +22,8 @@ SpoolCommand AdaptivePid::step(const CornerSignals& in, Real dt_s, bool adapt) {
   const Real e_dot = in.ref_rate_mpa_per_s - in.meas_rate_mpa_per_s;
   const Vec3 phi(e, integral_, e_dot);
   const Real u_bar = theta_.dot(phi);
-  const SpoolCommand cmd = invert_valve(u_bar, in.meas_mpa, gains_.flow_floor, valve_);
+  const SpoolCommand cmd =
+      invert_valve(u_bar + in.load_flow_mpa_per_s, in.meas_mpa, gains_.flow_floor, valve_);
 
   // Conditional integration: no integrating further into a saturated direction.
   const bool winding_up = cmd.saturated && (e * cmd.spool_m > Real(0));

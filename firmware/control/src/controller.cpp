@@ -20,6 +20,7 @@ Controller::Controller(const ControllerParams& params)
                           to_real(params.vehicle.piston_area_m2)),
       smc_(params.smc, params.smc_fault, params.vehicle, params.passive_filter_s,
            params.passive_observer_hz),
+      ride_(params.ride, params.vehicle, params.period_s),
       effectiveness_(params.faults),
       dead_corner_ref_(params.faults, params.vehicle) {
   const ValveModel valve{to_real(params.vehicle.supply_pressure_pa) / kPaPerMPa,
@@ -35,6 +36,7 @@ Controller::Controller(const ControllerParams& params)
 
 void Controller::reset() {
   smc_.reset();
+  ride_.reset();
   effectiveness_.reset();
   dead_corner_ref_.reset();
   for (std::size_t i = 0; i < kCorners; ++i) {
@@ -50,7 +52,8 @@ BodyReference Controller::body_reference(const SensorSample& y) {
   return dead_corner_ref_.update(y.pose, y.pressure_pa, out_.effectiveness, params_.period_s);
 }
 
-Vec4 Controller::pressure_reference_pa(const Vec3& forces, const Vec4& pressure_pa) {
+Vec4 Controller::pressure_reference_pa(const Vec3& forces, const Vec4& pressure_pa,
+                                       const Vec4& corner_extra_pa) {
   const Real area = to_real(params_.vehicle.piston_area_m2);
   Vec4 q = Vec4::Ones();
   Vec3 demand = forces;
@@ -64,12 +67,15 @@ Vec4 Controller::pressure_reference_pa(const Vec3& forces, const Vec4& pressure_
   // The 3x3 inverse only when some corner is weak; healthy, W⁺ is a constant.
   const Mat43 w_plus = (q.array() == Real(1)).all() ? w_plus_all_healthy_
                                                     : Mat43(weighted_right_inverse(w_, q) / area);
-  if (!params_.guards.clamp_pressure_ref) return w_plus * demand;
+  if (!params_.guards.clamp_pressure_ref) return w_plus * demand + corner_extra_pa;
   const Real limit =
       params_.guards.pressure_ref_fraction * to_real(params_.vehicle.supply_pressure_pa);
-  if (!params_.guards.prioritize_tilt) return (w_plus * demand).cwiseMax(-limit).cwiseMin(limit);
+  if (!params_.guards.prioritize_tilt) {
+    return (w_plus * demand + corner_extra_pa).cwiseMax(-limit).cwiseMin(limit);
+  }
   // The staged fill can overshoot the limit by an ulp of rounding; the clamp is a promise.
-  return prioritized_allocation(w_plus, demand, limit, params_.guards.tilt_share)
+  return (prioritized_allocation(w_plus, demand, limit, params_.guards.tilt_share) +
+          corner_extra_pa)
       .cwiseMax(-limit)
       .cwiseMin(limit);
 }
@@ -89,14 +95,26 @@ const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_u
     return out_;
   }
   const Real dt = params_.period_s;
-  const BodyReference ref = body_reference(y);
-  const Real fault_blend =
-      params_.faults.schedule_smc_gains ? Real(1) - out_.effectiveness.minCoeff() : Real(0);
-  const Vec3 forces =
-      smc_.step(BodyMeasurement{y.pose, y.rate}, y.pressure_pa, ref, dt, fault_blend);
-  out_.body_ref = ref.pose;
-  out_.pressure_ref_pa = pressure_reference_pa(forces, y.pressure_pa);
+  if (params_.ride.enabled) {
+    // README "Ride control": the ride law replaces the chassis SMC (no body reference to hold).
+    const RideDemand d = ride_.step(y.pose, y.rate, y.pressure_pa, out_.spool_cmd_m);
+    out_.body_ref.setZero();
+    out_.pressure_ref_pa = pressure_reference_pa(
+        d.body_force, y.pressure_pa, d.wheel_force_n / to_real(params_.vehicle.piston_area_m2));
+  } else {
+    const BodyReference ref = body_reference(y);
+    const Real fault_blend =
+        params_.faults.schedule_smc_gains ? Real(1) - out_.effectiveness.minCoeff() : Real(0);
+    const Vec3 forces =
+        smc_.step(BodyMeasurement{y.pose, y.rate}, y.pressure_pa, ref, dt, fault_blend);
+    out_.body_ref = ref.pose;
+    out_.pressure_ref_pa = pressure_reference_pa(forces, y.pressure_pa, Vec4::Zero());
+  }
 
+  const Vec4 load_flow_mpa_per_s = params_.ride.enabled
+                                       ? Vec4(params_.ride.load_flow_feedforward *
+                                              ride_.load_flow_pa_per_s(y.pressure_pa) / kPaPerMPa)
+                                       : Vec4::Zero();
   const Vec4 ref_mpa = out_.pressure_ref_pa / kPaPerMPa;
   const Vec4 meas_mpa = y.pressure_pa / kPaPerMPa;
   for (std::size_t i = 0; i < kCorners; ++i) {
@@ -106,6 +124,7 @@ const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_u
     s.meas_mpa = meas_mpa[c];
     s.ref_rate_mpa_per_s = ref_rate_[i].update(s.ref_mpa, dt);
     s.meas_rate_mpa_per_s = meas_rate_[i].update(s.meas_mpa, dt);
+    s.load_flow_mpa_per_s = load_flow_mpa_per_s[c];
     const SpoolCommand cmd = params_.kind == ControllerKind::kApidSmc ? apid_[i].step(s, dt, adapt)
                                                                       : pressure_smc_[i].step(s);
     out_.spool_cmd_m[c] = cmd.spool_m;

@@ -84,6 +84,16 @@ std::map<std::string, Entry> registry() {
     r[std::string("faults.follow_scale.") + axes[a]] =
         Entry{"m | rad", [a](auto& p) { return &p.faults.follow_scale[a]; }, nullptr};
   }
+  flag("ride.enabled", [](auto& p) { return &p.ride.enabled; });
+  for (int a = 0; a < 3; ++a) {
+    r[std::string("ride.skyhook.") + axes[a]] =
+        Entry{"1/s", [a](auto& p) { return &p.ride.skyhook_per_s[a]; }, nullptr};
+  }
+  real("ride.body_follow", "s", [](auto& p) { return &p.ride.body_follow_s; });
+  real("ride.groundhook", "N*s/m", [](auto& p) { return &p.ride.groundhook_ns_per_m; });
+  real("ride.damper_cancel", "N*s/m", [](auto& p) { return &p.ride.damper_cancel_ns_per_m; });
+  real("ride.wheel_follow", "s", [](auto& p) { return &p.ride.wheel_follow_s; });
+  real("ride.load_flow_feedforward", "-", [](auto& p) { return &p.ride.load_flow_feedforward; });
   return r;
 }
 

@@ -65,7 +65,15 @@ Experiment make_experiment(const Scenario& scenario, const std::string& variant,
   e.seed = seed;
   e.tau_s = tau_s;
   e.period_s = period_s;
-  e.params = make_controller_params(variant, tau_s, e.period_s, overrides);
+  // README "Ride control": on a road scenario APID-SMC runs the ride law, on the paper's the
+  // paper's law; `ride.enabled` among the overrides has the last word.
+  ParamOverrides with_law;
+  if (is_road_scenario(scenario)) with_law.emplace_back("ride.enabled", "true");
+  with_law.insert(with_law.end(), overrides.begin(), overrides.end());
+  e.params = make_controller_params(variant, tau_s, e.period_s, with_law);
+  if (e.params.kind != fw::ControllerKind::kApidSmc && is_road_scenario(scenario)) {
+    e.params.ride.enabled = false;  // the SMC baseline stays the baseline
+  }
   return e;
 }
 

@@ -11,6 +11,7 @@
 #include "control/effectiveness_estimator.hpp"
 #include "control/pressure_smc.hpp"
 #include "control/rate_estimator.hpp"
+#include "control/ride_law.hpp"
 
 namespace sftc::fw {
 
@@ -50,12 +51,15 @@ class Controller {
 
  private:
   BodyReference body_reference(const SensorSample& y);
-  Vec4 pressure_reference_pa(const Vec3& forces, const Vec4& pressure_pa);
+  /// `corner_extra_pa` is added per corner after the allocation, before the clamp.
+  Vec4 pressure_reference_pa(const Vec3& forces, const Vec4& pressure_pa,
+                             const Vec4& corner_extra_pa);
 
   ControllerParams params_;
   Mat34 w_;
   Mat43 w_plus_all_healthy_;  ///< (1/A_p)·Wᵀ(WWᵀ)⁻¹, the allocation while no corner is weak
   ChassisSmc smc_;
+  RideLaw ride_;
   PerCorner<AdaptivePid> apid_{};
   PerCorner<PressureSmc> pressure_smc_{};
   PerCorner<RateEstimator> ref_rate_{};

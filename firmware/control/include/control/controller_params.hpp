@@ -87,6 +87,28 @@ struct FaultHandling {
   bool schedule_smc_gains = true;
 };
 
+/// Ride law for real roads (README "Ride control"), in place of the chassis SMC when enabled: the
+/// built-in road scenarios turn it on for apid-smc, the paper's scenarios keep the paper's law.
+struct RideGains {
+  bool enabled = false;
+  /// Skyhook per axis (z, θ, φ) as a rate of the axis' own inertia: u_j = −I_j·k_j·ẋ_j,hp [1/s].
+  Vec3 skyhook_per_s{to_real(2.0), to_real(2.0), to_real(2.0)};
+  /// The body rates are high-passed with this time constant [s]: below 1/(2π·it) the body follows
+  /// the road on its springs instead of being held in space (the travel of the conventional car).
+  Real body_follow_s = to_real(0.5);
+  /// Groundhook per corner on the estimated wheel velocity, F = c_g·ż_u,hp [N·s/m].
+  Real groundhook_ns_per_m = to_real(0.0);
+  /// The wheel velocity is high-passed with this time constant [s] (the road-following part of
+  /// the wheel's motion is not damped, only its hop).
+  Real wheel_follow_s = to_real(0.05);
+  /// Cancels this much of the passive damper on the estimated strut velocity,
+  /// F = +c_x·(ż_s − ż_u) [N·s/m]: the damper's force carries the wheel's motion into the body.
+  Real damper_cancel_ns_per_m = to_real(0.0);
+  /// Share of the estimated load flow αA_p·v̂ + βP fed forward into the pressure loop (0 … 1): it
+  /// makes the actuator transparent to the strut's motion, which the PID alone only rejects.
+  Real load_flow_feedforward = to_real(0.0);
+};
+
 struct ControllerParams {
   ControllerKind kind = ControllerKind::kApidSmc;
   Real period_s =
@@ -109,6 +131,7 @@ struct ControllerParams {
   DerivativeSource derivative_source = DerivativeSource::kBackwardDifference;
   Guards guards{};
   FaultHandling faults{};
+  RideGains ride{};
 };
 
 }  // namespace sftc::fw

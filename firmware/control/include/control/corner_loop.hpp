@@ -10,6 +10,9 @@ struct CornerSignals {
   Real ref_rate_mpa_per_s = 0;   ///< Ṗ_d
   Real meas_mpa = 0;             ///< P
   Real meas_rate_mpa_per_s = 0;  ///< Ṗ
+  /// Load-flow feed-forward added to ū: the flow the strut's motion and the leak take, αA_p·v̂ + βP
+  /// (README "Ride control"; 0 with the paper's law).
+  Real load_flow_mpa_per_s = 0;
 };
 
 struct SpoolCommand {
