@@ -46,6 +46,7 @@ RideGains gains_with(Real skyhook_per_s, Real groundhook_ns_per_m) {
   g.enabled = true;
   g.skyhook_per_s = Vec3::Constant(skyhook_per_s);
   g.groundhook_ns_per_m = groundhook_ns_per_m;
+  g.damper_cancel_ns_per_m = Real(0);
   return g;
 }
 

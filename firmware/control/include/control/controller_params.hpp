@@ -92,7 +92,7 @@ struct FaultHandling {
 struct RideGains {
   bool enabled = false;
   /// Skyhook per axis (z, θ, φ) as a rate of the axis' own inertia: u_j = −I_j·k_j·ẋ_j,hp [1/s].
-  Vec3 skyhook_per_s{to_real(2.0), to_real(2.0), to_real(2.0)};
+  Vec3 skyhook_per_s{to_real(6.0), to_real(6.0), to_real(6.0)};
   /// The body rates are high-passed with this time constant [s]: below 1/(2π·it) the body follows
   /// the road on its springs instead of being held in space (the travel of the conventional car).
   Real body_follow_s = to_real(0.5);
@@ -103,7 +103,7 @@ struct RideGains {
   Real wheel_follow_s = to_real(0.05);
   /// Cancels this much of the passive damper on the estimated strut velocity,
   /// F = +c_x·(ż_s − ż_u) [N·s/m]: the damper's force carries the wheel's motion into the body.
-  Real damper_cancel_ns_per_m = to_real(0.0);
+  Real damper_cancel_ns_per_m = to_real(200.0);
   /// Share of the estimated load flow αA_p·v̂ + βP fed forward into the pressure loop (0 … 1): it
   /// makes the actuator transparent to the strut's motion, which the PID alone only rejects.
   Real load_flow_feedforward = to_real(0.0);

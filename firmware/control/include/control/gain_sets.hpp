@@ -22,6 +22,12 @@ inline ControllerParams fast_spool_params(ControllerParams p) {
   p.smc.eta = Vec3(to_real(5.771), to_real(5.002), to_real(6.369));
   p.smc.epsilon = Vec3(to_real(0.3138), to_real(0.2129), to_real(0.07614));
   p.faults.estimate_effectiveness = false;
+  // Ride law (README "Ride control"): the fast spool can carry a groundhook and the load-flow
+  // feed-forward, which at τ = 1/30 s arrive too late to help.
+  p.ride.skyhook_per_s = Vec3::Constant(to_real(10.0));
+  p.ride.groundhook_ns_per_m = to_real(500.0);
+  p.ride.damper_cancel_ns_per_m = to_real(200.0);
+  p.ride.load_flow_feedforward = to_real(1.0);
   return p;
 }
 
