@@ -323,3 +323,18 @@ TEST_CASE("Fault-aware APID-SMC steps allocate nothing over 10000 periods", "[ze
   CHECK(seen.c_allocator == 0);
   CHECK(seen.releases == 0);
 }
+
+// Property: the ride law (README "Ride control": skyhook, groundhook, strut-velocity estimate and
+// load-flow feed-forward) allocates nothing either.
+TEST_CASE("APID-SMC with the ride law steps allocate nothing over 10000 periods",
+          "[zero_allocation]") {
+  ControllerParams params =
+      params_for(ControllerKind::kApidSmc, DerivativeSource::kBackwardDifference);
+  params.ride.enabled = true;
+  params.ride.groundhook_ns_per_m = sftc::fw::to_real(500.0);
+  params.ride.load_flow_feedforward = sftc::fw::to_real(1.0);
+  const AllocationCount seen = allocations_of_run(params);
+  CHECK(seen.operator_new == 0);
+  CHECK(seen.c_allocator == 0);
+  CHECK(seen.releases == 0);
+}
