@@ -1,5 +1,6 @@
 #include "experiment/experiment.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -71,7 +72,10 @@ Experiment make_experiment(const Scenario& scenario, const std::string& variant,
   if (is_road_scenario(scenario)) with_law.emplace_back("ride.enabled", "true");
   with_law.insert(with_law.end(), overrides.begin(), overrides.end());
   e.params = make_controller_params(variant, tau_s, e.period_s, with_law);
-  if (e.params.kind != fw::ControllerKind::kApidSmc && is_road_scenario(scenario)) {
+  const bool law_overridden = std::any_of(overrides.begin(), overrides.end(), [](const auto& kv) {
+    return kv.first == "ride.enabled";
+  });
+  if (e.params.kind != fw::ControllerKind::kApidSmc && !law_overridden) {
     e.params.ride.enabled = false;  // the SMC baseline stays the baseline
   }
   return e;
