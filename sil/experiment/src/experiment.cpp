@@ -1,5 +1,6 @@
 #include "experiment/experiment.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -65,13 +66,21 @@ Experiment make_experiment(const Scenario& scenario, const std::string& variant,
   e.seed = seed;
   e.tau_s = tau_s;
   e.period_s = period_s;
+  // The ECU is configured for the car it runs on: with bypass valves it opens a dead corner's.
+  // README "Ride control": on a road scenario APID-SMC runs the ride law, on the paper's the
+  // paper's law. Explicit overrides come last, so they have the last word.
   ParamOverrides with_hardware;
-  // The ECU is configured for the car it runs on: with bypass valves it opens a dead corner's
-  // (an explicit faults.bypass_dead_corner override still wins, it comes later).
   if (scenario.plant.bypass.enabled)
     with_hardware.emplace_back("faults.bypass_dead_corner", "true");
+  if (is_road_scenario(scenario)) with_hardware.emplace_back("ride.enabled", "true");
   with_hardware.insert(with_hardware.end(), overrides.begin(), overrides.end());
   e.params = make_controller_params(variant, tau_s, e.period_s, with_hardware);
+  const bool law_overridden = std::any_of(overrides.begin(), overrides.end(), [](const auto& kv) {
+    return kv.first == "ride.enabled";
+  });
+  if (e.params.kind != fw::ControllerKind::kApidSmc && !law_overridden) {
+    e.params.ride.enabled = false;  // the SMC baseline stays the baseline
+  }
   return e;
 }
 
