@@ -27,6 +27,9 @@ add_executable(sftc_closed_loop_tests
 target_link_libraries(sftc_closed_loop_tests PRIVATE sftc_experiment sftc_catch_main sftc_warnings)
 target_compile_definitions(sftc_closed_loop_tests PRIVATE SFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 catch_discover_tests(sftc_closed_loop_tests PROPERTIES LABELS closed-loop)
+# The FDI and robustness measurement (README "Fault handling"; not a test: it prints figures).
+add_executable(sftc_fdi_report closed_loop/fdi_report.cpp)
+target_link_libraries(sftc_fdi_report PRIVATE sftc_experiment sftc_warnings)
 
 # Benchmark, reported not asserted (README "Measured"): build only.
 add_executable(sftc_bench_in_process bench/bench_in_process.cpp)

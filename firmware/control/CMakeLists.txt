@@ -6,6 +6,7 @@ add_library(sftc_control
   src/corner_loop.cpp
   src/adaptive_pid.cpp
   src/pressure_smc.cpp
+  src/actuator_model_fdi.cpp
   src/effectiveness_estimator.cpp
   src/dead_corner_reference.cpp
   src/controller.cpp)

@@ -8,6 +8,7 @@ add_executable(sftc_control_tests
   control/test_pressure_smc.cpp
   control/test_chassis_smc.cpp
   control/test_effectiveness_estimator.cpp
+  control/test_actuator_model_fdi.cpp
   control/test_controller_guards.cpp)
 target_link_libraries(sftc_control_tests PRIVATE sftc_control sftc_catch_main sftc_warnings)
 catch_discover_tests(sftc_control_tests)

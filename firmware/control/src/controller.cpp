@@ -20,7 +20,7 @@ Controller::Controller(const ControllerParams& params)
                           to_real(params.vehicle.piston_area_m2)),
       smc_(params.smc, params.smc_fault, params.vehicle, params.passive_filter_s,
            params.passive_observer_hz),
-      effectiveness_(params.faults),
+      effectiveness_(params.faults, params.vehicle, params.period_s),
       dead_corner_ref_(params.faults, params.vehicle) {
   const ValveModel valve{to_real(params.vehicle.supply_pressure_pa) / kPaPerMPa,
                          to_real(params.vehicle.gamma_flow),
@@ -99,6 +99,7 @@ const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_u
 
   const Vec4 ref_mpa = out_.pressure_ref_pa / kPaPerMPa;
   const Vec4 meas_mpa = y.pressure_pa / kPaPerMPa;
+  const Vec4 last_spool_cmd_m = out_.spool_cmd_m;  // what the actuators ran on since last step
   for (std::size_t i = 0; i < kCorners; ++i) {
     const auto c = static_cast<Eigen::Index>(i);
     CornerSignals s;
@@ -112,7 +113,8 @@ const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_u
     if (cmd.saturated) out_.flags |= kSpoolSaturated;
   }
   if (params_.faults.estimate_effectiveness) {
-    out_.effectiveness = effectiveness_.update(ref_mpa - meas_mpa, dt);
+    const FdiInputs fdi{y.pressure_pa, y.rate, last_spool_cmd_m};
+    out_.effectiveness = effectiveness_.update(ref_mpa - meas_mpa, fdi, dt);
   }
   if (params_.guards.reject_non_finite &&
       !(out_.spool_cmd_m.allFinite() && out_.pressure_ref_pa.allFinite())) {

@@ -4,15 +4,37 @@
 
 namespace sftc::fw {
 
+Vec4 EffectivenessEstimator::residual_target() const {
+  const Real span = cfg_.residual_dead_mpa - cfg_.residual_healthy_mpa;
+  return ((Vec4::Constant(cfg_.residual_dead_mpa) - residual_mpa_) / span)
+      .cwiseMax(Real(0))
+      .cwiseMin(Real(1));
+}
+
+Vec4 EffectivenessEstimator::recover_limited(const Vec4& target, Real dt_s) {
+  rho_hat_ = target.cwiseMin(rho_hat_ + Vec4::Constant(cfg_.recovery_rate_per_s * dt_s));
+  return rho_hat_;
+}
+
 Vec4 EffectivenessEstimator::update(const Vec4& residual_mpa, Real dt_s) {
   const Real blend = std::min(Real(1), dt_s / cfg_.residual_filter_s);
   residual_mpa_ += blend * (residual_mpa.cwiseAbs() - residual_mpa_);
-  const Real span = cfg_.residual_dead_mpa - cfg_.residual_healthy_mpa;
-  const Vec4 target = ((Vec4::Constant(cfg_.residual_dead_mpa) - residual_mpa_) / span)
-                          .cwiseMax(Real(0))
-                          .cwiseMin(Real(1));
-  rho_hat_ = target.cwiseMin(rho_hat_ + Vec4::Constant(cfg_.recovery_rate_per_s * dt_s));
-  return rho_hat_;
+  return recover_limited(residual_target(), dt_s);
+}
+
+Vec4 EffectivenessEstimator::update(const Vec4& residual_mpa, const FdiInputs& in, Real dt_s) {
+  const Real blend = std::min(Real(1), dt_s / cfg_.residual_filter_s);
+  residual_mpa_ += blend * (residual_mpa.cwiseAbs() - residual_mpa_);
+  const bool use_model = has_model_ && cfg_.source != EffectivenessSource::kResidual;
+  if (!use_model) return recover_limited(residual_target(), dt_s);
+  const Real span = cfg_.model_healthy - cfg_.model_dead;
+  const Vec4 from_model = ((model_.update(in) - Vec4::Constant(cfg_.model_dead)) / span)
+                              .cwiseMax(Real(0))
+                              .cwiseMin(Real(1));
+  const Vec4 target = cfg_.source == EffectivenessSource::kActuatorModel
+                          ? from_model
+                          : Vec4(from_model.cwiseMin(residual_target()));
+  return recover_limited(target, dt_s);
 }
 
 }  // namespace sftc::fw

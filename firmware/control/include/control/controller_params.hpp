@@ -67,8 +67,26 @@ struct Guards {
 
 /// Beyond the paper (README "Fault handling"). Tuned on the dead-corner and synchronous-fault
 /// scenarios (README "Controller tuning").
+/// Where ρ̂ comes from (README "Fault handling").
+enum class EffectivenessSource : std::uint8_t {
+  kResidual,       ///< the low-passed tracking residual |P_d − P| alone
+  kActuatorModel,  ///< the actuator model against the body's response (actuator_model_fdi.hpp)
+  kBoth,           ///< the smaller of the two
+};
+
 struct FaultHandling {
-  bool estimate_effectiveness = true;  ///< ρ̂ from the low-passed tracking residual
+  bool estimate_effectiveness = true;  ///< estimate ρ̂ (else ρ̂ ≡ 1)
+  EffectivenessSource source = EffectivenessSource::kBoth;
+  /// Actuator-model FDI: bandwidth of the filter ω²/(s+ω)² on every signal [Hz], memory of the
+  /// exponentially weighted least squares [s], weight of the prior ρ = 1 [units of H², 1/s²].
+  Real model_filter_hz = to_real(4.0);
+  Real model_memory_s = to_real(0.1);
+  Real model_prior_weight = to_real(2.0);
+  /// The model's least-squares ρ maps to ρ̂ = 1 at or above `model_healthy`, 0 at or below
+  /// `model_dead`, linear between: ρ̂ crosses 0.5 at an estimate of 0.3, because ±20 % on the
+  /// vehicle scales a healthy corner's estimate by up to about 0.57–1.75 (README "Fault handling").
+  Real model_healthy = to_real(0.45);
+  Real model_dead = to_real(0.15);
   Real residual_filter_s = to_real(0.3);
   Real residual_healthy_mpa = to_real(2.0);  ///< ē at or below this → ρ̂ = 1
   Real residual_dead_mpa = to_real(2.5);     ///< ē at or above this → ρ̂ = 0

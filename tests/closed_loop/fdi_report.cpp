@@ -1,0 +1,235 @@
+// sftc_fdi_report: measures ρ̂ (issue 11, fault detection and isolation) and the robustness goals
+// on seeded uncertain vehicles, in process, with the experiment layer's one metric definition.
+//
+//   sftc_fdi_report latency      FIRST LAST [source]  per fault scenario: ρ crosses 0.5 → ρ̂ < 0.5
+//   sftc_fdi_report false-alarms FIRST LAST [source]  fault-free uncertain vehicles × every road
+//   sftc_fdi_report robustness   FIRST LAST [source]  nominal and dead-corner goals vs passive
+// source: both (default, the product), model, residual (the estimator before issue 11).
+// Tools: tools/fdi-report.sh runs all three on the report seeds.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "experiment/controller_variant.hpp"
+#include "experiment/metrics.hpp"
+#include "experiment/simulation.hpp"
+
+using namespace sftc;
+
+namespace {
+
+constexpr double kTau_s = 1.0 / 30.0;
+constexpr double kWeak = 0.5;            // ρ̂ below this declares a corner weak (kCornerWeak)
+constexpr double kSettledHealthy = 0.9;  // a corner is healthy with ρ ≥ this ...
+constexpr double kHealthyFor_s = 0.5;    // ... for this long before (excludes recovery lag)
+
+fw::EffectivenessSource parse_source(const char* s) {
+  const std::string v = s == nullptr ? "both" : s;
+  if (v == "model") return fw::EffectivenessSource::kActuatorModel;
+  if (v == "residual") return fw::EffectivenessSource::kResidual;
+  return fw::EffectivenessSource::kBoth;
+}
+
+sil::RunConfig config(const std::string& scenario, const std::string& controller,
+                      std::uint64_t seed, fw::EffectivenessSource source) {
+  sil::RunConfig cfg;
+  cfg.scenario = *sil::builtin_scenario(scenario);
+  cfg.scenario.uncertain = std::getenv("FDI_NOMINAL") == nullptr;  // seeded uncertain vehicle
+  cfg.controller = *sil::controller_variant(controller, kTau_s);
+  cfg.controller.faults.source = source;
+  if (const char* v = std::getenv("FDI_FILTER_HZ"))
+    cfg.controller.faults.model_filter_hz = std::strtof(v, nullptr);
+  if (const char* v = std::getenv("FDI_MEMORY_S"))
+    cfg.controller.faults.model_memory_s = std::strtof(v, nullptr);
+  if (const char* v = std::getenv("FDI_PRIOR"))
+    cfg.controller.faults.model_prior_weight = std::strtof(v, nullptr);
+  if (const char* v = std::getenv("FDI_HEALTHY"))
+    cfg.controller.faults.model_healthy = std::strtof(v, nullptr);
+  if (const char* v = std::getenv("FDI_DEAD"))
+    cfg.controller.faults.model_dead = std::strtof(v, nullptr);
+  cfg.seed = seed;
+  return cfg;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
+}
+
+/// Runs where ρ̂ < 0.5 on a corner that has been healthy (ρ ≥ 0.9) for the last 0.5 s.
+bool wrong_corner_flagged(const sil::Trace& tr, double record_s) {
+  const auto window = static_cast<std::size_t>(kHealthyFor_s / record_s);
+  std::array<std::size_t, 4> healthy_run{};
+  for (const auto& r : tr) {
+    for (std::size_t c = 0; c < 4; ++c) {
+      healthy_run[c] = r.rho[c] >= kSettledHealthy ? healthy_run[c] + 1 : 0;
+      if (healthy_run[c] > window && r.rho_hat[c] < kWeak) {
+        if (std::getenv("FDI_VERBOSE") != nullptr)
+          std::printf("  wrong corner %s at t = %.3f s (rho_hat %.2f)\n", kCornerNames[c], r.t_s,
+                      r.rho_hat[c]);
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+int latency(std::uint64_t first, std::uint64_t last, fw::EffectivenessSource source) {
+  std::printf("scenario corner runs detected median_ms p95_ms worst_ms wrong_corner_runs\n");
+  for (const std::string sc :
+       {"fault-fr", "fault-fl", "fault-rr", "fault-rl", "synchronous-faults"}) {
+    std::array<std::vector<double>, 4> lat;
+    std::array<int, 4> runs{}, missed{};
+    int wrong = 0;
+    for (std::uint64_t s = first; s <= last; ++s) {
+      const sil::RunConfig cfg = config(sc, "apid-smc", s, source);
+      const sil::RunResult run = sil::run_in_process(cfg);
+      if (wrong_corner_flagged(run.trace, cfg.record_period_s)) ++wrong;
+      for (std::size_t c = 0; c < 4; ++c) {
+        double t_fault = -1, t_detect = -1, t_onset = -1;
+        for (const auto& r : run.trace) {
+          if (t_onset < 0 && r.rho[c] < 1.0) t_onset = r.t_s;
+          if (t_fault < 0 && r.rho[c] <= kWeak) t_fault = r.t_s;
+          if (t_onset >= 0 && t_detect < 0 && r.rho_hat[c] < kWeak) t_detect = r.t_s;
+          // The fault is over once ρ is back above 0.5: a detection after that is a miss.
+          if (t_fault >= 0 && r.rho[c] > kWeak) break;
+        }
+        if (t_fault < 0) continue;
+        ++runs[c];
+        if (t_detect < 0) {
+          ++missed[c];
+          continue;
+        }
+        lat[c].push_back(1e3 * (t_detect - t_fault));
+      }
+    }
+    for (std::size_t c = 0; c < 4; ++c) {
+      if (runs[c] == 0) continue;
+      std::printf("%s %s %d %d %.0f %.0f %.0f %d\n", sc.c_str(), kCornerNames[c], runs[c],
+                  runs[c] - missed[c], percentile(lat[c], 0.5), percentile(lat[c], 0.95),
+                  lat[c].empty() ? 0.0 : *std::max_element(lat[c].begin(), lat[c].end()), wrong);
+    }
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
+int false_alarms(std::uint64_t first, std::uint64_t last, fw::EffectivenessSource source) {
+  std::vector<std::string> roads{"uncertain"};
+  for (const char* const* n = sil::builtin_road_scenario_names(); *n != nullptr; ++n)
+    roads.emplace_back(*n);
+  if (const char* only = std::getenv("FDI_SCENARIOS")) {  // a comma-separated subset
+    roads.clear();
+    for (std::string rest = only; !rest.empty();) {
+      const auto comma = rest.find(',');
+      roads.push_back(rest.substr(0, comma));
+      rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
+    }
+  }
+  std::printf("scenario runs runs_with_alarm min_rho_hat worst_seed diverged\n");
+  int total_alarms = 0;
+  for (const std::string& sc : roads) {
+    int alarms = 0, diverged = 0;
+    double min_rho = 1.0;
+    std::uint64_t worst = 0;
+    for (std::uint64_t s = first; s <= last; ++s) {
+      const sil::RunResult run = sil::run_in_process(config(sc, "apid-smc", s, source));
+      if (!run.finite) ++diverged;
+      double m = 1.0;
+      for (const auto& r : run.trace)
+        for (double v : r.rho_hat) m = std::min(m, v);
+      if (m < kWeak) ++alarms;
+      if (m < min_rho) {
+        min_rho = m;
+        worst = s;
+      }
+    }
+    total_alarms += alarms;
+    std::printf("%s %llu %d %.3f %llu %d\n", sc.c_str(),
+                static_cast<unsigned long long>(last - first + 1), alarms, min_rho,
+                static_cast<unsigned long long>(worst), diverged);
+    std::fflush(stdout);
+  }
+  std::printf("total_runs_with_alarm %d\n", total_alarms);
+  return 0;
+}
+
+int robustness(std::uint64_t first, std::uint64_t last, fw::EffectivenessSource source) {
+  std::printf(
+      "scenario runs pass worst_heave worst_pitch worst_roll worst_acc_z worst_acc_theta "
+      "worst_acc_phi diverged\n");
+  for (const std::string sc : {"uncertain", "fault-fr", "fault-fl", "fault-rr", "fault-rl"}) {
+    const bool dead = sc != "uncertain";
+    int pass = 0, diverged = 0;
+    std::array<double, 6> worst{};
+    for (std::uint64_t s = first; s <= last; ++s) {
+      const auto m =
+          sil::compute_metrics(sil::run_in_process(config(sc, "apid-smc", s, source)).trace);
+      const sil::RunResult prun = sil::run_in_process(config(sc, "passive", s, source));
+      const auto p = sil::compute_metrics(prun.trace);
+      const std::array<double, 6> r{
+          m.heave.rms / p.heave.rms,         m.pitch.rms / p.pitch.rms,
+          m.roll.rms / p.roll.rms,           m.acc_heave.rms / p.acc_heave.rms,
+          m.acc_pitch.rms / p.acc_pitch.rms, m.acc_roll.rms / p.acc_roll.rms};
+      bool ok = true;
+      for (std::size_t a = 0; a < 6; ++a) {
+        // Nominal goals: displacement ≤ 0.2, acceleration ≤ 0.5; dead corner: heave ≤ 0.5, rest
+        // ≤ 1.
+        const double limit = dead ? (a == 0 ? 0.5 : 1.0) : (a < 3 ? 0.2 : 0.5);
+        if (!(r[a] <= limit)) ok = false;
+        worst[a] = std::max(worst[a], r[a]);
+      }
+      if (!std::isfinite(r[0])) ++diverged;
+      if (ok) ++pass;
+    }
+    std::printf("%s %llu %d %.3f %.3f %.3f %.3f %.3f %.3f %d\n", sc.c_str(),
+                static_cast<unsigned long long>(last - first + 1), pass, worst[0], worst[1],
+                worst[2], worst[3], worst[4], worst[5], diverged);
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
+/// One run's ρ and ρ̂ every 10 ms with the pressures and strut deflections (diagnosis).
+int trace(const std::string& sc, std::uint64_t seed, fw::EffectivenessSource source) {
+  const sil::RunResult run = sil::run_in_process(config(sc, "apid-smc", seed, source));
+  std::size_t k = 0;
+  for (const auto& r : run.trace) {
+    if (k++ % 10 != 0) continue;
+    std::printf("%.2f", r.t_s);
+    for (std::size_t c = 0; c < 4; ++c) std::printf(" %.2f/%.2f", r.rho[c], r.rho_hat[c]);
+    for (std::size_t c = 0; c < 4; ++c) std::printf(" P%.1f", r.x[4 * c + 2] / 1e6);
+    for (std::size_t c = 0; c < 4; ++c) {
+      const double lx = kNominalVehicle.lever_x_m(c), ly = kNominalVehicle.lever_y_m(c);
+      const double zs = r.x[16] + lx * std::sin(r.x[18]) + ly * std::sin(r.x[20]);
+      std::printf(" d%.0f", 1e3 * (zs - r.x[4 * c]));
+    }
+    std::printf("\n");
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 4) {
+    std::fprintf(stderr,
+                 "usage: %s latency|false-alarms|robustness FIRST LAST [both|model|residual]\n",
+                 argv[0]);
+    return 2;
+  }
+  const std::string what = argv[1];
+  const auto first = std::strtoull(argv[2], nullptr, 10);
+  const auto last = std::strtoull(argv[3], nullptr, 10);
+  const fw::EffectivenessSource source = parse_source(argc > 4 ? argv[4] : nullptr);
+  if (what == "latency") return latency(first, last, source);
+  if (what == "false-alarms") return false_alarms(first, last, source);
+  if (what == "trace") return trace(argv[2], last, source);
+  if (what == "robustness") return robustness(first, last, source);
+  std::fprintf(stderr, "unknown report '%s'\n", what.c_str());
+  return 2;
+}

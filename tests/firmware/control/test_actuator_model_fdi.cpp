@@ -1,0 +1,104 @@
+// ρ from the actuator model against the body's response (control/actuator_model_fdi.hpp).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "control/actuator_model_fdi.hpp"
+#include "control/allocation.hpp"
+
+namespace {
+
+using sftc::kNominalVehicle;
+using sftc::fw::ActuatorModelFdi;
+using sftc::fw::FaultHandling;
+using sftc::fw::FdiInputs;
+using sftc::fw::Real;
+using sftc::fw::Vec4;
+
+constexpr Real kPeriod_s = Real(1e-3);
+constexpr int kSubsteps = 100;        // the body integrated at 10 µs (locked-strut mode ≈ 18 Hz)
+constexpr double kRun_s = 1.5;        // 30 memories of the estimator
+constexpr double kSpoolAmp_m = 4e-4;  // commands of a few tenths of a millimetre
+// Separate frequencies per corner, within the spool's bandwidth (1/τ = 30 rad/s).
+constexpr double kSpoolHz[4] = {0.7, 1.3, 1.9, 2.9};
+
+/// Body on four struts over a rigid road (wheels fixed): strut velocity = body corner velocity.
+/// The model's own equations with ρ applied to the spool, integrated in double precision.
+Vec4 estimate_after_run(const Vec4& rho) {
+  const auto& p = kNominalVehicle;
+  ActuatorModelFdi fdi(FaultHandling{}, p, kPeriod_s);
+  const auto w = sftc::fw::allocation_matrix(p).cast<double>();
+  const Eigen::Vector3d inertia(p.body_mass_kg, p.pitch_inertia_kgm2, p.roll_inertia_kgm2);
+  Eigen::Vector3d pose = Eigen::Vector3d::Zero(), rate = Eigen::Vector3d::Zero();
+  Eigen::Vector4d pressure = Eigen::Vector4d::Zero(), spool = Eigen::Vector4d::Zero();
+  const double h = static_cast<double>(kPeriod_s) / kSubsteps;
+  Vec4 out = Vec4::Ones();
+  for (int k = 0; k * static_cast<double>(kPeriod_s) < kRun_s; ++k) {
+    const double t = k * static_cast<double>(kPeriod_s);
+    Eigen::Vector4d cmd;
+    for (int c = 0; c < 4; ++c) cmd[c] = kSpoolAmp_m * std::sin(2 * M_PI * kSpoolHz[c] * t);
+    for (int n = 0; n < kSubsteps; ++n) {
+      const Eigen::Vector4d zs = w.transpose() * pose;  // small angles
+      const Eigen::Vector4d vs = w.transpose() * rate;
+      Eigen::Vector4d force;
+      for (int c = 0; c < 4; ++c) {
+        const auto i = static_cast<std::size_t>(c);
+        const double xv = static_cast<double>(rho[c]) * spool[c];
+        const double drop = p.supply_pressure_pa - (xv >= 0 ? pressure[c] : -pressure[c]);
+        pressure[c] +=
+            h * (-p.beta_per_s * pressure[c] - p.alpha_n_per_m5 * p.piston_area_m2 * vs[c] +
+                 p.gamma_flow * std::sqrt(std::max(drop, 0.0)) * xv);
+        spool[c] += h * (cmd[c] - spool[c]) / p.spool_tau_s;
+        force[c] = p.piston_area_m2 * pressure[c] - p.spring_n_per_m[i] * zs[c] -
+                   p.damper_ns_per_m[i] * vs[c];
+      }
+      rate += h * (w * force).cwiseQuotient(inertia);
+      pose += h * rate;
+    }
+    FdiInputs in;
+    in.pressure_pa = pressure.cast<Real>();
+    in.rate = rate.cast<Real>();
+    in.last_spool_cmd_m = cmd.cast<Real>();
+    out = fdi.update(in);
+  }
+  return out;
+}
+
+}  // namespace
+
+// Property: with no command and no motion there is no evidence of a fault: ρ stays at its prior 1.
+TEST_CASE("Actuator-model estimate stays at one without excitation", "[effectiveness]") {
+  ActuatorModelFdi fdi(FaultHandling{}, kNominalVehicle, kPeriod_s);
+  Vec4 rho = Vec4::Zero();
+  for (int k = 0; k < 1000; ++k) rho = fdi.update(FdiInputs{});
+  CHECK(rho == Vec4::Ones());
+}
+
+// Property: on a body whose struts obey the model, healthy corners estimate near 1 and a corner
+// whose spool receives no input estimates near 0, whichever corner it is (isolation).
+TEST_CASE("Actuator-model estimate isolates a dead corner on a body that obeys the model",
+          "[effectiveness]") {
+  constexpr double kHealthyMin = 0.8;  // the prior and the filter's discretisation pull a little
+  constexpr double kDeadMax = 0.2;
+  for (int dead = 0; dead < 4; ++dead) {
+    Vec4 rho = Vec4::Ones();
+    rho[dead] = Real(0);
+    const Vec4 est = estimate_after_run(rho);
+    INFO("dead corner " << dead << ", estimate " << est.transpose());
+    for (int c = 0; c < 4; ++c) {
+      if (c == dead) {
+        CHECK(static_cast<double>(est[c]) <= kDeadMax);
+      } else {
+        CHECK(static_cast<double>(est[c]) >= kHealthyMin);
+      }
+    }
+  }
+}
+
+// Property: a half-effective actuator is estimated at about one half (ρ is a ratio of flows).
+TEST_CASE("Actuator-model estimate measures a half-effective actuator", "[effectiveness]") {
+  constexpr double kTolerance = 0.15;
+  const Vec4 est = estimate_after_run(Vec4(1, 1, Real(0.5), 1));
+  INFO("estimate " << est.transpose());
+  CHECK(static_cast<double>(est[2]) == Approx(0.5).margin(kTolerance));
+}
