@@ -23,7 +23,8 @@ add_subdirectory(faults)
 # closed-loop: tools/run-tests.sh runs them in Release only.
 add_executable(sftc_closed_loop_tests
   closed_loop/test_nominal_goals.cpp
-  closed_loop/test_fault_goals.cpp)
+  closed_loop/test_fault_goals.cpp
+  closed_loop/test_fdi_goals.cpp)
 target_link_libraries(sftc_closed_loop_tests PRIVATE sftc_experiment sftc_catch_main sftc_warnings)
 target_compile_definitions(sftc_closed_loop_tests PRIVATE SFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 catch_discover_tests(sftc_closed_loop_tests PROPERTIES LABELS closed-loop)

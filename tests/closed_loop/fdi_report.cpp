@@ -50,6 +50,8 @@ sil::RunConfig config(const std::string& scenario, const std::string& controller
     cfg.controller.faults.model_healthy = std::strtof(v, nullptr);
   if (const char* v = std::getenv("FDI_DEAD"))
     cfg.controller.faults.model_dead = std::strtof(v, nullptr);
+  // FDI_OFF: no ρ̂ at all (≡ 1), to separate what ρ̂ costs from what the chassis law does.
+  if (std::getenv("FDI_OFF") != nullptr) cfg.controller.faults.estimate_effectiveness = false;
   cfg.seed = seed;
   return cfg;
 }
@@ -163,6 +165,8 @@ int robustness(std::uint64_t first, std::uint64_t last, fw::EffectivenessSource 
       "scenario runs pass worst_heave worst_pitch worst_roll worst_acc_z worst_acc_theta "
       "worst_acc_phi diverged\n");
   for (const std::string sc : {"uncertain", "fault-fr", "fault-fl", "fault-rr", "fault-rl"}) {
+    const char* only = std::getenv("FDI_SCENARIOS");
+    if (only != nullptr && std::string(only).find(sc) == std::string::npos) continue;
     const bool dead = sc != "uncertain";
     int pass = 0, diverged = 0;
     std::array<double, 6> worst{};
