@@ -323,3 +323,17 @@ TEST_CASE("Fault-aware APID-SMC steps allocate nothing over 10000 periods", "[ze
   CHECK(seen.c_allocator == 0);
   CHECK(seen.releases == 0);
 }
+
+// Property: ρ̂ from the actuator model (filters, weighted least squares, a 4×4 LDLT every period)
+// allocates nothing.
+TEST_CASE("Actuator-model FDI steps allocate nothing over 10000 periods", "[zero_allocation]") {
+  const sftc::fw::EffectivenessSource rho_source =
+      GENERATE(sftc::fw::EffectivenessSource::kActuatorModel, sftc::fw::EffectivenessSource::kBoth);
+  ControllerParams params =
+      params_for(ControllerKind::kApidSmc, DerivativeSource::kBackwardDifference);
+  params.faults.source = rho_source;
+  const AllocationCount seen = allocations_of_run(params);
+  CHECK(seen.operator_new == 0);
+  CHECK(seen.c_allocator == 0);
+  CHECK(seen.releases == 0);
+}
