@@ -21,7 +21,7 @@ Controller::Controller(const ControllerParams& params)
       smc_(params.smc, params.smc_fault, params.vehicle, params.passive_filter_s,
            params.passive_observer_hz),
       ride_(params.ride, params.vehicle, params.period_s),
-      effectiveness_(params.faults),
+      effectiveness_(params.faults, params.vehicle, params.period_s),
       dead_corner_ref_(params.faults, params.vehicle) {
   const ValveModel valve{to_real(params.vehicle.supply_pressure_pa) / kPaPerMPa,
                          to_real(params.vehicle.gamma_flow),
@@ -130,6 +130,7 @@ const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_u
                                        : Vec4::Zero();
   const Vec4 ref_mpa = out_.pressure_ref_pa / kPaPerMPa;
   const Vec4 meas_mpa = y.pressure_pa / kPaPerMPa;
+  const Vec4 last_spool_cmd_m = out_.spool_cmd_m;  // what the actuators ran on since last step
   for (std::size_t i = 0; i < kCorners; ++i) {
     const auto c = static_cast<Eigen::Index>(i);
     CornerSignals s;
@@ -144,7 +145,8 @@ const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_u
     if (cmd.saturated && !out_.bypass_open[i]) out_.flags |= kSpoolSaturated;
   }
   if (params_.faults.estimate_effectiveness) {
-    out_.effectiveness = effectiveness_.update(ref_mpa - meas_mpa, dt);
+    const FdiInputs fdi{y.pressure_pa, y.rate, last_spool_cmd_m};
+    out_.effectiveness = effectiveness_.update(ref_mpa - meas_mpa, fdi, dt);
   }
   if (params_.faults.bypass_dead_corner) {
     for (std::size_t i = 0; i < kCorners; ++i) {
