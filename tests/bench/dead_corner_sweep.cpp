@@ -115,7 +115,8 @@ int main(int argc, char** argv) {
   Tally without, with;
   const auto worker = [&] {
     for (std::size_t k = next++; k < work.size(); k = next++) {
-      const auto [c, seed] = work[k];
+      const std::size_t c = work[k].first;  // not a structured binding: the lambda below uses it
+      const std::uint64_t seed = work[k].second;
       sil::Scenario sc = *sil::builtin_scenario(kScenarios[c]);
       const sil::Metrics p = metrics_of(sc, passive, seed);
       const Ratios a = ratios(metrics_of(sc, locked_hw, seed), p);

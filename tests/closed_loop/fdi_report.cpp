@@ -59,7 +59,7 @@ sil::RunConfig config(const std::string& scenario, const std::string& controller
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
+  return v[static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)))];
 }
 
 /// Runs where ρ̂ < 0.5 on a corner that has been healthy (ρ ≥ 0.9) for the last 0.5 s.
@@ -152,7 +152,7 @@ int false_alarms(std::uint64_t first, std::uint64_t last, fw::EffectivenessSourc
     }
     total_alarms += alarms;
     std::printf("%s %llu %d %.3f %llu %d\n", sc.c_str(),
-                static_cast<unsigned long long>(last - first + 1), alarms, min_rho,
+                static_cast<unsigned long long>(last) - first + 1, alarms, min_rho,
                 static_cast<unsigned long long>(worst), diverged);
     std::fflush(stdout);
   }
@@ -191,7 +191,7 @@ int robustness(std::uint64_t first, std::uint64_t last, fw::EffectivenessSource 
       if (ok) ++pass;
     }
     std::printf("%s %llu %d %.3f %.3f %.3f %.3f %.3f %.3f %d\n", sc.c_str(),
-                static_cast<unsigned long long>(last - first + 1), pass, worst[0], worst[1],
+                static_cast<unsigned long long>(last) - first + 1, pass, worst[0], worst[1],
                 worst[2], worst[3], worst[4], worst[5], diverged);
     std::fflush(stdout);
   }

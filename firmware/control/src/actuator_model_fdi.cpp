@@ -48,7 +48,7 @@ Eigen::Matrix<Real, N, 1> ActuatorModelFdi::advance(Svf<N>& s,
   // Semi-implicit Euler of ẋ1 = x2, ẋ2 = ω²(x − x1) − 2ω x2; returns s²F[x] = ẋ2. The same
   // discretisation on every channel keeps the filtered equation consistent (ωT ≪ 1).
   const Real w = omega_per_s_;
-  const Eigen::Matrix<Real, N, 1> ddf = w * w * (x - s.f) - (Real(2) * w) * s.sf;
+  Eigen::Matrix<Real, N, 1> ddf = w * w * (x - s.f) - (Real(2) * w) * s.sf;
   s.sf += period_s_ * ddf;
   s.f += period_s_ * s.sf;
   return ddf;

@@ -62,7 +62,7 @@ TEST_CASE("ride law recovers the strut velocity from the measured pressure and t
   Vec4 last_command = Vec4::Zero();
   for (int k = 0; k < 200; ++k) {
     law.step(Vec3::Zero(), Vec3::Zero(), Vec4::Constant(Real(corner.pressure_pa)), last_command);
-    corner.advance(kSpool_m, kStrutVelocity_mps, kPeriod_s);
+    corner.advance(kSpool_m, kStrutVelocity_mps, static_cast<double>(kPeriod_s));
     last_command = command;
   }
   REQUIRE(std::abs(corner.pressure_pa) < 0.5 * kNominalVehicle.supply_pressure_pa);
@@ -106,7 +106,7 @@ TEST_CASE("ride law groundhook pushes a rising wheel down and ignores the body's
   for (int k = 0; k < 5; ++k) {
     d = law.step(Vec3::Zero(), Vec3::Zero(), Vec4::Constant(Real(corner.pressure_pa)),
                  last_command);
-    corner.advance(0.0, -kStrutVelocity_mps, kPeriod_s);
+    corner.advance(0.0, -kStrutVelocity_mps, static_cast<double>(kPeriod_s));
   }
   for (int i = 0; i < 4; ++i) CHECK(d.wheel_force_n[i] > Real(0));
   CHECK(d.body_force.isZero());
