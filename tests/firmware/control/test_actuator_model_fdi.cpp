@@ -27,7 +27,8 @@ constexpr double kSpoolHz[4] = {0.7, 1.3, 1.9, 2.9};
 Vec4 estimate_after_run(const Vec4& rho) {
   const auto& p = kNominalVehicle;
   ActuatorModelFdi fdi(FaultHandling{}, p, kPeriod_s);
-  const auto w = sftc::fw::allocation_matrix(p).cast<double>();
+  // Evaluated here: `auto` would keep a lazy cast of a temporary that dies at the semicolon.
+  const Eigen::Matrix<double, 3, 4> w = sftc::fw::allocation_matrix(p).cast<double>();
   const Eigen::Vector3d inertia(p.body_mass_kg, p.pitch_inertia_kgm2, p.roll_inertia_kgm2);
   Eigen::Vector3d pose = Eigen::Vector3d::Zero(), rate = Eigen::Vector3d::Zero();
   Eigen::Vector4d pressure = Eigen::Vector4d::Zero(), spool = Eigen::Vector4d::Zero();
