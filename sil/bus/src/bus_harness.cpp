@@ -149,11 +149,11 @@ bool is_stopped(pid_t pid) {
 
 /// SIGTERM, then SIGKILL after the grace time: a child never holds the run up (a stopped one is
 /// continued so that it can take the SIGTERM).
-void stop_child(pid_t pid, int& status) {
+void stop_child(pid_t pid, int& status, std::uint64_t grace_ns = kStopGrace_ns) {
   if (pid <= 0) return;
   kill(pid, SIGTERM);
   kill(pid, SIGCONT);
-  const std::uint64_t until = hal::rt::monotonic_ns() + kStopGrace_ns;
+  const std::uint64_t until = hal::rt::monotonic_ns() + grace_ns;
   while (waitpid(pid, &status, WNOHANG) == 0) {
     if (hal::rt::monotonic_ns() > until) {
       kill(pid, SIGKILL);
@@ -449,7 +449,10 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
   if (!plant_done) stop_child(plant, plant_status);
   if (!ecu_done) stop_child(ecu, ecu_status);
   if (proxy > 0) {
-    stop_child(proxy, proxy_status);
+    // After a whole run the proxy's exit status is its verdict (1: a frame it could not forward),
+    // so it gets the time to give it: under ASan its exit (the leak check) can outlast the grace.
+    stop_child(proxy, proxy_status,
+               failure.empty() && plant_done ? 5 * kStopGrace_ns : kStopGrace_ns);
     // It exits 1 when a frame could not be forwarded: a loss nobody injected.
     if (failure.empty() && (!WIFEXITED(proxy_status) || WEXITSTATUS(proxy_status) != 0))
       failure = "sftc-can-proxy lost frames (" + describe(proxy_status) + ")";
