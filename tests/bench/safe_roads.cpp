@@ -19,24 +19,16 @@
 #include "experiment/experiment.hpp"
 #include "experiment/scenario.hpp"
 #include "hal/inmemory/in_memory_bus.hpp"
+#include "hal/inmemory/stepped_clock.hpp"
 #include "protocol/suspension_dbc.hpp"
 
 namespace {
 
 using namespace sftc;
 
-class StepClock final : public hal::MonotonicClock {
- public:
-  std::uint64_t now_us() const override { return now_us_; }
-  void set(std::uint64_t t_us) { now_us_ = t_us; }
-
- private:
-  std::uint64_t now_us_ = 0;
-};
-
 /// One lockstep run with SENSORS frames from index `drop_from` on never reaching the ECU.
 sil::RunResult run_with_sensor_loss(const sil::RunConfig& config, std::uint32_t drop_from) {
-  StepClock clock;
+  hal::SteppedClock clock;
   hal::InMemoryBus bus(clock);
   hal::CanPort& plant_port = *bus.attach(false);
   hal::CanPort& ecu_port = *bus.attach(false);

@@ -8,6 +8,7 @@
 #include "app/lockstep_ecu.hpp"
 #include "canlog/candump_log.hpp"
 #include "hal/inmemory/in_memory_bus.hpp"
+#include "hal/inmemory/stepped_clock.hpp"
 #include "protocol/messages.hpp"
 
 namespace sftc::sil {
@@ -26,20 +27,6 @@ protocol::SensorFrame sensor_frame(const plant::Outputs& y) {
   s.roll_rate_radps = static_cast<float>(y[9]);
   return s;
 }
-
-namespace {
-
-/// The simulated clock of a lockstep run: the plant's time.
-class StepClock final : public hal::MonotonicClock {
- public:
-  std::uint64_t now_us() const override { return now_us_; }
-  void set(std::uint64_t t_us) { now_us_ = t_us; }
-
- private:
-  std::uint64_t now_us_ = 0;
-};
-
-}  // namespace
 
 PlantLink::PlantLink(hal::CanPort& port, std::function<bool()> wait, std::uint32_t hold_cycles,
                      bool open_bypass_on_timeout)
@@ -108,7 +95,7 @@ void PlantLink::operator()(const plant::Outputs& y, std::uint64_t /*t_us*/, Cont
 }
 
 RunResult run_lockstep_in_process(const RunConfig& config, std::ostream* log) {
-  StepClock clock;
+  hal::SteppedClock clock;
   hal::InMemoryBus bus(clock);
   hal::CanPort& plant_port = *bus.attach(false);
   hal::CanPort& ecu_port = *bus.attach(false);
