@@ -13,7 +13,7 @@ for preset in default debug; do
   cmake --preset "$preset" >/dev/null
   cmake --build --preset "$preset" -j "$jobs"
 done
-echo "== fuzz: libFuzzer targets under ASan + UBSan, 20 s each (tools/fuzz.sh)" >&2
+echo "== fuzz: libFuzzer targets under ASan + UBSan, 20 s each, log readers to 1 M runs (tools/fuzz.sh)" >&2
 tools/fuzz.sh 20
 echo "== tests: default (Release)" >&2
 ctest --preset default -j "$jobs"
