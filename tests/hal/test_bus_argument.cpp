@@ -1,13 +1,13 @@
 #include <catch2/catch.hpp>
 
-#include "fake_clock.hpp"
 #include "frame_fixtures.hpp"
 #include "hal/inmemory/in_memory_bus.hpp"
+#include "hal/inmemory/stepped_clock.hpp"
 #include "hal/linux/bus_factory.hpp"
 
 using namespace sftc::hal;
+using sftc::hal::SteppedClock;
 using sftc::hal::test::classic_frame;
-using sftc::hal::test::FakeClock;
 
 TEST_CASE("bus argument: an interface name selects SocketCAN") {
   // Property: any plausible Linux interface name is a SocketCAN bus.
@@ -53,7 +53,7 @@ TEST_CASE("bus argument: malformed text is refused with the accepted forms") {
 
 TEST_CASE("bus factory opens inproc ports on the given in-memory bus") {
   // Property: two ports from the factory share the bus and see each other's frames.
-  FakeClock clock;
+  SteppedClock clock;
   InMemoryBus in_memory(clock);
   BusPortOptions options;
   options.in_process_bus = &in_memory;

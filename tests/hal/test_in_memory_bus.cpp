@@ -1,18 +1,18 @@
 #include <catch2/catch.hpp>
 
-#include "fake_clock.hpp"
 #include "frame_fixtures.hpp"
 #include "hal/inmemory/in_memory_bus.hpp"
+#include "hal/inmemory/stepped_clock.hpp"
 
 using namespace sftc::hal;
+using sftc::hal::SteppedClock;
 using sftc::hal::test::classic_frame;
-using sftc::hal::test::FakeClock;
 using sftc::hal::test::fd64_frame;
 using sftc::hal::test::same_frame;
 
 TEST_CASE("in-memory bus delivers a frame to every other endpoint, not the sender") {
   // Property: SocketCAN fan-out with CAN_RAW_RECV_OWN_MSGS off.
-  FakeClock clock;
+  SteppedClock clock;
   InMemoryBus bus(clock);
   CanPort& sender = *bus.attach(false);
   CanPort& first = *bus.attach(false);
@@ -31,7 +31,7 @@ TEST_CASE("in-memory bus delivers a frame to every other endpoint, not the sende
 
 TEST_CASE("in-memory bus returns own frames only to an endpoint that asked for them") {
   // Property: CAN_RAW_RECV_OWN_MSGS semantics per endpoint.
-  FakeClock clock;
+  SteppedClock clock;
   InMemoryBus bus(clock);
   CanPort& echoing = *bus.attach(true);
   CanPort& other = *bus.attach(false);
@@ -47,13 +47,13 @@ TEST_CASE("in-memory bus returns own frames only to an endpoint that asked for t
 TEST_CASE("in-memory bus stamps frames with the injected clock at send time") {
   // Property: timestamp_us = clock.now_us() when the frame was sent (zero-latency bus).
   constexpr std::uint64_t kSendTimeUs = 1234567;
-  FakeClock clock;
+  SteppedClock clock;
   InMemoryBus bus(clock);
   CanPort& sender = *bus.attach(false);
   CanPort& receiver = *bus.attach(false);
-  clock.set_us(kSendTimeUs);
+  clock.set(kSendTimeUs);
   REQUIRE(sender.send(classic_frame(0x20)) == ErrorCode::kOk);
-  clock.set_us(kSendTimeUs + 500);
+  clock.set(kSendTimeUs + 500);
   CanFrame received;
   REQUIRE(receiver.receive(received) == ErrorCode::kOk);
   CHECK(received.timestamp_us == kSendTimeUs);
@@ -63,7 +63,7 @@ TEST_CASE("in-memory bus counts receive-queue overflow instead of dropping silen
   // Property: beyond kRxQueueDepth unread frames each further frame adds one to rx_dropped,
   // and the queued ones come out oldest first.
   constexpr std::size_t kExtraFrames = 3;
-  FakeClock clock;
+  SteppedClock clock;
   InMemoryBus bus(clock);
   CanPort& sender = *bus.attach(false);
   CanPort& slow_reader = *bus.attach(false);
@@ -78,7 +78,7 @@ TEST_CASE("in-memory bus counts receive-queue overflow instead of dropping silen
 
 TEST_CASE("in-memory bus carries a 64-byte FD frame with BRS and extended id unchanged") {
   // Property: FD round trip keeps every payload byte and flag.
-  FakeClock clock;
+  SteppedClock clock;
   InMemoryBus bus(clock);
   CanPort& sender = *bus.attach(false);
   CanPort& receiver = *bus.attach(false);
@@ -91,7 +91,7 @@ TEST_CASE("in-memory bus carries a 64-byte FD frame with BRS and extended id unc
 
 TEST_CASE("in-memory bus refuses invalid frames and sends while bus-off") {
   // Property: frame_is_valid gates every send; an injected bus-off blocks transmission.
-  FakeClock clock;
+  SteppedClock clock;
   InMemoryBus bus(clock);
   CanPort& sender = *bus.attach(false);
   CanFrame too_long = classic_frame(0x30);
@@ -105,7 +105,7 @@ TEST_CASE("in-memory bus refuses invalid frames and sends while bus-off") {
 
 TEST_CASE("in-memory bus refuses endpoints beyond its fixed capacity") {
   // Property: attach() returns nullptr once kMaxEndpoints are attached (no allocation).
-  FakeClock clock;
+  SteppedClock clock;
   InMemoryBus bus(clock);
   for (std::size_t i = 0; i < InMemoryBus::kMaxEndpoints; ++i)
     REQUIRE(bus.attach(false) != nullptr);

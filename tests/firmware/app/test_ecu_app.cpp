@@ -8,6 +8,7 @@
 #include "app/ecu_app.hpp"
 #include "app/lockstep_ecu.hpp"
 #include "hal/inmemory/in_memory_bus.hpp"
+#include "hal/inmemory/stepped_clock.hpp"
 #include "protocol/e2e.hpp"
 #include "protocol/messages.hpp"
 #include "protocol/signal.hpp"
@@ -29,11 +30,6 @@ constexpr std::uint32_t kRecoverCycles = 10;
 constexpr std::uint32_t kSafeAfter = kHoldCycles + kDegradedCycles + 1;  // first SAFE cycle
 constexpr std::size_t kCorruptByte = 5;                                  // a data byte
 constexpr std::uint8_t kCorruptMask = 0x10U;
-
-class FixedClock final : public sftc::hal::MonotonicClock {
- public:
-  std::uint64_t now_us() const override { return 0; }
-};
 
 CanFrame frame_for(const proto::FrameDescriptor& d) {
   CanFrame f;
@@ -128,7 +124,7 @@ class Rig {
     return f;
   }
 
-  FixedClock clock_;
+  sftc::hal::SteppedClock clock_;
   sftc::hal::InMemoryBus bus_;
   CanPort& plant_;
   CanPort& ecu_port_;

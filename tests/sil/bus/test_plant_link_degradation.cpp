@@ -8,6 +8,7 @@
 
 #include "bus/plant_link.hpp"
 #include "hal/inmemory/in_memory_bus.hpp"
+#include "hal/inmemory/stepped_clock.hpp"
 #include "protocol/messages.hpp"
 
 using namespace sftc;
@@ -22,11 +23,6 @@ constexpr std::uint32_t kSilentCycles = 8;
 const protocol::ValveCommandFrame kCommand{{0.001F, -0.002F, 0.0005F, 0.003F},
                                            {false, true, false, false}};
 const protocol::ValveCommandFrame kLateCommand{{-0.004F, 0.004F, -0.001F, 0.002F}};
-
-class FixedClock final : public hal::MonotonicClock {
- public:
-  std::uint64_t now_us() const override { return 0; }
-};
 
 hal::CanFrame command_frame(const protocol::ValveCommandFrame& c, std::uint8_t alive) {
   hal::CanFrame f;
@@ -99,7 +95,7 @@ TEST_CASE(
   const bool open_on_timeout = GENERATE(true, false);
   const plant::BypassState fallback{open_on_timeout, open_on_timeout, open_on_timeout,
                                     open_on_timeout};
-  FixedClock clock;
+  hal::SteppedClock clock;
   hal::InMemoryBus bus(clock);
   hal::CanPort& plant_port = *bus.attach(false);
   hal::CanPort& ecu_port = *bus.attach(false);
@@ -132,7 +128,7 @@ TEST_CASE(
 // period counts as missing and the last on-time command stays.
 TEST_CASE("PlantLink does not apply a command with a wrong alive counter", "[bus][degradation]") {
   constexpr std::uint32_t kLateStep = 3;
-  FixedClock clock;
+  hal::SteppedClock clock;
   hal::InMemoryBus bus(clock);
   hal::CanPort& plant_port = *bus.attach(false);
   hal::CanPort& ecu_port = *bus.attach(false);
