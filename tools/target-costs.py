@@ -91,6 +91,7 @@ def main():
     except (OSError, subprocess.TimeoutExpired) as e:
         fail(f"{args.qemu}: {e}", 1)
     steps, parts, stack, probe, match, shadow = [], {p: [] for p in PARTS}, [], None, {}, None
+    law = "?"
     result = None
     for line in (run.stdout + run.stderr).splitlines():  # semihosting writes to stderr
         f = line.split()
@@ -107,7 +108,9 @@ def main():
             match[f"vs_{f[1]}"] = {f[i]: (float(f[i + 1]) if "." in f[i + 1] else int(f[i + 1]))
                                    for i in range(2, len(f) - 1, 2)}
         elif f[0] == "SHADOW":
-            shadow = int(f[2]) == int(f[4])
+            shadow = None if f[1] == "skipped" else int(f[2]) == int(f[4])
+        elif f[0] == "GOLDEN" and "law" in f:
+            law = {"0": "paper", "1": "ride"}.get(f[f.index("law") + 1], "?")
         elif f[0] == "RESULT":
             result = line
     if not steps or result is None:
@@ -121,6 +124,7 @@ def main():
     image = footprint(args.size, args.image_elf)
     costs = {
         "target": args.target,
+        "law": law,
         "machine": args.machine,
         "flash_bytes": image["flash_bytes"],
         "ram_bytes": image["ram_bytes"],
@@ -144,7 +148,8 @@ def main():
         json.dump(costs, fh, indent=2)
         fh.write("\n")
 
-    print(f"target-costs: {args.target} on {args.machine}, {len(steps)} periods of the golden run")
+    print(f"target-costs: {args.target} on {args.machine}, {len(steps)} periods of the golden run"
+          f" ({law} law)")
     print(f"  flash {image['flash_bytes']} B (text {image['text']} + data {image['data']}), "
           f"static RAM {image['ram_bytes']} B (data + bss), step() stack {max(stack)} B")
     print(f"  step() instructions: min {step['min']}  median {step['median']}  max {step['max']}"
@@ -157,7 +162,8 @@ def main():
     for name, m in match.items():
         print(f"  golden {name}: spool bit-exact {m.get('spool_bitexact')}/{m.get('records')}, "
               f"within 1 um {m.get('spool_within_1um')}, max |du| {m.get('max_spool_abs_m')} m")
-    print(f"  parts: shadow step bit-exact with step(): {shadow}")
+    print("  parts: " + ("not timed (a ride-law run: the parts copy the paper law's step)"
+                         if shadow is None else f"shadow step bit-exact with step(): {shadow}"))
     print(f"  golden: {result}")
     print(f"  -> {args.out}")
 

@@ -6,12 +6,20 @@ set(SFTC_HOST_BUILD_DIR ${PROJECT_SOURCE_DIR}/build/h4 CACHE PATH
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(sftc_golden ${CMAKE_CURRENT_BINARY_DIR}/golden-synchronous-faults.bin)
 set(sftc_golden_scalar ${CMAKE_CURRENT_BINARY_DIR}/golden-synchronous-faults-scalar.bin)
+# The ride law (README "Ride control") on an ISO 8608 class B road: the path the paper's
+# scenarios never take, timed and checked bit-exact the same way.
+set(sftc_golden_ride ${CMAKE_CURRENT_BINARY_DIR}/golden-iso-b-20-ride.bin)
+set(sftc_golden_ride_scalar ${CMAKE_CURRENT_BINARY_DIR}/golden-iso-b-20-ride-scalar.bin)
 add_custom_target(sftc_golden_vectors ALL
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DHOST_BUILD_DIR=${SFTC_HOST_BUILD_DIR}
           -DOUT=${sftc_golden} -DOUT_SCALAR=${sftc_golden_scalar}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/host/build_golden.cmake
-  BYPRODUCTS ${sftc_golden} ${sftc_golden_scalar}
-  COMMENT "Golden vectors: host run of synchronous-faults (5 s) in ${SFTC_HOST_BUILD_DIR}"
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DHOST_BUILD_DIR=${SFTC_HOST_BUILD_DIR}
+          -DOUT=${sftc_golden_ride} -DOUT_SCALAR=${sftc_golden_ride_scalar}
+          -DSCENARIO=iso-b-20 -DLAW=ride
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/host/build_golden.cmake
+  BYPRODUCTS ${sftc_golden} ${sftc_golden_scalar} ${sftc_golden_ride} ${sftc_golden_ride_scalar}
+  COMMENT "Golden vectors: host runs of synchronous-faults and iso-b-20 (ride law, 5 s each) in ${SFTC_HOST_BUILD_DIR}"
   VERBATIM)
 
 if(SFTC_TARGET MATCHES "^cortex-m")
@@ -31,8 +39,12 @@ if(SFTC_TARGET MATCHES "^cortex-m")
     COMMAND ${sftc_qemu} -semihosting-config
             enable=on,target=native,arg=sftc_golden_test,arg=${sftc_golden},arg=${sftc_golden_scalar}
             -kernel $<TARGET_FILE:sftc_golden_test>)
-  set_tests_properties(target_golden_vectors_match_host PROPERTIES
-    PASS_REGULAR_EXPRESSION "RESULT PASS" FAIL_REGULAR_EXPRESSION "RESULT FAIL" TIMEOUT 300)
+  add_test(NAME target_golden_vectors_of_the_ride_law_match_host
+    COMMAND ${sftc_qemu} -semihosting-config
+            enable=on,target=native,arg=sftc_golden_test,arg=${sftc_golden_ride},arg=${sftc_golden_ride_scalar}
+            -kernel $<TARGET_FILE:sftc_golden_test>)
+  set_tests_properties(target_golden_vectors_match_host target_golden_vectors_of_the_ride_law_match_host
+    PROPERTIES PASS_REGULAR_EXPRESSION "RESULT PASS" FAIL_REGULAR_EXPRESSION "RESULT FAIL" TIMEOUT 300)
 
   # Costs of the image (flash, RAM, step stack, instructions per step and per part) -> costs.json,
   # held to the issue's goals (set for the M4; the M7 meets them too).
@@ -43,7 +55,15 @@ if(SFTC_TARGET MATCHES "^cortex-m")
             --golden-scalar ${sftc_golden_scalar}
             --image-elf $<TARGET_FILE:sftc_ecu_skeleton> --target ${SFTC_TARGET}
             --out ${CMAKE_BINARY_DIR}/costs.json --check-goals)
-  set_tests_properties(target_costs_within_goals PROPERTIES TIMEOUT 600)
+  add_test(NAME target_costs_of_the_ride_law_within_goals
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/target-costs.py
+            --qemu ${SFTC_QEMU_SYSTEM_ARM} --machine ${SFTC_QEMU_MACHINE} --size ${SFTC_ARM_SIZE}
+            --golden-elf $<TARGET_FILE:sftc_golden_test> --golden ${sftc_golden_ride}
+            --golden-scalar ${sftc_golden_ride_scalar}
+            --image-elf $<TARGET_FILE:sftc_ecu_skeleton> --target ${SFTC_TARGET}
+            --out ${CMAKE_BINARY_DIR}/costs-ride.json --check-goals)
+  set_tests_properties(target_costs_within_goals target_costs_of_the_ride_law_within_goals
+    PROPERTIES TIMEOUT 600)
 endif()
 
 if(SFTC_TARGET MATCHES "^cortex-m")
@@ -162,7 +182,13 @@ if(SFTC_TARGET STREQUAL "aarch64-linux")
   add_dependencies(sftc_golden_test_linux_scalar sftc_golden_vectors)
   add_test(NAME aarch64_golden_vectors_scalar_build_bitexact_with_host_scalar
     COMMAND sftc_golden_test_linux_scalar ${sftc_golden} ${sftc_golden_scalar})
+  add_test(NAME aarch64_golden_vectors_of_the_ride_law_neon_within_one_lsb_of_host
+    COMMAND sftc_golden_test_linux ${sftc_golden_ride} ${sftc_golden_ride_scalar})
+  add_test(NAME aarch64_golden_vectors_of_the_ride_law_scalar_build_bitexact_with_host_scalar
+    COMMAND sftc_golden_test_linux_scalar ${sftc_golden_ride} ${sftc_golden_ride_scalar})
   set_tests_properties(aarch64_golden_vectors_neon_within_one_lsb_of_host
-    aarch64_golden_vectors_scalar_build_bitexact_with_host_scalar PROPERTIES
+    aarch64_golden_vectors_scalar_build_bitexact_with_host_scalar
+    aarch64_golden_vectors_of_the_ride_law_neon_within_one_lsb_of_host
+    aarch64_golden_vectors_of_the_ride_law_scalar_build_bitexact_with_host_scalar PROPERTIES
     PASS_REGULAR_EXPRESSION "RESULT PASS" TIMEOUT 120)
 endif()

@@ -11,6 +11,7 @@
 #include "control/gain_sets.hpp"
 #include "golden_format.hpp"
 #include "golden_frames.hpp"
+#include "golden_sample.hpp"
 #include "hal/cortex_m/loopback_can.hpp"
 #include "hal/cortex_m/mcu_can_port.hpp"
 #include "hal/cortex_m/semihosting.hpp"
@@ -23,8 +24,6 @@ using namespace sftc;
 using namespace sftc::hal::cortex_m;
 namespace sh = sftc::hal::cortex_m::semihosting;
 
-const fw::ControllerParams g_params =
-    fw::default_params_for_spool(fw::ControllerKind::kApidSmc, kDefaultSpoolTau_s);
 LoopbackCanBus g_bus;
 StaticObject<SysTick> g_tick;
 StaticObject<McuCanPort> g_port;
@@ -68,8 +67,9 @@ bool run() {
     return fail("CAN start");
   }
   McuCanPort& port = g_port.emplace(g_bus.ecu_end(), tick);
-  app::EcuApp& ecu = g_ecu.emplace(g_params, app::SupervisorConfig{});
-  app::LockstepEcu& loop = g_loop.emplace(ecu, app::period_us_of(g_params));
+  const fw::ControllerParams params = golden::params_for_law(header.law);
+  app::EcuApp& ecu = g_ecu.emplace(params, app::SupervisorConfig{});
+  app::LockstepEcu& loop = g_loop.emplace(ecu, app::period_us_of(params));
 
   std::uint32_t exact = 0, within_lsb = 0, scalar_exact = 0, answered = 0, overruns = 0,
                 printed = 0;

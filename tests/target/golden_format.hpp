@@ -2,7 +2,8 @@
 // The golden-vector file: a host run of a scenario, one record per control period, read back by
 // the target tests (through semihosting on the MCUs, stdio on aarch64). Little-endian, packed by
 // hand (both the host and every target are little-endian with IEEE-754 binary32 floats).
-//   header: "SFTCGV01", u32 records, u32 period_us, u32 record_bytes, u32 seed
+//   header: "SFTCGV02", u32 records, u32 period_us, u32 record_bytes, u32 seed, u32 law
+//           (law: the chassis law the run used, kPaperLaw or kRideLaw; golden_sample.hpp)
 //   record: u64 t_us, f32 y[10] (P_fr..P_rl Pa, z m, θ rad, φ rad, ż, θ̇, φ̇), f32 spool_cmd[4] m,
 //           f32 pressure_ref[4] Pa, f32 rho_hat[4], u32 flags,
 //           u8 valve_cmd[kValveBytes] (VALVE_CMD payload the host EcuApp sent for this step)
@@ -13,7 +14,7 @@
 
 namespace sftc::golden {
 
-inline constexpr char kMagic[8] = {'S', 'F', 'T', 'C', 'G', 'V', '0', '1'};
+inline constexpr char kMagic[8] = {'S', 'F', 'T', 'C', 'G', 'V', '0', '2'};
 inline constexpr std::size_t kValveBytes = 16;
 
 struct Header {
@@ -21,8 +22,11 @@ struct Header {
   std::uint32_t period_us = 0;
   std::uint32_t record_bytes = 0;
   std::uint32_t seed = 0;
+  std::uint32_t law = 0;
 };
-inline constexpr std::size_t kHeaderBytes = 8 + 4 * 4;
+inline constexpr std::size_t kHeaderBytes = 8 + 5 * 4;
+inline constexpr std::uint32_t kPaperLaw = 0;  // the paper's chassis SMC (synchronous-faults)
+inline constexpr std::uint32_t kRideLaw = 1;   // the ride law (README "Ride control"), a road
 
 struct Record {
   std::uint64_t t_us = 0;
@@ -54,18 +58,20 @@ inline void write_header(const Header& h, std::uint8_t (&out)[kHeaderBytes]) {
   n += detail::put(out + n, h.records);
   n += detail::put(out + n, h.period_us);
   n += detail::put(out + n, h.record_bytes);
-  detail::put(out + n, h.seed);
+  n += detail::put(out + n, h.seed);
+  detail::put(out + n, h.law);
 }
 
-/// False when the magic or the record size does not match this build.
+/// False when the magic, the record size or the law does not match this build.
 inline bool read_header(const std::uint8_t (&in)[kHeaderBytes], Header& h) {
   if (std::memcmp(in, kMagic, sizeof kMagic) != 0) return false;
   std::size_t n = sizeof kMagic;
   n += detail::get(in + n, h.records);
   n += detail::get(in + n, h.period_us);
   n += detail::get(in + n, h.record_bytes);
-  detail::get(in + n, h.seed);
-  return h.record_bytes == kRecordBytes;
+  n += detail::get(in + n, h.seed);
+  detail::get(in + n, h.law);
+  return h.record_bytes == kRecordBytes && (h.law == kPaperLaw || h.law == kRideLaw);
 }
 
 inline void write_record(const Record& r, std::uint8_t (&out)[kRecordBytes]) {

@@ -57,13 +57,12 @@ int main(int argc, char** argv) {
   File host;
   File scalar;
   if (!host.open(argv[1]) || !scalar.open(argv[2]) ||
-      host.header.records != scalar.header.records) {
+      host.header.records != scalar.header.records || host.header.law != scalar.header.law) {
     std::fprintf(stderr, "sftc_golden_test_linux: %s / %s: not matching golden-vector files\n",
                  argv[1], argv[2]);
     return 2;
   }
-  fw::Controller controller(
-      fw::default_params_for_spool(fw::ControllerKind::kApidSmc, kDefaultSpoolTau_s));
+  fw::Controller controller(golden::params_for_law(host.header.law));
   target::GoldenComparison vs_host;
   target::GoldenComparison vs_scalar;
   for (std::uint32_t k = 0; k < host.header.records; ++k) {

@@ -25,8 +25,7 @@ using hal::cortex_m::StaticObject;
 using hal::cortex_m::SysTick;
 namespace sh = hal::cortex_m::semihosting;
 
-const fw::ControllerParams g_params =
-    fw::default_params_for_spool(fw::ControllerKind::kApidSmc, kDefaultSpoolTau_s);
+StaticObject<fw::ControllerParams> g_params;
 StaticObject<SysTick> g_tick;
 StaticObject<fw::Controller> g_controller;
 StaticObject<target::ShadowStep> g_shadow;
@@ -110,6 +109,12 @@ void report(const char* name, const target::GoldenComparison& c) {
   line.flush();
 }
 
+/// Out of line: inlined into run(), the parameters' float constants push its literal pool out of
+/// a VFP load's reach (GNU as: "co-processor offset out of range").
+[[gnu::noinline]] const fw::ControllerParams& load_params(std::uint32_t law) {
+  return g_params.emplace(golden::params_for_law(law));
+}
+
 bool fail(const char* what) {
   sh::Line line;
   line << "RESULT FAIL: " << what;
@@ -131,13 +136,18 @@ bool run() {
   const golden::Header& header = golden_file.header();
   if (scalar_file.header().records != header.records) return fail("the two golden files differ");
   sh::Line line;
+  if (scalar_file.header().law != header.law) return fail("the two golden files differ");
   line << "GOLDEN records " << header.records << " period_us " << header.period_us << " seed "
-       << header.seed;
+       << header.seed << " law " << header.law;
   line.flush();
 
   SysTick& tick = g_tick.emplace(header.period_us);
-  fw::Controller& controller = g_controller.emplace(g_params);
-  target::ShadowStep& shadow = g_shadow.emplace(g_params);
+  const fw::ControllerParams& params = load_params(header.law);
+  fw::Controller& controller = g_controller.emplace(params);
+  // The part costs come from a copy of the paper law's step (shadow_step.hpp); a ride-law file is
+  // timed as a whole step only.
+  const bool parts_timed = header.law == golden::kPaperLaw;
+  target::ShadowStep& shadow = g_shadow.emplace(params);
   target::InstructionProbe probe;
   tick.wait_next();
   probe.calibrate();
@@ -172,12 +182,14 @@ bool run() {
       }
     }
     target::PartCosts parts;
-    shadow.step(
-        y, [&](auto&& f) { return probe.measure(f); }, parts);
+    if (parts_timed) {
+      shadow.step(
+          y, [&](auto&& f) { return probe.measure(f); }, parts);
+    }
     if (SysTick::periods() != period) ++overruns;  // the step and its probes overran the period
 
-    bool same = true;
-    for (Eigen::Index i = 0; i < 4; ++i) {
+    bool same = parts_timed;
+    for (Eigen::Index i = 0; i < 4 && parts_timed; ++i) {
       same = same && bits(shadow.spool_cmd_m()[i]) == bits(out->spool_cmd_m[i]) &&
              bits(shadow.pressure_ref_pa()[i]) == bits(out->pressure_ref_pa[i]) &&
              bits(shadow.effectiveness()[i]) == bits(out->effectiveness[i]);
@@ -194,7 +206,11 @@ bool run() {
   }
   report("scalar", vs_scalar);
   report("host", vs_host);
-  line << "SHADOW equal " << shadow_equal << " of " << header.records;
+  if (parts_timed) {
+    line << "SHADOW equal " << shadow_equal << " of " << header.records;
+  } else {
+    line << "SHADOW skipped (ride law: whole step only)";
+  }
   line.flush();
   line << "OVERRUNS " << overruns;
   line.flush();

@@ -1,9 +1,19 @@
 #pragma once
-// The controller input of one golden record.
+// The controller input of one golden record, and the parameters a golden file was recorded with.
 #include "control/controller.hpp"
+#include "control/gain_sets.hpp"
 #include "golden_format.hpp"
 
 namespace sftc::golden {
+
+/// The parameters the target images build (control/gain_sets.hpp, τ = 1/30 s APID-SMC), with the
+/// ride law switched on for a kRideLaw file (what the experiment does on a road scenario).
+inline fw::ControllerParams params_for_law(std::uint32_t law) {
+  fw::ControllerParams p =
+      fw::default_params_for_spool(fw::ControllerKind::kApidSmc, kDefaultSpoolTau_s);
+  p.ride.enabled = law == kRideLaw;
+  return p;
+}
 
 inline fw::SensorSample sample_of(const Record& r) {
   fw::SensorSample s;

@@ -1,5 +1,5 @@
 # cmake -DSOURCE_DIR=.. -DHOST_BUILD_DIR=.. -DOUT=golden.bin -DOUT_SCALAR=golden-scalar.bin
-#       -P build_golden.cmake
+#       [-DSCENARIO=synchronous-faults -DLAW=paper|ride] -P build_golden.cmake
 # Builds sftc-golden-vectors and sftc-golden-replay in a host tree (configured once, Release),
 # writes the vectors and their scalar reference; each file is replaced only when its content
 # changes.
@@ -22,7 +22,14 @@ execute_process(COMMAND ${CMAKE_COMMAND} --build ${HOST_BUILD_DIR}
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "build_golden.cmake: building the generators in ${HOST_BUILD_DIR} failed")
 endif()
+if(NOT DEFINED SCENARIO)
+  set(SCENARIO synchronous-faults)
+endif()
+if(NOT DEFINED LAW)
+  set(LAW paper)
+endif()
 execute_process(COMMAND ${HOST_BUILD_DIR}/tests/target/host/sftc-golden-vectors --out ${OUT}.tmp
+                        --scenario ${SCENARIO} --law ${LAW}
                 RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "build_golden.cmake: sftc-golden-vectors failed (exit ${rc})")

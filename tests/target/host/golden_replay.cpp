@@ -78,8 +78,7 @@ int main(int argc, char** argv) {
     std::fclose(in);
     return 1;
   }
-  const fw::ControllerParams params =
-      fw::default_params_for_spool(fw::ControllerKind::kApidSmc, kDefaultSpoolTau_s);
+  const fw::ControllerParams params = golden::params_for_law(h.law);
   fw::Controller controller(params);
   app::EcuApp ecu(params, app::SupervisorConfig{});
   app::LockstepEcu lockstep(ecu, h.period_us);

@@ -47,6 +47,7 @@ int run(int argc, char** argv) {
   std::string scenario_name = "synchronous-faults";
   double seconds = 5.0;
   std::uint64_t seed = 1;
+  std::string law_name = "paper";
   cli.add_option("--out", out_path, "output file (binary, tests/target/golden_format.hpp)")
       ->required();
   cli.add_option("--scenario", scenario_name, "built-in scenario")->capture_default_str();
@@ -54,6 +55,10 @@ int run(int argc, char** argv) {
       ->check(CLI::Range(2.0, 60.0))
       ->capture_default_str();
   cli.add_option("--seed", seed, "uncertain-vehicle seed")->capture_default_str();
+  cli.add_option("--law", law_name,
+                 "chassis law: paper (the paper's SMC) or ride (a road scenario)")
+      ->check(CLI::IsMember({"paper", "ride"}))
+      ->capture_default_str();
   cli.footer(
       "Exit status: 0 written, 1 the run diverged or the file could not be written, 2 usage.");
   CLI11_PARSE(cli, argc, argv);
@@ -68,7 +73,8 @@ int run(int argc, char** argv) {
   sil::RunConfig cfg;
   cfg.scenario = *scenario;
   // The same parameters the target images build (control/gain_sets.hpp, τ = 1/30 s APID-SMC).
-  cfg.controller = fw::default_params_for_spool(fw::ControllerKind::kApidSmc, kDefaultSpoolTau_s);
+  const std::uint32_t law = law_name == "ride" ? golden::kRideLaw : golden::kPaperLaw;
+  cfg.controller = golden::params_for_law(law);
   cfg.seed = seed;
 
   fw::Controller controller(cfg.controller);
@@ -117,6 +123,7 @@ int run(int argc, char** argv) {
   h.period_us = static_cast<std::uint32_t>(std::lround(cfg.controller.period_s * 1e6F));
   h.record_bytes = golden::kRecordBytes;
   h.seed = static_cast<std::uint32_t>(seed);
+  h.law = law;
   std::uint8_t header[golden::kHeaderBytes];
   golden::write_header(h, header);
   bool ok = std::fwrite(header, sizeof header, 1, f) == 1;
@@ -131,7 +138,8 @@ int run(int argc, char** argv) {
     return 1;
   }
   std::cout << "sftc-golden-vectors: " << records.size() << " periods of " << scenario_name
-            << " (seed " << seed << ", " << seconds << " s) -> " << out_path << "\n";
+            << " (seed " << seed << ", " << law_name << " law, " << seconds << " s) -> " << out_path
+            << "\n";
   return 0;
 }
 
