@@ -16,6 +16,7 @@
 #include "experiment/run_options.hpp"
 #include "experiment/scenario.hpp"
 #include "experiment/scenario_file.hpp"
+#include "experiment/toml_key_depth.hpp"
 
 namespace sftc::sil {
 namespace {
@@ -26,6 +27,9 @@ const std::vector<std::string> kTopKeys{"name",  "description", "scenarios", "co
                                         "seeds", "tau_s",       "period_s",  "duration_s",
                                         "sweep", "keep"};
 const std::vector<std::string> kKeepKeys{"traces"};
+/// The same guard as scenario files: toml++ recurses once per dotted part, so a key of thousands of
+/// parts would overflow the stack before the parser could report it.
+constexpr std::size_t kMaxTomlKeyParts = 64;
 
 std::string join(const std::vector<std::string>& v) {
   std::string s;
@@ -132,6 +136,13 @@ CampaignSpec parse_campaign_text(const std::string& text, const std::string& sou
                                  const std::string& base_dir) {
   const Reader r(source_name);
   toml::table root;
+  if (const TomlKeyDepth deep = find_deep_toml_key(text, kMaxTomlKeyParts); deep.parts != 0) {
+    toml::source_region where;
+    where.begin = {static_cast<toml::source_index>(deep.line),
+                   static_cast<toml::source_index>(deep.column)};
+    r.fail(where, "a key of more than " + std::to_string(kMaxTomlKeyParts) +
+                      " dotted parts (campaign keys have at most two)");
+  }
   try {
     root = toml::parse(text, source_name);
   } catch (const toml::parse_error& e) {

@@ -63,6 +63,16 @@ TEST_CASE("a sweep value that is no valid --set fails at the value") {
   CHECK(err.rfind("c.toml:5:", 0) == 0);
 }
 
+TEST_CASE("a key of more dotted parts than the guard allows fails at its line and column") {
+  // Property: a deep key is refused by the scan before toml++ recurses into it (no stack overflow).
+  std::string deep = "  x";
+  for (int i = 0; i < 100000; ++i) deep += ".x";
+  const std::string err =
+      error_of("scenarios = [\"nominal\"]\ncontrollers = [\"apid-smc\"]\n" + deep + " = 1\n");
+  CHECK(err.rfind("c.toml:3:3:", 0) == 0);
+  CHECK(err.find("more than 64 dotted parts") != std::string::npos);
+}
+
 TEST_CASE("the plan gives every run a stable id and the command that reproduces it") {
   // Property: ids name controller, scenario, seed and sweep point; the grid is the product.
   const CampaignSpec spec = parse_campaign_text(
