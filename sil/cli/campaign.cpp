@@ -16,6 +16,7 @@
 
 #include "campaign/campaign_file.hpp"
 #include "campaign/plan.hpp"
+#include "campaign/result_store.hpp"
 #include "campaign/runner.hpp"
 #include "campaign_slurm.hpp"
 #include "commands.hpp"
@@ -158,11 +159,12 @@ int shorthand_spec(const CampaignOptions& o, CampaignSpec& spec) {
   return 0;
 }
 
-/// campaign.sqlite → report.md (and figures); the exit status of a finished campaign.
+/// campaign.sqlite → report.md (and figures); the exit status of a finished campaign. The rows
+/// are read from the database one at a time (memory flat in the number of runs).
 int report_campaign(const std::vector<std::string>& dirs, const std::string& out, bool plots_on,
                     bool require_plots, const std::string& timing) {
   CampaignInfo info;
-  const std::vector<CampaignRun> runs = assemble_campaign(dirs, out, info);
+  ResultStore store(assemble_campaign(dirs, out, info));
   info.timing = timing;
   PlotOutcome plots;
   if (plots_on) {
@@ -173,23 +175,22 @@ int report_campaign(const std::vector<std::string>& dirs, const std::string& out
     plots.message = "skipped (--no-plots)";
   }
   const std::string report_path = (fs::path(out) / "report.md").string();
-  write_file_atomically(report_path, campaign_report_markdown(runs, info, plots));
-  const auto diverged =
-      std::count_if(runs.begin(), runs.end(), [](const CampaignRun& r) { return !r.finite; });
-  std::size_t failing = 0;
-  for (const CampaignRun& r : runs) {
-    for (const GoalCheck& g : run_goals(r)) {
-      if (!g.pass) {
-        ++failing;
-        break;
-      }
-    }
-  }
+  write_file_atomically(report_path,
+                        [&](std::ostream& os) { write_campaign_report(os, store, info, plots); });
+  std::size_t runs = 0, diverged = 0, failing = 0;
+  store.each_run([&](const CampaignRun& r) {
+    ++runs;
+    diverged += r.finite ? 0U : 1U;
+    const auto goals = run_goals(r);
+    failing += std::any_of(goals.begin(), goals.end(), [](const GoalCheck& g) { return !g.pass; })
+                   ? 1U
+                   : 0U;
+  });
   std::fprintf(stderr,
-               "campaign: %zu of %zu runs, %zd non-finite, %zu missing a goal, %zu without a "
+               "campaign: %zu of %zu runs, %zu non-finite, %zu missing a goal, %zu without a "
                "result; wrote %s and %s/campaign.sqlite\n",
-               runs.size(), info.planned, static_cast<std::ptrdiff_t>(diverged), failing,
-               info.errors.size(), report_path.c_str(), out.c_str());
+               runs, info.planned, diverged, failing, info.errors.size(), report_path.c_str(),
+               out.c_str());
   if (!info.errors.empty()) return 2;
   if (diverged > 0) return 1;
   if (plots_on && require_plots && !plots.ok) return 3;
@@ -312,7 +313,7 @@ int campaign_command(const CampaignOptions& o) {
         o.shard_k, o.shard_n, o.out_dir.c_str(), o.out_dir.c_str());
     return r.errors.empty() ? 0 : 2;
   }
-  // The report phase holds every result row; the plan is no longer needed (memory per run).
+  // The plan is no longer needed (memory per run); the report reads the database row by row.
   std::vector<PlannedRun>().swap(plan.runs);
   std::vector<std::vector<std::size_t>>().swap(plan.cells);
   char timing[160];

@@ -173,6 +173,13 @@ std::string plan_json(const Plan& plan) {
 }
 
 Plan read_plan_json(const std::string& path) {
+  std::vector<PlannedRun> runs;
+  Plan plan = read_plan_json(path, [&](const PlannedRun& r) { runs.push_back(r); });
+  plan.runs = std::move(runs);
+  return plan;
+}
+
+Plan read_plan_json(const std::string& path, const std::function<void(const PlannedRun&)>& each) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open (not a campaign folder?)");
   Plan plan;
@@ -200,7 +207,7 @@ Plan read_plan_json(const std::string& path) {
       p.point = r.at("point").get<std::string>();
       p.reproduce = r.at("reproduce").get<std::string>();
       p.cell = r.at("cell").get<std::size_t>();
-      plan.runs.push_back(std::move(p));
+      each(p);
     }
     if (!closed) throw std::runtime_error(path + ": cut short (no closing line)");
   } catch (const nlohmann::json::exception& e) {

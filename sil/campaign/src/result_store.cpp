@@ -4,8 +4,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <limits>
-#include <map>
 #include <stdexcept>
 
 #include "report/campaign_report.hpp"
@@ -210,68 +210,160 @@ std::set<std::string> ResultStore::ids() {
   return out;
 }
 
-std::vector<CampaignRun> ResultStore::load() {
-  const std::lock_guard<std::mutex> lock(mutex_);
+namespace {
+
+std::string select_runs() {
   const auto cols = run_columns();
   std::string sql = "SELECT ";
   for (std::size_t i = 0; i < cols.size(); ++i) sql += (i ? "," : "") + cols[i];
-  sql += " FROM runs ORDER BY ord";
-  std::vector<CampaignRun> runs;
-  Stmt s(db_, sql);
-  while (sqlite3_step(s.get()) == SQLITE_ROW) {
-    CampaignRun r;
-    int i = 0;
-    r.id = s.text(i++);
-    ++i;  // ord
-    r.scenario = s.text(i++);
-    r.controller = s.text(i++);
-    if (!s.null(i)) r.seed = static_cast<std::uint64_t>(s.integer(i));
-    ++i;
-    r.point = s.text(i++);
-    r.tau_s = s.real(i++);
-    r.period_s = s.real(i++);
-    r.duration_s = s.real(i++);
-    r.finite = s.integer(i++) != 0;
-    r.fault_corners = static_cast<int>(s.integer(i++));
-    i += 2;  // pass, goals_failed: derived
-    for (const MetricAxis& a : metric_axes()) {
-      (r.metrics.*a.member).rms = s.real(i++);
-      (r.metrics.*a.member).peak = s.real(i++);
-      (r.passive.*a.member).rms = s.real(i++);
-      (r.passive.*a.member).peak = s.real(i++);
-      ++i;  // ratio: derived
-    }
-    if (s.integer(i++) != 0) {
-      Recovery rec;
-      for (auto* v : {&rec.heave, &rec.pitch, &rec.roll}) {
-        if (!s.null(i)) *v = s.real(i);
-        ++i;
-      }
-      r.recovery = rec;
-    } else {
-      i += 3;
-    }
-    const bool ride = s.integer(i++) != 0, conv = s.integer(i++) != 0, locked = s.integer(i++) != 0;
-    if (ride) r.ride = FlatCriteria{};
-    if (conv) r.ride_conventional = FlatCriteria{};
-    if (locked) r.ride_locked = FlatCriteria{};
-    r.reproduce = s.text(i++);
-    runs.push_back(std::move(r));
+  return sql + " FROM runs";
+}
+
+/// The current row of a select_runs() statement (criteria not read: the flags say which exist).
+CampaignRun read_run(const Stmt& s) {
+  CampaignRun r;
+  int i = 0;
+  r.id = s.text(i++);
+  ++i;  // ord
+  r.scenario = s.text(i++);
+  r.controller = s.text(i++);
+  if (!s.null(i)) r.seed = static_cast<std::uint64_t>(s.integer(i));
+  ++i;
+  r.point = s.text(i++);
+  r.tau_s = s.real(i++);
+  r.period_s = s.real(i++);
+  r.duration_s = s.real(i++);
+  r.finite = s.integer(i++) != 0;
+  r.fault_corners = static_cast<int>(s.integer(i++));
+  i += 2;  // pass, goals_failed: derived
+  for (const MetricAxis& a : metric_axes()) {
+    (r.metrics.*a.member).rms = s.real(i++);
+    (r.metrics.*a.member).peak = s.real(i++);
+    (r.passive.*a.member).rms = s.real(i++);
+    (r.passive.*a.member).peak = s.real(i++);
+    ++i;  // ratio: derived
   }
-  // Criteria, in flatten() order per run.
-  std::map<std::string, std::size_t> index;
-  for (std::size_t k = 0; k < runs.size(); ++k) index[runs[k].id] = k;
-  Stmt c(db_, "SELECT run_id, name, value, conventional, locked FROM criteria ORDER BY run_id, k");
-  while (sqlite3_step(c.get()) == SQLITE_ROW) {
-    const auto it = index.find(c.text(0));
-    if (it == index.end()) continue;
-    CampaignRun& r = runs[it->second];
-    const std::string name = c.text(1);
-    if (r.ride) r.ride->emplace_back(name, c.real(2));
-    if (r.ride_conventional) r.ride_conventional->emplace_back(name, c.real(3));
-    if (r.ride_locked) r.ride_locked->emplace_back(name, c.real(4));
+  if (s.integer(i++) != 0) {
+    Recovery rec;
+    for (auto* v : {&rec.heave, &rec.pitch, &rec.roll}) {
+      if (!s.null(i)) *v = s.real(i);
+      ++i;
+    }
+    r.recovery = rec;
+  } else {
+    i += 3;
   }
-  return runs;
+  const bool ride = s.integer(i++) != 0, conv = s.integer(i++) != 0, locked = s.integer(i++) != 0;
+  if (ride) r.ride = FlatCriteria{};
+  if (conv) r.ride_conventional = FlatCriteria{};
+  if (locked) r.ride_locked = FlatCriteria{};
+  r.reproduce = s.text(i++);
+  return r;
+}
+
+const char* const kGroupWhere = " WHERE scenario = ?1 AND controller = ?2 AND point = ?3";
+const char* const kGroupOrder = " ORDER BY COALESCE(seed, 0), ord";
+
+void bind_group(Stmt& s, const CampaignGroup& g) {
+  s.bind_text(1, g.scenario);
+  s.bind_text(2, g.controller);
+  s.bind_text(3, g.point);
+}
+
+}  // namespace
+
+bool ResultStore::has(const std::string& id) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  Stmt s(db_, "SELECT 1 FROM runs WHERE run_id = ?");
+  s.bind_text(1, id);
+  return sqlite3_step(s.get()) == SQLITE_ROW;
+}
+
+std::size_t ResultStore::count() {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  Stmt s(db_, "SELECT count(*) FROM runs");
+  sqlite3_step(s.get());
+  return static_cast<std::size_t>(s.integer(0));
+}
+
+std::vector<CampaignGroup> ResultStore::groups() {
+  std::vector<CampaignGroup> out;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    Stmt s(db_,
+           "SELECT scenario, controller, point, count(*), sum(finite), max(COALESCE(seed, 0)), "
+           "min(ord) AS o FROM runs GROUP BY scenario, controller, point ORDER BY o");
+    while (sqlite3_step(s.get()) == SQLITE_ROW) {
+      CampaignGroup g;
+      g.scenario = s.text(0);
+      g.controller = s.text(1);
+      g.point = s.text(2);
+      g.runs = static_cast<std::size_t>(s.integer(3));
+      g.finite = static_cast<std::size_t>(s.integer(4));
+      g.last_seed = static_cast<std::uint64_t>(s.integer(5));
+      out.push_back(std::move(g));
+    }
+    Stmt first(db_, select_runs() + kGroupWhere + kGroupOrder + " LIMIT 1");
+    for (CampaignGroup& g : out) {
+      sqlite3_reset(first.get());
+      bind_group(first, g);
+      if (sqlite3_step(first.get()) == SQLITE_ROW) g.first = read_run(first);
+    }
+  }
+  return out;
+}
+
+void ResultStore::each_run(const std::function<void(const CampaignRun&)>& f) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  Stmt s(db_, select_runs() + " ORDER BY ord");
+  while (sqlite3_step(s.get()) == SQLITE_ROW) f(read_run(s));
+}
+
+void ResultStore::each_run(const CampaignGroup& g,
+                           const std::function<void(const CampaignRun&)>& f) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  Stmt s(db_, select_runs() + kGroupWhere + kGroupOrder);
+  bind_group(s, g);
+  while (sqlite3_step(s.get()) == SQLITE_ROW) f(read_run(s));
+}
+
+void ResultStore::each_sorted(const CampaignGroup& g, const RunValue& v, bool finite_only,
+                              const std::function<void(double, const std::string&)>& f) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  static const char* const kRecovery[3] = {"recovery_heave_s", "recovery_pitch_s",
+                                           "recovery_roll_s"};
+  std::string value, from = " FROM runs r";
+  switch (v.kind) {
+    case RunValue::Kind::kRmsRatio:
+      value = std::string("r.ratio_") + metric_axes().at(v.axis).name;
+      break;
+    case RunValue::Kind::kPassiveRms:
+      value = std::string("r.passive_") + metric_axes().at(v.axis).name + "_rms";
+      break;
+    case RunValue::Kind::kRecovery:
+      // NULL with has_recovery = 1 is "never": +inf (1e999), after every time.
+      value = std::string("CASE WHEN r.has_recovery = 0 THEN NULL ELSE COALESCE(r.") +
+              kRecovery[v.axis] + ", 1e999) END";
+      break;
+    case RunValue::Kind::kRide:
+    case RunValue::Kind::kRideRatio:
+      from += " LEFT JOIN criteria c ON c.run_id = r.run_id AND c.name = ?4";
+      // As the double division: x / 0 is ±inf, 0 / 0 NaN (SQL gives NULL for both).
+      value = v.kind == RunValue::Kind::kRide
+                  ? "c.value"
+                  : "CASE WHEN r.has_conventional = 0 THEN NULL WHEN c.conventional = 0 THEN "
+                    "(CASE WHEN c.value > 0 THEN 1e999 WHEN c.value < 0 THEN -1e999 END) "
+                    "ELSE c.value / c.conventional END";
+      break;
+  }
+  Stmt s(db_, "SELECT v, id FROM (SELECT " + value +
+                  " AS v, r.run_id AS id, COALESCE(r.seed, 0) AS sd, r.ord AS o" + from +
+                  " WHERE r.scenario = ?1 AND r.controller = ?2 AND r.point = ?3" +
+                  (finite_only ? " AND r.finite = 1" : "") + ") ORDER BY v IS NULL, v, sd, o");
+  bind_group(s, g);
+  if (v.kind == RunValue::Kind::kRide || v.kind == RunValue::Kind::kRideRatio)
+    s.bind_text(4, v.criterion);
+  while (sqlite3_step(s.get()) == SQLITE_ROW) f(s.real(0), s.text(1));
 }
 
 void merge_results(const std::vector<std::string>& inputs, const std::string& out) {
@@ -309,6 +401,9 @@ void merge_results(const std::vector<std::string>& inputs, const std::string& ou
     exec("COMMIT");
     exec("DETACH DATABASE src");
   }
+  // The report's reads: a group's runs in seed order, every run in plan order.
+  exec("CREATE INDEX IF NOT EXISTS runs_group ON runs (scenario, controller, point, seed, ord)");
+  exec("CREATE INDEX IF NOT EXISTS runs_ord ON runs (ord)");
   exec("PRAGMA journal_mode=DELETE");  // one self-contained file
   sqlite3_close(db);
   fs::rename(partial, out, ec);

@@ -97,12 +97,17 @@ class NominalCache {
 }  // namespace
 
 void write_file_atomically(const std::string& path, const std::string& text) {
+  write_file_atomically(path, [&text](std::ostream& out) { out << text; });
+}
+
+void write_file_atomically(const std::string& path,
+                           const std::function<void(std::ostream&)>& write) {
   const std::string tmp = path + ".partial." + std::to_string(getpid()) + "." +
                           std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id()));
   {
     std::ofstream out(tmp, std::ios::binary);
     if (!out) throw std::runtime_error(tmp + ": cannot open for writing");
-    out << text;
+    write(out);
     out.flush();
     if (!out) throw std::runtime_error(tmp + ": write failed");
   }
@@ -278,13 +283,14 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
   return out;
 }
 
-std::vector<CampaignRun> assemble_campaign(const std::vector<std::string>& dirs,
-                                           const std::string& out, CampaignInfo& info) {
+std::string assemble_campaign(const std::vector<std::string>& dirs, const std::string& out,
+                              CampaignInfo& info) {
   if (dirs.empty()) throw std::runtime_error("merge: no campaign folders given");
   Plan plan;
   std::vector<std::string> files;
+  const auto no_runs = [](const PlannedRun&) {};
   for (std::size_t d = 0; d < dirs.size(); ++d) {
-    const Plan p = read_plan_json((fs::path(dirs[d]) / "plan.json").string());
+    const Plan p = read_plan_json((fs::path(dirs[d]) / "plan.json").string(), no_runs);
     if (d == 0)
       plan = p;
     else if (p.fingerprint != plan.fingerprint)
@@ -303,29 +309,25 @@ std::vector<CampaignRun> assemble_campaign(const std::vector<std::string>& dirs,
       fs::copy(runs, out_path / "runs",
                fs::copy_options::recursive | fs::copy_options::overwrite_existing);
   }
-  {
+  if (fs::weakly_canonical(dirs[0]) != out_path) {
     std::ifstream in((fs::path(dirs[0]) / "plan.json").string(), std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (fs::weakly_canonical(dirs[0]) != out_path)
-      write_file_atomically((out_path / "plan.json").string(), text.str());
+    write_file_atomically((out_path / "plan.json").string(),
+                          [&in](std::ostream& o) { o << in.rdbuf(); });
   }
   const std::string db = (out_path / "campaign.sqlite").string();
   merge_results(files, db);
-  ResultStore store(db);
-  std::vector<CampaignRun> runs = store.load();
   info = CampaignInfo{};
   info.tau_s = plan.tau_s;
   info.period_s = plan.period_s;
   info.seeds = plan.seeds_text;
   info.source = plan.source;
-  info.planned = plan.runs.size();
-  std::set<std::string> have;
-  for (const CampaignRun& r : runs) have.insert(r.id);
-  for (const PlannedRun& p : plan.runs)
-    if (have.count(p.id) == 0)
+  ResultStore store(db);
+  read_plan_json((fs::path(dirs[0]) / "plan.json").string(), [&](const PlannedRun& p) {
+    ++info.planned;
+    if (!store.has(p.id))
       info.errors.push_back(p.id + ": no result (reproduce: `" + p.reproduce + "`)");
-  return runs;
+  });
+  return db;
 }
 
 }  // namespace sftc::sil

@@ -12,7 +12,6 @@
 namespace sftc::sil {
 namespace {
 
-constexpr double kNever = std::numeric_limits<double>::infinity();
 using Run = CampaignRun;
 
 struct Stat {
@@ -20,15 +19,47 @@ struct Stat {
   bool any = false;
 };
 
-Stat stat(std::vector<double> v) {
-  Stat s;
-  if (v.empty()) return s;
-  std::sort(v.begin(), v.end());
-  s.median = quantile_sorted(v, 0.5);
-  s.worst = v.back();
-  s.any = true;
-  return s;
-}
+/// Order statistics of a stream of n ascending values: keeps only the ones the quantiles `qs` and
+/// the largest need (memory independent of n).
+class OrderStats {
+ public:
+  OrderStats(std::size_t n, std::initializer_list<double> qs) : n_(n) {
+    for (const double q : qs) {
+      if (n == 0) break;
+      const double h = q * static_cast<double>(n - 1);
+      const auto lo = static_cast<std::size_t>(std::floor(h));
+      need_[lo] = std::nan("");
+      need_[std::min(lo + 1, n - 1)] = std::nan("");
+    }
+  }
+  void add(double v, const std::string& id) {
+    const auto it = need_.find(seen_);
+    if (it != need_.end()) it->second = v;
+    ++seen_;
+    last_ = v;
+    last_id_ = id;
+  }
+  std::size_t size() const { return seen_; }
+  double quantile(double q) const {
+    return quantile_of(seen_, q, [this](std::size_t i) { return need_.at(i); });
+  }
+  double last() const { return last_; }
+  const std::string& last_id() const { return last_id_; }
+  Stat stat() const {
+    Stat s;
+    if (seen_ == 0) return s;
+    s.median = quantile(0.5);
+    s.worst = last_;
+    s.any = true;
+    return s;
+  }
+
+ private:
+  std::size_t n_, seen_ = 0;
+  std::map<std::size_t, double> need_;
+  double last_ = std::nan("");
+  std::string last_id_;
+};
 
 std::string num(double v, const char* fmt = "%.3f") {
   if (std::isinf(v)) return "never";
@@ -40,40 +71,15 @@ std::string num(double v, const char* fmt = "%.3f") {
 
 /// One group: one controller (at one sweep point) on one scenario, every seed.
 struct Group {
-  std::string controller, point;
-  std::vector<const Run*> runs;
+  CampaignGroup g;
   std::string label() const {
-    return controller_variant_label(controller) + (point.empty() ? "" : " [" + point + "]");
-  }
-  std::vector<const Run*> finite() const {
-    std::vector<const Run*> f;
-    for (const auto* r : runs)
-      if (r->finite) f.push_back(r);
-    return f;
-  }
-  template <typename Get>
-  Stat over_finite(Get get) const {
-    std::vector<double> v;
-    for (const auto* r : finite()) v.push_back(get(*r));
-    return stat(v);
-  }
-  double fraction(bool (*pred)(const Run&)) const {
-    std::size_t k = 0;
-    for (const auto* r : runs) k += (r->finite && pred(*r)) ? 1U : 0U;
-    return runs.empty() ? std::nan("") : static_cast<double>(k) / static_cast<double>(runs.size());
+    return controller_variant_label(g.controller) + (g.point.empty() ? "" : " [" + g.point + "]");
   }
 };
 
 double rms_ratio(const Run& r, std::size_t axis) {
   const MetricAxis& a = metric_axes()[axis];
   return (r.metrics.*a.member).rms / (r.passive.*a.member).rms;
-}
-double recovery(const Run& r, int axis) {
-  if (!r.recovery) return std::nan("");
-  const std::optional<double>& v = axis == 0   ? r.recovery->heave
-                                   : axis == 1 ? r.recovery->pitch
-                                               : r.recovery->roll;
-  return v.value_or(kNever);
 }
 bool peak_z_ok(const Run& r) {
   return r.metrics.heave.peak <= r.passive.heave.peak;
@@ -114,20 +120,13 @@ std::string goal_text(const std::string& goal) {
 
 class Report {
  public:
-  Report(const std::vector<Run>& runs, const CampaignInfo& info, const PlotOutcome& plots)
-      : runs_(runs), info_(info), plots_(plots) {
-    for (const Run& r : runs) {
-      if (std::find(order_.begin(), order_.end(), r.scenario) == order_.end())
-        order_.push_back(r.scenario);
-      auto& gs = groups_[r.scenario];
-      auto it = std::find_if(gs.begin(), gs.end(), [&](const Group& g) {
-        return g.controller == r.controller && g.point == r.point;
-      });
-      if (it == gs.end()) {
-        gs.push_back(Group{r.controller, r.point, {}});
-        it = gs.end() - 1;
-      }
-      it->runs.push_back(&r);
+  Report(std::ostream& os, CampaignRows& rows, const CampaignInfo& info, const PlotOutcome& plots)
+      : rows_(rows), info_(info), plots_(plots), os_(os) {
+    count_ = rows.count();
+    for (CampaignGroup& g : rows.groups()) {
+      if (std::find(order_.begin(), order_.end(), g.scenario) == order_.end())
+        order_.push_back(g.scenario);
+      groups_[g.scenario].push_back(Group{std::move(g)});
     }
     const auto& names = controller_variant_names();
     const auto rank = [&](const std::string& c) {
@@ -136,13 +135,8 @@ class Report {
     for (auto& [s, gs] : groups_) {
       // Controllers in variant order; points keep their plan order (stable sort).
       std::stable_sort(gs.begin(), gs.end(), [&](const Group& a, const Group& b) {
-        return rank(a.controller) < rank(b.controller);
+        return rank(a.g.controller) < rank(b.g.controller);
       });
-      for (Group& g : gs) {
-        std::stable_sort(g.runs.begin(), g.runs.end(), [](const auto* a, const auto* b) {
-          return a->seed.value_or(0) < b->seed.value_or(0);
-        });
-      }
     }
     // Scenarios: built-in order, then the others in plan order.
     std::vector<std::string> sorted;
@@ -155,11 +149,11 @@ class Report {
     order_ = sorted;
   }
 
-  std::string str() {
+  void write() {
     os_ << "# suspension-ftc SIL campaign\n\n";
     os_ << "τ = " << num(info_.tau_s, "%.6g")
         << " s (plant nominal and controller), control period " << num(info_.period_s, "%.6g")
-        << " s, seeds " << info_.seeds << "; " << runs_.size() << " of " << info_.planned
+        << " s, seeds " << info_.seeds << "; " << count_ << " of " << info_.planned
         << " planned runs (" << info_.source << ").\n\n";
     os_ << "**RMS ratio** = the controller's RMS / the passive RMS on the same scenario and seed "
            "(lower is better). **Recovery** = earliest t after which |y − y_nominal| stays within "
@@ -176,8 +170,7 @@ class Report {
     run_goal_statistics();
     failing_runs();
     for (const std::string& s : order_) {
-      const Run& first = *groups_.at(s).front().runs.front();
-      if (first.ride)
+      if (groups_.at(s).front().g.first.ride)
         road_table(s);
       else
         scenario_table(s);
@@ -185,7 +178,6 @@ class Report {
     distributions();
     plots();
     os_ << "\n" << info_.timing << "\n";
-    return os_.str();
   }
 
  private:
@@ -194,21 +186,41 @@ class Report {
     const auto i = groups_.find(s);
     if (i == groups_.end()) return nullptr;
     for (const Group& g : i->second)
-      if (g.controller == c) return &g;
+      if (g.g.controller == c) return &g;
     return nullptr;
+  }
+
+  /// Median and worst of `v` over the finite runs of `g`.
+  Stat over_finite(const Group& g, const RunValue& v) {
+    OrderStats o(g.g.finite, {0.5});
+    rows_.each_sorted(g.g, v, true, [&](double x, const std::string& id) { o.add(x, id); });
+    return o.stat();
+  }
+  Stat over_finite(const Group& g, RunValue::Kind kind, std::size_t axis) {
+    RunValue v;
+    v.kind = kind;
+    v.axis = axis;
+    return over_finite(g, v);
+  }
+  /// The fraction of the runs of `g` that are finite and meet `pred`.
+  double fraction(const Group& g, bool (*pred)(const Run&)) {
+    std::size_t k = 0;
+    rows_.each_run(g.g, [&](const Run& r) { k += (r.finite && pred(r)) ? 1U : 0U; });
+    return g.g.runs == 0 ? std::nan("") : static_cast<double>(k) / static_cast<double>(g.g.runs);
   }
 
   void scenario_table(const std::string& s) {
     const auto it = groups_.find(s);
     if (it == groups_.end()) return;
     const Group* any = &it->second.front();
-    const bool seeded = any->runs.front()->seed.has_value();
-    const bool faults = any->runs.front()->recovery.has_value();
-    const bool sync = any->runs.front()->fault_corners > 1;
+    const Run& first = any->g.first;
+    const bool seeded = first.seed.has_value();
+    const bool faults = first.recovery.has_value();
+    const bool sync = first.fault_corners > 1;
     os_ << "## " << s << "\n\n";
     os_ << (seeded ? "Uncertain parameters, seeds " +
-                         num(static_cast<double>(any->runs.front()->seed.value_or(0)), "%.0f") +
-                         ".." + num(static_cast<double>(any->runs.back()->seed.value_or(0)), "%.0f")
+                         num(static_cast<double>(first.seed.value_or(0)), "%.0f") + ".." +
+                         num(static_cast<double>(any->g.last_seed), "%.0f")
                    : std::string("Deterministic (nominal parameters)"))
         << (faults ? "; actuator faults." : ".") << "\n\n";
     os_ << "| controller | finite | RMS heave | RMS pitch | RMS roll | RMS acc heave | RMS acc "
@@ -219,37 +231,34 @@ class Report {
     if (faults) os_ << "---|---|---|";
     if (sync) os_ << "---|---|---|";
     os_ << "\n";
-    for (const Group& gr : it->second) {
-      const Group* g = &gr;
-      const std::size_t nf = g->finite().size();
-      os_ << "| " << g->label() << " | " << (nf < g->runs.size() ? "**" : "") << nf << "/"
-          << g->runs.size() << (nf < g->runs.size() ? "**" : "") << " |";
-      for (std::size_t a = 0; a < 6; ++a) {
-        os_ << " " << cell(g->over_finite([a](const Run& r) { return rms_ratio(r, a); }), seeded)
-            << " |";
-      }
+    for (const Group& g : it->second) {
+      const std::size_t nf = g.g.finite;
+      os_ << "| " << g.label() << " | " << (nf < g.g.runs ? "**" : "") << nf << "/" << g.g.runs
+          << (nf < g.g.runs ? "**" : "") << " |";
+      for (std::size_t a = 0; a < 6; ++a)
+        os_ << " " << cell(over_finite(g, RunValue::Kind::kRmsRatio, a), seeded) << " |";
       if (faults) {
-        for (int a = 0; a < 3; ++a) {
-          os_ << " "
-              << cell(g->over_finite([a](const Run& r) { return recovery(r, a); }), seeded, "%.2f")
-              << " |";
-        }
+        for (std::size_t a = 0; a < 3; ++a)
+          os_ << " " << cell(over_finite(g, RunValue::Kind::kRecovery, a), seeded, "%.2f") << " |";
       }
       if (sync) {
         for (auto* pred : {&peak_z_ok, &peak_theta_ok, &peak_phi_ok})
-          os_ << " " << num(g->fraction(pred), "%.2f") << " |";
+          os_ << " " << num(fraction(g, pred), "%.2f") << " |";
       }
       os_ << "\n";
     }
     {
       // The passive reference of every run on this scenario and seed is the same.
       os_ << "\nPassive RMS" << (seeded ? " (median over seeds)" : "") << ":";
-      for (const MetricAxis& a : metric_axes()) {
-        std::vector<double> v;
-        for (const Run* r : any->runs) v.push_back((r->passive.*a.member).rms);
-        const Stat st = stat(v);
-        os_ << (&a == &metric_axes().front() ? " " : ", ") << a.name << " "
-            << num(st.median, "%.3e") << " " << a.unit;
+      for (std::size_t a = 0; a < metric_axes().size(); ++a) {
+        const MetricAxis& ax = metric_axes()[a];
+        RunValue v;
+        v.kind = RunValue::Kind::kPassiveRms;
+        v.axis = a;
+        OrderStats o(any->g.runs, {0.5});
+        rows_.each_sorted(any->g, v, false, [&](double x, const std::string& id) { o.add(x, id); });
+        os_ << (a == 0 ? " " : ", ") << ax.name << " " << num(o.stat().median, "%.3e") << " "
+            << ax.unit;
       }
       os_ << ".\n";
     }
@@ -261,7 +270,7 @@ class Report {
   void road_table(const std::string& s) {
     const auto it = groups_.find(s);
     if (it == groups_.end()) return;
-    const Run& first = *it->second.front().runs.front();
+    const Run& first = it->second.front().g.first;
     if (!first.ride) return;
     const bool seeded = first.seed.has_value();
     os_ << "## " << s << "\n\n"
@@ -287,30 +296,24 @@ class Report {
     os_ << "\n|---|---|";
     for (std::size_t i = 0; i < cols.size(); ++i) os_ << "---|";
     os_ << "\n";
-    for (const Group& gr : it->second) {
-      const Group* g = &gr;
-      const std::size_t nf = g->finite().size();
-      os_ << "| " << g->label() << " | " << nf << "/" << g->runs.size() << " |";
+    for (const Group& g : it->second) {
+      os_ << "| " << g.label() << " | " << g.g.finite << "/" << g.g.runs << " |";
       for (const auto& [key, label] : cols) {
         const std::string k = key;
         const double scale = k.find("travel") == 0 ? 1e3 : k.find("power") == 0 ? 1e-3 : 1.0;
-        const Stat v = g->over_finite([&](const Run& r) { return ride_value(*r.ride, k); });
-        const Stat q = g->over_finite([&](const Run& r) {
-          return r.ride_conventional ? ride_value(*r.ride, k) / ride_value(*r.ride_conventional, k)
-                                     : std::nan("");
-        });
+        RunValue value;
+        value.kind = RunValue::Kind::kRide;
+        value.criterion = k;
+        RunValue ratio = value;
+        ratio.kind = RunValue::Kind::kRideRatio;
+        const Stat v = over_finite(g, value);
+        const Stat q = over_finite(g, ratio);
         os_ << " " << num(v.median * scale, "%.3g") << " ("
             << (std::isfinite(q.median) ? num(q.median, "%.2f") : std::string("–")) << ") |";
       }
       os_ << "\n";
     }
     os_ << "\n";
-  }
-
-  static double ride_value(const FlatCriteria& r, const std::string& key) {
-    for (const auto& [name, value] : r)
-      if (name == key) return value;
-    return std::nan("");
   }
 
   void check(const std::string& what, bool ok, const std::string& detail) {
@@ -320,8 +323,8 @@ class Report {
   /// The measurable goals, checked against this campaign (informative; tests assert them).
   void goals() {
     os_ << "## Goals\n\n| goal | result | measured |\n|---|---|---|\n";
-    if (const Group* g = group("nominal", "apid-smc"); g != nullptr && !g->runs.empty()) {
-      const Run& r = *g->runs.front();
+    if (const Group* g = group("nominal", "apid-smc"); g != nullptr && g->g.runs > 0) {
+      const Run& r = g->g.first;
       bool disp = true, acc = true;
       std::string d;
       for (std::size_t a = 0; a < 6; ++a) {
@@ -332,8 +335,8 @@ class Report {
       }
       check("nominal: APID-SMC RMS displacement ≤ 0.20, acceleration ≤ 0.50 × passive", disp && acc,
             d);
-      if (const Group* smc = group("nominal", "smc"); smc != nullptr && !smc->runs.empty()) {
-        const Run& b = *smc->runs.front();
+      if (const Group* smc = group("nominal", "smc"); smc != nullptr && smc->g.runs > 0) {
+        const Run& b = smc->g.first;
         check("nominal: APID-SMC beats SMC on RMS heave and pitch",
               rms_ratio(r, 0) < rms_ratio(b, 0) && rms_ratio(r, 1) < rms_ratio(b, 1),
               "heave " + num(rms_ratio(r, 0)) + " vs " + num(rms_ratio(b, 0)) + ", pitch " +
@@ -343,16 +346,15 @@ class Report {
     for (const char* c : {"apid-smc", "apid-smc-realloc", "apid-smc-nofa"}) {
       const Group* g = group("synchronous-faults", c);
       if (g == nullptr) continue;
-      const std::size_t nf = g->finite().size();
-      const double peak = g->fraction(&peak_z_ok);
+      const std::size_t nf = g->g.finite;
+      const double peak = fraction(*g, &peak_z_ok);
       Stat rec[3];
-      for (int a = 0; a < 3; ++a)
-        rec[a] = g->over_finite([a](const Run& r) { return recovery(r, a); });
+      for (std::size_t a = 0; a < 3; ++a) rec[a] = over_finite(*g, RunValue::Kind::kRecovery, a);
       check(std::string("synchronous-faults, ") + c +
                 ": all finite, peak heave ≤ passive every seed, median recovery ≤ 4.5 / 5 / 5 s",
-            nf == g->runs.size() && peak == 1.0 && rec[0].median <= 4.5 && rec[1].median <= 5.0 &&
+            nf == g->g.runs && peak == 1.0 && rec[0].median <= 4.5 && rec[1].median <= 5.0 &&
                 rec[2].median <= 5.0,
-            std::to_string(nf) + "/" + std::to_string(g->runs.size()) + " finite, peak heave ok " +
+            std::to_string(nf) + "/" + std::to_string(g->g.runs) + " finite, peak heave ok " +
                 num(peak, "%.2f") + ", median recovery " + num(rec[0].median, "%.2f") + " / " +
                 num(rec[1].median, "%.2f") + " / " + num(rec[2].median, "%.2f") + " s");
     }
@@ -363,13 +365,11 @@ class Report {
         const Group* g = group(s, c);
         if (g == nullptr) continue;
         seen = true;
-        const Stat z = g->over_finite([](const Run& r) { return rms_ratio(r, 0); });
+        const Stat z = over_finite(*g, RunValue::Kind::kRmsRatio, 0);
         double others = 0;
-        for (std::size_t a = 1; a < 6; ++a) {
-          others =
-              std::max(others, g->over_finite([a](const Run& r) { return rms_ratio(r, a); }).worst);
-        }
-        ok = ok && g->finite().size() == g->runs.size() && z.worst <= 0.5 && others <= 1.0;
+        for (std::size_t a = 1; a < 6; ++a)
+          others = std::max(others, over_finite(*g, RunValue::Kind::kRmsRatio, a).worst);
+        ok = ok && g->g.finite == g->g.runs && z.worst <= 0.5 && others <= 1.0;
         d += std::string(d.empty() ? "" : "; ") + s + ": heave " + num(z.worst) + ", others ≤ " +
              num(others);
       }
@@ -394,35 +394,54 @@ class Report {
       os_ << "- `" << goal << "`: " << goal_text(goal) << "\n";
     os_ << "\n| goal | scenario | controller | runs | pass | rate | Wilson 95 % | worst |\n"
            "|---|---|---|---|---|---|---|---|\n";
-    for (const std::string& goal : run_goal_names()) {
+    // Per group and goal: runs, passes and the three largest misses (ties in group order), from
+    // one pass over each group's runs.
+    struct Tally {
+      std::size_t n = 0, k = 0;
+      std::vector<std::pair<double, std::string>> worst;  ///< at most three, largest first
+    };
+    const auto& names = run_goal_names();
+    std::map<const Group*, std::vector<Tally>> tallies;
+    for (const std::string& s : order_) {
+      for (const Group& g : groups_.at(s)) {
+        std::vector<Tally>& t = tallies[&g];
+        t.resize(names.size());
+        rows_.each_run(g.g, [&](const Run& r) {
+          for (const GoalCheck& c : run_goals(r)) {
+            Tally& y = t[static_cast<std::size_t>(std::find(names.begin(), names.end(), c.goal) -
+                                                  names.begin())];
+            ++y.n;
+            if (c.pass) {
+              ++y.k;
+              continue;
+            }
+            // Insert after every miss at least as large: a stable order by excess.
+            auto at = std::find_if(y.worst.begin(), y.worst.end(),
+                                   [&](const auto& w) { return w.first < c.excess; });
+            y.worst.insert(at, {c.excess, r.id});
+            if (y.worst.size() > 3) y.worst.pop_back();
+          }
+        });
+      }
+    }
+    for (std::size_t gi = 0; gi < names.size(); ++gi) {
+      const std::string& goal = names[gi];
       std::size_t all_n = 0, all_k = 0;
       for (const std::string& s : order_) {
         for (const Group& g : groups_.at(s)) {
-          std::size_t n = 0, k = 0;
-          std::vector<std::pair<double, const Run*>> misses;
-          for (const Run* r : g.runs) {
-            for (const GoalCheck& c : run_goals(*r)) {
-              if (c.goal != goal) continue;
-              ++n;
-              if (c.pass)
-                ++k;
-              else
-                misses.emplace_back(c.excess, r);
-            }
-          }
-          if (n == 0) continue;
-          all_n += n;
-          all_k += k;
-          std::stable_sort(misses.begin(), misses.end(),
-                           [](const auto& a, const auto& b) { return a.first > b.first; });
+          const Tally& t = tallies.at(&g)[gi];
+          if (t.n == 0) continue;
+          all_n += t.n;
+          all_k += t.k;
           std::string worst;
-          for (std::size_t i = 0; i < misses.size() && i < 3; ++i) {
-            worst += (i ? ", " : "") + code(misses[i].second->id) + " (+" +
-                     num(misses[i].first, "%.3g") + ")";
+          for (std::size_t i = 0; i < t.worst.size(); ++i) {
+            worst += (i ? ", " : "") + code(t.worst[i].second) + " (+" +
+                     num(t.worst[i].first, "%.3g") + ")";
           }
-          os_ << "| " << goal << " | " << s << " | " << g.label() << " | " << n << " | " << k
-              << " | " << num(static_cast<double>(k) / static_cast<double>(n)) << " | "
-              << num(wilson_lower_bound(k, n)) << " | " << (worst.empty() ? "–" : worst) << " |\n";
+          os_ << "| " << goal << " | " << s << " | " << g.label() << " | " << t.n << " | " << t.k
+              << " | " << num(static_cast<double>(t.k) / static_cast<double>(t.n)) << " | "
+              << num(wilson_lower_bound(t.k, t.n)) << " | " << (worst.empty() ? "–" : worst)
+              << " |\n";
         }
       }
       if (all_n > 0) {
@@ -434,29 +453,34 @@ class Report {
     os_ << "\n";
   }
 
-  /// Every run that misses a goal, with the one command that reproduces it.
+  static std::string missed(const Run& r) {
+    std::string failed;
+    for (const GoalCheck& c : run_goals(r)) {
+      if (!c.pass)
+        failed += (failed.empty() ? "" : ", ") + c.goal + " (+" + num(c.excess, "%.3g") + ")";
+    }
+    return failed;
+  }
+
+  /// Every run that misses a goal, with the one command that reproduces it (two passes: the count
+  /// comes first, and the rows go straight to the output).
   void failing_runs() {
     os_ << "## Failing runs\n\n";
     std::size_t count = 0;
-    std::ostringstream rows;
-    for (const Run& r : runs_) {
-      std::string failed;
-      for (const GoalCheck& c : run_goals(r)) {
-        if (!c.pass)
-          failed += (failed.empty() ? "" : ", ") + c.goal + " (+" + num(c.excess, "%.3g") + ")";
-      }
-      if (failed.empty()) continue;
-      ++count;
-      rows << "| " << code(r.id) << " | " << failed << " | " << code(r.reproduce) << " |\n";
-    }
+    rows_.each_run([&](const Run& r) { count += missed(r).empty() ? 0U : 1U; });
     if (count == 0) {
       os_ << "None: every run meets every goal that applies to it.\n\n";
       return;
     }
-    os_ << count << " of " << runs_.size()
+    os_ << count << " of " << count_
         << " runs miss a goal; each line reproduces its run alone.\n\n"
-           "| run | goals missed (excess) | reproduce |\n|---|---|---|\n"
-        << rows.str() << "\n";
+           "| run | goals missed (excess) | reproduce |\n|---|---|---|\n";
+    rows_.each_run([&](const Run& r) {
+      const std::string failed = missed(r);
+      if (!failed.empty())
+        os_ << "| " << code(r.id) << " | " << failed << " | " << code(r.reproduce) << " |\n";
+    });
+    os_ << "\n";
   }
 
   /// Per scenario, controller and metric over the seeds: median, 5th and 95th percentile, worst.
@@ -464,27 +488,24 @@ class Report {
     std::ostringstream rows;
     for (const std::string& s : order_) {
       for (const Group& g : groups_.at(s)) {
-        if (g.runs.size() < 2 || g.controller == "passive") continue;  // passive: ratios of 1
-        const auto row = [&](const std::string& metric, auto get) {
-          std::vector<std::pair<double, const Run*>> v;
-          for (const Run* r : g.finite()) v.emplace_back(get(*r), r);
-          if (v.empty()) return;
-          std::stable_sort(v.begin(), v.end(),
-                           [](const auto& a, const auto& b) { return a.first < b.first; });
-          std::vector<double> x;
-          x.reserve(v.size());
-          for (const auto& e : v) x.push_back(e.first);
-          rows << "| " << s << " | " << g.label() << " | " << metric << " | " << x.size() << " | "
-               << num(quantile_sorted(x, 0.5)) << " | " << num(quantile_sorted(x, 0.05)) << " | "
-               << num(quantile_sorted(x, 0.95)) << " | " << num(x.back()) << " "
-               << code(v.back().second->id) << " |\n";
+        if (g.g.runs < 2 || g.g.controller == "passive") continue;  // passive: ratios of 1
+        const auto row = [&](const std::string& metric, RunValue::Kind kind, std::size_t axis) {
+          RunValue v;
+          v.kind = kind;
+          v.axis = axis;
+          OrderStats o(g.g.finite, {0.5, 0.05, 0.95});
+          rows_.each_sorted(g.g, v, true, [&](double x, const std::string& id) { o.add(x, id); });
+          if (o.size() == 0) return;
+          rows << "| " << s << " | " << g.label() << " | " << metric << " | " << o.size() << " | "
+               << num(o.quantile(0.5)) << " | " << num(o.quantile(0.05)) << " | "
+               << num(o.quantile(0.95)) << " | " << num(o.last()) << " " << code(o.last_id())
+               << " |\n";
         };
         for (std::size_t a = 0; a < metric_axes().size(); ++a)
-          row(std::string("RMS ratio ") + metric_axes()[a].name,
-              [a](const Run& r) { return rms_ratio(r, a); });
-        if (g.runs.front()->recovery) {
+          row(std::string("RMS ratio ") + metric_axes()[a].name, RunValue::Kind::kRmsRatio, a);
+        if (g.g.first.recovery) {
           const char* names[3] = {"recovery heave [s]", "recovery pitch [s]", "recovery roll [s]"};
-          for (int a = 0; a < 3; ++a) row(names[a], [a](const Run& r) { return recovery(r, a); });
+          for (std::size_t a = 0; a < 3; ++a) row(names[a], RunValue::Kind::kRecovery, a);
         }
       }
     }
@@ -507,12 +528,13 @@ class Report {
     for (const auto& f : plots_.figures) os_ << "![" << f << "](" << f << ")\n\n";
   }
 
-  const std::vector<Run>& runs_;
+  CampaignRows& rows_;
   const CampaignInfo& info_;
   const PlotOutcome& plots_;
+  std::ostream& os_;
+  std::size_t count_ = 0;
   std::map<std::string, std::vector<Group>> groups_;
   std::vector<std::string> order_;  ///< scenarios in report order
-  std::ostringstream os_;
 };
 
 }  // namespace
@@ -557,14 +579,19 @@ double wilson_lower_bound(std::size_t k, std::size_t n) {
   return std::max(0.0, (centre - spread) / (1 + z * z / nn));
 }
 
-double quantile_sorted(const std::vector<double>& v, double q) {
-  if (v.empty()) return std::nan("");
-  const double h = q * static_cast<double>(v.size() - 1);
+double quantile_of(std::size_t n, double q, const std::function<double(std::size_t)>& at) {
+  if (n == 0) return std::nan("");
+  const double h = q * static_cast<double>(n - 1);
   const auto lo = static_cast<std::size_t>(std::floor(h));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  const std::size_t hi = std::min(lo + 1, n - 1);
   const double frac = h - static_cast<double>(lo);
-  if (frac == 0.0 || v[lo] == v[hi]) return v[lo];  // also inf == inf ("never")
-  return v[lo] + frac * (v[hi] - v[lo]);
+  const double a = at(lo), b = at(hi);
+  if (frac == 0.0 || a == b) return a;  // also inf == inf ("never")
+  return a + frac * (b - a);
+}
+
+double quantile_sorted(const std::vector<double>& v, double q) {
+  return quantile_of(v.size(), q, [&v](std::size_t i) { return v[i]; });
 }
 
 CampaignRun campaign_run(const RunRecord& rec, const Trace& trace, std::string id,
@@ -594,9 +621,9 @@ CampaignRun campaign_run(const RunRecord& rec, const Trace& trace, std::string i
   return r;
 }
 
-std::string campaign_report_markdown(const std::vector<CampaignRun>& runs, const CampaignInfo& info,
-                                     const PlotOutcome& plots) {
-  return Report(runs, info, plots).str();
+void write_campaign_report(std::ostream& os, CampaignRows& rows, const CampaignInfo& info,
+                           const PlotOutcome& plots) {
+  Report(os, rows, info, plots).write();
 }
 
 }  // namespace sftc::sil

@@ -1,10 +1,19 @@
 #!/bin/sh
 # A campaign in 3 shards, merged, gives the one-machine report byte for byte (timing line aside);
-# a campaign killed mid-way finishes with --resume and runs no run twice.
+# a campaign killed mid-way finishes with --resume and runs no run twice; a campaign file with a key
+# of 100 000 dotted parts fails at FILE:LINE:COL with exit 2 before any run (no stack overflow).
 # Usage: campaign_shards.sh SFTC_SIL WORKDIR
 set -eu
 sil=$1; work=$2
 rm -rf "$work"; mkdir -p "$work"; cd "$work"
+{ printf 'scenarios = ["nominal"]\ncontrollers = ["passive"]\nx'
+  i=0; while [ $i -lt 1000 ]; do printf '.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x.x'; i=$((i + 1)); done
+  printf ' = 1\n'; } > deep.toml
+rc=0; "$sil" campaign deep.toml --out deep --no-plots --no-progress 2>deep.err || rc=$?
+[ "$rc" -eq 2 ] || { cat deep.err; echo "FAIL: a deep key gave exit $rc, not 2"; exit 1; }
+grep -q '^error: deep.toml:3:1: a key of more than 64 dotted parts' deep.err || {
+  cat deep.err; echo "FAIL: no FILE:LINE:COL for the deep key"; exit 1; }
+[ ! -e deep ] || { echo "FAIL: a run started (deep/ exists) despite the bad file"; exit 1; }
 cat > c.toml <<'TOML'
 scenarios = ["nominal", "fault-rl", "synchronous-faults", "iso-c-20"]
 controllers = ["passive", "apid-smc", "smc"]

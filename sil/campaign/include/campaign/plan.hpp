@@ -3,6 +3,7 @@
 // alone; grouped in cells (one scenario, seed and sweep point: the runs that share the passive and
 // conventional reference runs), and the deterministic shard of each cell.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -39,5 +40,7 @@ bool in_shard(std::size_t cell, unsigned shard_k, unsigned shard_n);
 std::string plan_json(const Plan& plan);
 /// Read plan.json back (runs carry id, point and reproduce only); throws std::runtime_error.
 Plan read_plan_json(const std::string& path);
+/// The same, one run at a time: the returned plan has no runs, `each` gets them in plan order.
+Plan read_plan_json(const std::string& path, const std::function<void(const PlannedRun&)>& each);
 
 }  // namespace sftc::sil

@@ -5,6 +5,8 @@
 // results file of DIR are skipped (--resume), so an interrupted campaign finishes and no run is
 // done twice. Assembly: every results file of one or more folders into DIR/campaign.sqlite.
 #include <atomic>
+#include <functional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -42,12 +44,16 @@ std::vector<std::string> results_files(const std::string& out_dir);
 RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& options);
 
 /// Merge the results of `dirs` into out/campaign.sqlite (and copy their runs/ into `out` when it
-/// is another folder); returns the runs in plan order and fills `info` (timing left empty).
+/// is another folder); returns its path and fills `info` (timing left empty; the planned runs
+/// without a row as errors, read from plan.json one at a time).
 /// Throws std::runtime_error: no plan.json, plans that differ.
-std::vector<CampaignRun> assemble_campaign(const std::vector<std::string>& dirs,
-                                           const std::string& out, CampaignInfo& info);
+std::string assemble_campaign(const std::vector<std::string>& dirs, const std::string& out,
+                              CampaignInfo& info);
 
 /// Write `text` to `path` whole: a temporary file in the same folder, then rename.
 void write_file_atomically(const std::string& path, const std::string& text);
+/// The same with what `write` puts on the stream (not held in memory).
+void write_file_atomically(const std::string& path,
+                           const std::function<void(std::ostream&)>& write);
 
 }  // namespace sftc::sil

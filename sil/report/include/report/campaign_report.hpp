@@ -2,9 +2,12 @@
 // The campaign's report.md: the goals per run and their statistics, every failing run with the
 // command that reproduces it, a metrics table per scenario over controllers (and seeds), the plots.
 // It is made from the rows of campaign.sqlite (campaign/result_store.hpp), so a merged campaign
-// and a one-machine campaign give the same report.
+// and a one-machine campaign give the same report; it reads them through CampaignRows, streamed
+// and ordered by the database, so its memory does not grow with the number of runs.
 #include <cstdint>
+#include <functional>
 #include <optional>
+#include <ostream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -69,10 +72,47 @@ double wilson_lower_bound(std::size_t k, std::size_t n);
 /// The q-quantile (0..1) of `sorted` with linear interpolation between order statistics
 /// (Hyndman & Fan type 7, numpy's default); NaN if empty.
 double quantile_sorted(const std::vector<double>& sorted, double q);
+/// The same of n sorted values given by `at(i)` (called for the order statistics it needs only).
+double quantile_of(std::size_t n, double q, const std::function<double(std::size_t)>& at);
 
-/// Markdown for `runs`, given in plan order; scenarios in built-in order, then the others in plan
-/// order, controllers in controller_variant order, sweep points in plan order.
-std::string campaign_report_markdown(const std::vector<CampaignRun>& runs, const CampaignInfo& info,
-                                     const PlotOutcome& plots);
+/// One group of the report: one controller at one sweep point on one scenario, every seed.
+struct CampaignGroup {
+  std::string scenario, controller, point;
+  std::size_t runs = 0, finite = 0;
+  std::uint64_t last_seed = 0;  ///< the highest seed (0: deterministic)
+  CampaignRun first;            ///< its first run (lowest seed, then plan order), criteria not read
+};
+
+/// A per-run value the report orders over a group's runs.
+struct RunValue {
+  enum class Kind { kRmsRatio, kRecovery, kPassiveRms, kRide, kRideRatio };
+  Kind kind = Kind::kRmsRatio;
+  std::size_t axis = 0;   ///< metric_axes() index (RMS ratio, passive RMS), 0..2 (recovery)
+  std::string criterion;  ///< a ride criterion (kRide: its value; kRideRatio: / the conventional's)
+};
+
+/// What the report reads of a campaign (campaign.sqlite: campaign/result_store.hpp), one run or one
+/// value at a time. Runs come without their criteria (the report orders those through each_sorted).
+class CampaignRows {
+ public:
+  virtual ~CampaignRows() = default;
+  virtual std::size_t count() = 0;
+  /// Every group, in plan order of its first run.
+  virtual std::vector<CampaignGroup> groups() = 0;
+  /// Every run, in plan order.
+  virtual void each_run(const std::function<void(const CampaignRun&)>& f) = 0;
+  /// The runs of `g` in group order (seed, then plan order).
+  virtual void each_run(const CampaignGroup& g,
+                        const std::function<void(const CampaignRun&)>& f) = 0;
+  /// `v` of each run of `g` (the finite ones if `finite_only`), ascending with NaN last and ties in
+  /// group order, with the run's id. "never" recovered is +inf; a ratio to 0 is ±inf (0/0 NaN).
+  virtual void each_sorted(const CampaignGroup& g, const RunValue& v, bool finite_only,
+                           const std::function<void(double, const std::string&)>& f) = 0;
+};
+
+/// Markdown for `rows` to `os`; scenarios in built-in order, then the others in plan order,
+/// controllers in controller_variant order, sweep points in plan order.
+void write_campaign_report(std::ostream& os, CampaignRows& rows, const CampaignInfo& info,
+                           const PlotOutcome& plots);
 
 }  // namespace sftc::sil
