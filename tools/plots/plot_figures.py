@@ -1,8 +1,11 @@
 #!/usr/bin/env python3
 """Figures 5-19 of Moradi & Fekih 2014 from an `sftc-sil campaign` folder.
 
-Reads DIR/runs/<controller>/<scenario>/seed-<N>/{trace.csv,metrics.json} and writes
-PNGs into FIGDIR (default DIR/figs).  A figure whose runs are missing is skipped with
+Reads the results of the runs from DIR/campaign.sqlite (README "Campaigns": whether a run stayed
+finite, the ride criteria) and the kept traces DIR/runs/<controller>/<scenario>/seed-<N>/trace.csv,
+and writes PNGs into FIGDIR (default DIR/figs). A folder without campaign.sqlite (a single
+`sftc-sil run`, the test fixture) is read from each run's metrics.json instead; the strut travel
+histograms, which the database does not hold, always come from metrics.json.  A figure whose runs are missing is skipped with
 one line on stderr; unreadable input stops the tool with exit status 2.
 
 Seed choice: every scenario uses seed-<N> if --seed N is given and that folder exists,
@@ -24,6 +27,7 @@ Road scenarios (runs whose metrics.json has a "ride" block, README "Metrics"):
 import argparse
 import json
 import os
+import sqlite3
 import sys
 import warnings
 
@@ -67,8 +71,51 @@ class InputError(Exception):
     """Unreadable input file; str() names the file."""
 
 
+class Results:
+    """DIR/campaign.sqlite read-only, or None-like (`bool(results)` False) without one."""
+
+    def __init__(self, root):
+        path = os.path.join(root, "campaign.sqlite")
+        self.con = None
+        if os.path.exists(path):
+            try:
+                self.con = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
+                self.con.execute("SELECT run_id, finite FROM runs LIMIT 1").fetchall()
+            except sqlite3.Error as e:
+                raise InputError(f"{path}: {e}") from None
+        self.path = path
+
+    def __bool__(self):
+        return self.con is not None
+
+    def finite(self, run_id):
+        """The run's `finite` column, or None if it has no row."""
+        row = self.con.execute("SELECT finite FROM runs WHERE run_id = ?", (run_id,)).fetchone()
+        return None if row is None else bool(row[0])
+
+    def ride(self, names):
+        """{scenario: {controller: [{"id", "finite", "ride": {"criteria": {name: value}}}]}} of
+        the road runs without a sweep point, criteria `names` only (NULL, i.e. NaN, as nan)."""
+        out, by_id = {}, {}
+        marks = ",".join("?" * len(names))
+        q = ("SELECT r.run_id, r.scenario, r.controller, r.finite, c.name, c.value FROM runs r "
+             "JOIN criteria c USING (run_id) WHERE r.has_ride = 1 AND r.point = '' AND c.name IN "
+             f"({marks}) ORDER BY r.ord, c.k")
+        try:
+            for run_id, scen, ctrl, finite, name, value in self.con.execute(q, tuple(names)):
+                meta = by_id.get(run_id)
+                if meta is None:
+                    meta = by_id[run_id] = {"id": run_id, "finite": bool(finite), "ride": {"criteria": {}}}
+                    out.setdefault(scen, {}).setdefault(ctrl, []).append(meta)
+                meta["ride"]["criteria"][name] = float("nan") if value is None else value
+        except sqlite3.Error as e:
+            raise InputError(f"{self.path}: {e}") from None
+        return out
+
+
 class Run:
-    def __init__(self, folder):
+    def __init__(self, folder, finite=None):
+        """`finite`: from the database; None reads metrics.json (only its "finite")."""
         self.folder = folder
         self.trace = os.path.join(folder, "trace.csv")
         binary = os.path.join(folder, "trace.bin")  # sftc-sil run --trace-format binary
@@ -90,7 +137,9 @@ class Run:
         self.data = data
         self.meta = {}
         mpath = os.path.join(folder, "metrics.json")
-        if os.path.exists(mpath):
+        if finite is not None:
+            self.meta = {"finite": finite}
+        elif os.path.exists(mpath):
             try:
                 with open(mpath) as f:
                     self.meta = json.load(f)
@@ -113,6 +162,7 @@ class Run:
 class Campaign:
     def __init__(self, root, seed=None):
         self.root, self.seed, self.cache = root, seed, {}
+        self.results = Results(root)
         runs = os.path.join(root, "runs")
         if not os.path.isdir(runs):
             raise InputError(f"{runs}: no such directory (not a campaign folder)")
@@ -139,7 +189,10 @@ class Campaign:
         folder = self.folder(ctrl, scen)
         if folder not in self.cache:
             ok = any(os.path.exists(os.path.join(folder, n)) for n in ("trace.csv", "trace.bin"))
-            self.cache[folder] = Run(folder) if ok else None
+            finite = None
+            if ok and self.results:
+                finite = self.results.finite(os.path.relpath(folder, os.path.join(self.root, "runs")))
+            self.cache[folder] = Run(folder, finite) if ok else None
         return self.cache[folder]
 
     def require(self, figs, pairs):
@@ -371,7 +424,30 @@ def road_color(camp, ctrl):
     return ROAD_STYLE[ctrl]["color"] if ctrl in ROAD_STYLE else camp.style(ctrl)["color"]
 
 
-def ride_runs(root):
+RIDE_CRITERIA = ("dtl_rms_max", "wk_rms_cg_mps2")
+
+
+def ride_runs(camp):
+    """{scenario: {controller: [runs over seeds]}} of the runs with a ride block: from the
+    database when there is one, else each metrics.json."""
+    if camp.results:
+        return camp.results.ride(RIDE_CRITERIA)
+    return ride_runs_json(camp.root)
+
+
+def travel_histogram(root, meta):
+    """The run's in-run travel histogram (metrics.json "ride"."travel_histogram")."""
+    if "travel_histogram" in meta["ride"]:
+        return meta["ride"]["travel_histogram"]
+    mpath = os.path.join(root, "runs", meta["id"], "metrics.json")
+    try:
+        with open(mpath) as f:
+            return json.load(f)["ride"]["travel_histogram"]
+    except (OSError, ValueError, KeyError, TypeError) as e:
+        raise InputError(f"{mpath}: {e}") from None
+
+
+def ride_runs_json(root):
     """{scenario: {controller: [metrics.json dicts over seeds]}} of the runs with a ride block."""
     out = {}
     runs = os.path.join(root, "runs")
@@ -415,7 +491,7 @@ def welch(y, fs, nseg=2048):
 
 
 def road_figures(camp, out):
-    rides = ride_runs(camp.root)
+    rides = ride_runs(camp)
     if not rides:
         return []
     written = []
@@ -498,8 +574,9 @@ def road_figures(camp, out):
     for ax, scen in zip(axes.flat, scens):
         for ctrl in [c for c in ROAD_ORDER if c in rides[scen]]:
             metas = rides[scen][ctrl]
-            h = metas[0]["ride"]["travel_histogram"]
-            counts = np.sum([m["ride"]["travel_histogram"]["counts"] for m in metas], axis=0).astype(float)
+            hists = [travel_histogram(camp.root, m) for m in metas]
+            h = hists[0]
+            counts = np.sum([g["counts"] for g in hists], axis=0).astype(float)
             edges = np.linspace(h["low_m"], h["high_m"], len(counts) + 1) * 1e3
             if counts.sum() > 0:
                 counts /= counts.sum()
