@@ -237,7 +237,8 @@ int prepare_out_dir(const CampaignOptions& o, const Plan& plan) {
     std::cerr << "error: " << o.out_dir << ": cannot create: " << ec.message() << "\n";
     return 2;
   }
-  write_file_atomically(plan_path.string(), plan_json(plan));
+  write_file_atomically(plan_path.string(),
+                        [&plan](std::ostream& os) { write_plan_json(os, plan); });
   return 0;
 }
 
@@ -256,7 +257,7 @@ int build_campaign_plan(const CampaignOptions& o, Plan& plan) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
   }
-  if (plan.runs.empty()) {
+  if (plan.size() == 0) {
     std::cerr << "error: the campaign has no runs\n";
     return 2;
   }
@@ -286,8 +287,8 @@ int campaign_command(const CampaignOptions& o) {
   const std::string shard =
       o.shard_n > 1 ? " (shard " + std::to_string(o.shard_k) + "/" + std::to_string(o.shard_n) + ")"
                     : "";
-  std::fprintf(stderr, "campaign: %zu runs%s on %u threads -> %s\n", plan.runs.size(),
-               shard.c_str(), jobs, o.out_dir.c_str());
+  std::fprintf(stderr, "campaign: %zu runs%s on %u threads -> %s\n", plan.size(), shard.c_str(),
+               jobs, o.out_dir.c_str());
   const RunnerOutcome r = run_plan(plan, ro);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
@@ -313,9 +314,7 @@ int campaign_command(const CampaignOptions& o) {
         o.shard_k, o.shard_n, o.out_dir.c_str(), o.out_dir.c_str());
     return r.errors.empty() ? 0 : 2;
   }
-  // The plan is no longer needed (memory per run); the report reads the database row by row.
-  std::vector<PlannedRun>().swap(plan.runs);
-  std::vector<std::vector<std::size_t>>().swap(plan.cells);
+  // The report reads the database row by row.
   char timing[160];
   std::snprintf(timing, sizeof timing,
                 "Timing: %zu runs run now, %zu had results; %u threads, %.1f s.", r.done, r.skipped,

@@ -97,12 +97,13 @@ int slurm_campaign(const CampaignOptions& o, const Plan& plan) {
       return 2;
     }
   }
-  write_file_atomically(plan_path.string(), plan_json(plan));
+  write_file_atomically(plan_path.string(),
+                        [&plan](std::ostream& os) { write_plan_json(os, plan); });
 
   // Tasks: about 100 runs each (tens of seconds), never more than the cells.
   unsigned tasks = o.tasks;
-  if (tasks == 0) tasks = static_cast<unsigned>(std::max<std::size_t>(1, plan.runs.size() / 100));
-  tasks = static_cast<unsigned>(std::min<std::size_t>(tasks, plan.cells.size()));
+  if (tasks == 0) tasks = static_cast<unsigned>(std::max<std::size_t>(1, plan.size() / 100));
+  tasks = static_cast<unsigned>(std::min<std::size_t>(tasks, plan.cell_count()));
   const unsigned cpus = o.jobs != 0 ? o.jobs : 1;
 
   std::string cmd = sh(self_exe()) + " campaign";
@@ -127,7 +128,7 @@ int slurm_campaign(const CampaignOptions& o, const Plan& plan) {
   const std::string script_path = (sdir / "campaign.sbatch").string();
   write_file_atomically(script_path, script.str());
   fs::permissions(script_path, fs::perms::owner_exec, fs::perm_options::add, ec);
-  std::fprintf(stderr, "campaign: %zu runs in %u array tasks; wrote %s\n", plan.runs.size(), tasks,
+  std::fprintf(stderr, "campaign: %zu runs in %u array tasks; wrote %s\n", plan.size(), tasks,
                script_path.c_str());
   if (o.emit_only) {
     std::printf("sbatch %s\n", script_path.c_str());

@@ -2,6 +2,7 @@
 
 #include <fnmatch.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -69,8 +70,6 @@ Plan make_plan(const CampaignSpec& spec) {
   plan.tau_s = spec.tau_s;
   plan.period_s = spec.period_s;
   // Whether each scenario is seeded (files were checked by the campaign file reader).
-  std::vector<bool> seeded;
-  std::vector<std::string> names;
   for (const CampaignScenario& s : spec.scenarios) {
     Scenario sc;
     if (const auto b = builtin_scenario(s.ref)) {
@@ -82,17 +81,18 @@ Plan make_plan(const CampaignSpec& spec) {
         throw CampaignFileError(s.where + ": " + e.what());
       }
     }
-    seeded.push_back(is_seeded(sc));
-    names.push_back(sc.name);
+    plan.seeded_.push_back(is_seeded(sc));
+    plan.names_.push_back(sc.name);
   }
-  const auto points = grid(spec);
-  for (const auto& point : points) {
+  plan.spec_ = spec;
+  plan.points_ = grid(spec);
+  for (std::size_t pi = 0; pi < plan.points_.size(); ++pi) {
+    const auto& point = plan.points_[pi];
     std::string label;
     for (const auto& [k, v] : point) label += (label.empty() ? "" : ",") + k + "=" + v;
+    plan.labels_.push_back(label);
     for (std::size_t si = 0; si < spec.scenarios.size(); ++si) {
       const CampaignScenario& s = spec.scenarios[si];
-      std::vector<std::uint64_t> seeds{0};
-      if (seeded[si]) seeds = s.seeds;
       // Every controller at this point resolves here, before any run starts.
       for (const std::string& c : s.controllers) {
         RunOptions o;
@@ -109,50 +109,84 @@ Plan make_plan(const CampaignSpec& spec) {
                                   ": " + e.what());
         }
       }
-      for (const std::uint64_t seed : seeds) {
-        std::vector<std::size_t> cell;
-        for (const std::string& c : s.controllers) {
-          PlannedRun r;
-          r.point = label;
-          r.id = c + "/" + names[si] + "/seed-" + std::to_string(seed) +
-                 (label.empty() ? "" : "/" + label);
-          r.options.scenario = s.ref;
-          r.options.controller = c;
-          if (seeded[si]) r.options.seed = seed;
-          r.options.tau_s = spec.tau_s;
-          r.options.period_s = spec.period_s;
-          r.options.duration_s = spec.duration_s;
-          std::string line = "sftc-sil run --scenario " + quoted(s.ref) + " --controller " + c;
-          if (seeded[si]) line += " --seed " + std::to_string(seed);
-          if (spec.duration_s) line += " --duration " + exact(*spec.duration_s);
-          if (spec.tau_s != kDefaultTau) line += " --tau " + exact(spec.tau_s);
-          if (spec.period_s != kDefaultPeriod) line += " --period " + exact(spec.period_s);
-          for (const auto& [k, v] : point) {
-            r.options.sets.push_back(k + "=" + v);
-            line += " --set " + quoted(k + "=" + v);
-          }
-          r.reproduce = line;
-          for (const std::string& pattern : spec.keep_traces)
-            r.keep_trace = r.keep_trace || fnmatch(pattern.c_str(), r.id.c_str(), 0) == 0;
-          r.cell = plan.cells.size();
-          cell.push_back(plan.runs.size());
-          plan.runs.push_back(std::move(r));
-        }
-        if (!cell.empty()) plan.cells.push_back(std::move(cell));
-      }
+      if (s.controllers.empty()) continue;
+      Plan::Block b;
+      b.first_run = plan.runs_;
+      b.first_cell = plan.cells_;
+      b.point = pi;
+      b.scenario = si;
+      plan.blocks_.push_back(b);
+      const std::size_t seeds = plan.seeds_of(si);
+      plan.runs_ += seeds * s.controllers.size();
+      plan.cells_ += seeds;
     }
   }
   std::uint64_t h = 14695981039346656037ULL;
   h = fnv1a(h, plan.source + "|" + plan.seeds_text + "|" + exact(plan.tau_s) + "|" +
                    exact(plan.period_s));
-  for (const PlannedRun& r : plan.runs) h = fnv1a(fnv1a(h, r.id), r.reproduce);
+  for (std::size_t i = 0; i < plan.size(); ++i) {
+    const PlannedRun r = plan.run(i);
+    h = fnv1a(fnv1a(h, r.id), r.reproduce);
+  }
   char hex[20];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
   plan.fingerprint = hex;
   return plan;
 }
 
-std::string plan_json(const Plan& plan) {
+std::size_t Plan::seeds_of(std::size_t scenario) const {
+  return seeded_[scenario] ? spec_.scenarios[scenario].seeds.size() : 1;
+}
+
+const Plan::Block& Plan::block_of_run(std::size_t i) const {
+  const auto it = std::upper_bound(blocks_.begin(), blocks_.end(), i,
+                                   [](std::size_t v, const Block& b) { return v < b.first_run; });
+  return *(it - 1);
+}
+
+std::pair<std::size_t, std::size_t> Plan::cell(std::size_t c) const {
+  const auto it = std::upper_bound(blocks_.begin(), blocks_.end(), c,
+                                   [](std::size_t v, const Block& b) { return v < b.first_cell; });
+  const Block& b = *(it - 1);
+  const std::size_t n = spec_.scenarios[b.scenario].controllers.size();
+  return {b.first_run + (c - b.first_cell) * n, n};
+}
+
+PlannedRun Plan::run(std::size_t i) const {
+  const Block& b = block_of_run(i);
+  const CampaignScenario& s = spec_.scenarios[b.scenario];
+  const std::size_t local = i - b.first_run, n = s.controllers.size();
+  const bool seeded = seeded_[b.scenario];
+  const std::uint64_t seed = seeded ? s.seeds[local / n] : 0;
+  const std::string& c = s.controllers[local % n];
+  const std::string& label = labels_[b.point];
+  PlannedRun r;
+  r.point = label;
+  r.id = c + "/" + names_[b.scenario] + "/seed-" + std::to_string(seed) +
+         (label.empty() ? "" : "/" + label);
+  r.options.scenario = s.ref;
+  r.options.controller = c;
+  if (seeded) r.options.seed = seed;
+  r.options.tau_s = spec_.tau_s;
+  r.options.period_s = spec_.period_s;
+  r.options.duration_s = spec_.duration_s;
+  std::string line = "sftc-sil run --scenario " + quoted(s.ref) + " --controller " + c;
+  if (seeded) line += " --seed " + std::to_string(seed);
+  if (spec_.duration_s) line += " --duration " + exact(*spec_.duration_s);
+  if (spec_.tau_s != kDefaultTau) line += " --tau " + exact(spec_.tau_s);
+  if (spec_.period_s != kDefaultPeriod) line += " --period " + exact(spec_.period_s);
+  for (const auto& [k, v] : points_[b.point]) {
+    r.options.sets.push_back(k + "=" + v);
+    line += " --set " + quoted(k + "=" + v);
+  }
+  r.reproduce = line;
+  for (const std::string& pattern : spec_.keep_traces)
+    r.keep_trace = r.keep_trace || fnmatch(pattern.c_str(), r.id.c_str(), 0) == 0;
+  r.cell = b.first_cell + local / n;
+  return r;
+}
+
+void write_plan_json(std::ostream& os, const Plan& plan) {
   // One run per line, so that reading it back holds one run's document at a time.
   nlohmann::ordered_json head;
   head["fingerprint"] = plan.fingerprint;
@@ -162,21 +196,14 @@ std::string plan_json(const Plan& plan) {
   head["period_s"] = plan.period_s;
   std::string text = head.dump();
   text.pop_back();  // the closing brace
-  text += ",\"runs\":[\n";
-  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
-    const PlannedRun& r = plan.runs[i];
+  os << text << ",\"runs\":[\n";
+  for (std::size_t i = 0; i < plan.size(); ++i) {
+    const PlannedRun r = plan.run(i);
     const nlohmann::ordered_json j{
         {"id", r.id}, {"point", r.point}, {"reproduce", r.reproduce}, {"cell", r.cell}};
-    text += j.dump() + (i + 1 < plan.runs.size() ? ",\n" : "\n");
+    os << j.dump() << (i + 1 < plan.size() ? ",\n" : "\n");
   }
-  return text + "]}\n";
-}
-
-Plan read_plan_json(const std::string& path) {
-  std::vector<PlannedRun> runs;
-  Plan plan = read_plan_json(path, [&](const PlannedRun& r) { runs.push_back(r); });
-  plan.runs = std::move(runs);
-  return plan;
+  os << "]}\n";
 }
 
 Plan read_plan_json(const std::string& path, const std::function<void(const PlannedRun&)>& each) {
@@ -207,7 +234,7 @@ Plan read_plan_json(const std::string& path, const std::function<void(const Plan
       p.point = r.at("point").get<std::string>();
       p.reproduce = r.at("reproduce").get<std::string>();
       p.cell = r.at("cell").get<std::size_t>();
-      each(p);
+      if (each) each(p);
     }
     if (!closed) throw std::runtime_error(path + ": cut short (no closing line)");
   } catch (const nlohmann::json::exception& e) {

@@ -159,12 +159,13 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
   done.insert(own_ids.begin(), own_ids.end());
 
   std::vector<std::size_t> cells;
-  for (std::size_t c = 0; c < plan.cells.size(); ++c) {
+  for (std::size_t c = 0; c < plan.cell_count(); ++c) {
     if (!in_shard(c, o.shard_k, o.shard_n)) continue;
     std::size_t todo = 0;
-    for (const std::size_t i : plan.cells[c]) {
+    const auto [first, count] = plan.cell(c);
+    for (std::size_t i = first; i < first + count; ++i) {
       ++out.in_shard;
-      if (done.count(plan.runs[i].id) != 0)
+      if (done.count(plan.run(i).id) != 0)
         ++out.skipped;
       else
         ++todo;
@@ -191,16 +192,20 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
     simulation_s += dt;
     return result;
   };
-  const auto do_cell = [&](const std::vector<std::size_t>& cell) {
+  const auto do_cell = [&](std::size_t c) {
     std::vector<std::size_t> todo;
+    std::vector<PlannedRun> planned;  // todo's runs
     std::vector<Experiment> exps;
-    for (const std::size_t i : cell) {
-      if (done.count(plan.runs[i].id) != 0) continue;
+    const auto [first, count] = plan.cell(c);
+    for (std::size_t i = first; i < first + count; ++i) {
+      PlannedRun pr = plan.run(i);
+      if (done.count(pr.id) != 0) continue;
       try {
-        exps.push_back(resolve_experiment(plan.runs[i].options));
+        exps.push_back(resolve_experiment(pr.options));
         todo.push_back(i);
+        planned.push_back(std::move(pr));
       } catch (const std::exception& e) {
-        error(plan.runs[i].id, e.what());
+        error(pr.id, e.what());
         progress.tick(true);
       }
     }
@@ -215,15 +220,15 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
       if (road) conventional = timed(conventional_config(e0));
       passive_metrics = compute_metrics(passive.trace);
     } catch (const std::exception& e) {
-      for (const std::size_t i : todo) {
-        error(plan.runs[i].id, std::string("reference run: ") + e.what());
+      for (const PlannedRun& pr : planned) {
+        error(pr.id, std::string("reference run: ") + e.what());
         progress.tick(true);
       }
       return;
     }
     for (std::size_t k = 0; k < todo.size(); ++k) {
       if (stopped()) return;
-      const PlannedRun& pr = plan.runs[todo[k]];
+      const PlannedRun& pr = planned[k];
       const Experiment& e = exps[k];
       bool failing = true;
       try {
@@ -268,7 +273,7 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
   for (unsigned t = 0; t < threads; ++t) {
     pool.emplace_back([&] {
       const auto started = Clock::now();
-      for (std::size_t i; !stopped() && (i = next++) < cells.size();) do_cell(plan.cells[cells[i]]);
+      for (std::size_t i; !stopped() && (i = next++) < cells.size();) do_cell(cells[i]);
       const double dt = seconds_since(started);
       const std::lock_guard<std::mutex> lock(mutex);
       worker_s += dt;

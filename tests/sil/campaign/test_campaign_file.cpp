@@ -81,10 +81,10 @@ TEST_CASE("the plan gives every run a stable id and the command that reproduces 
       "c.toml", ".");
   const Plan plan = make_plan(spec);
   // nominal is deterministic (one run per controller), fault-rl seeded: (1 + 2) × 2 × 2 points.
-  REQUIRE(plan.runs.size() == 12);
-  CHECK(plan.runs.front().id == "passive/nominal/seed-0/apid.kp0=1000");
-  CHECK(plan.runs.back().id == "apid-smc/fault-rl/seed-7/apid.kp0=2000.5");
-  CHECK(plan.runs.back().reproduce ==
+  REQUIRE(plan.size() == 12);
+  CHECK(plan.run(0).id == "passive/nominal/seed-0/apid.kp0=1000");
+  CHECK(plan.run(11).id == "apid-smc/fault-rl/seed-7/apid.kp0=2000.5");
+  CHECK(plan.run(11).reproduce ==
         "sftc-sil run --scenario fault-rl --controller apid-smc --seed 7 --duration 1.5 --set "
         "apid.kp0=2000.5");
   CHECK(make_plan(spec).fingerprint == plan.fingerprint);
