@@ -12,7 +12,8 @@
 # folder, its daemons' pids and (for `run`) its own pid in a fixed per-user state folder
 # ($SFTC_SLURM_LOCAL_STATE, default /tmp/sftc-slurm-local-UID); `start` first stops the daemons of
 # an earlier instance whose owner is gone (a SIGKILLed `run` leaves them running), and refuses
-# (exit 75) while that owner still runs.
+# (exit 75) while that owner still runs. An instance made by `start DIR` has no owner: the next
+# start replaces it.
 set -euo pipefail
 skip() { echo "slurm-local: cannot start Slurm here: $*" >&2; exit 77; }
 S=${SFTC_SLURM_LOCAL_STATE:-/tmp/sftc-slurm-local-$(id -u)}
