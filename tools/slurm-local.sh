@@ -52,7 +52,7 @@ stop_previous() {
   owner=$(cat "$S/owner" 2>/dev/null || true)
   # (The owner is a shell running this script; a recycled pid runs something else.)
   if [ -n "$owner" ] && [ "$owner" != "$$" ] &&
-    tr '\0' ' ' <"/proc/$owner/cmdline" 2>/dev/null | grep -q slurm-local; then
+    { tr '\0' ' ' <"/proc/$owner/cmdline"; } 2>/dev/null | grep -q slurm-local; then
     echo "slurm-local: another instance (pid $owner, $(cat "$S/instance" 2>/dev/null)) is running" >&2
     exit 75
   fi
