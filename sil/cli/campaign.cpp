@@ -16,6 +16,7 @@
 
 #include "campaign/campaign_file.hpp"
 #include "campaign/plan.hpp"
+#include "campaign/result_store.hpp"
 #include "campaign/runner.hpp"
 #include "campaign_slurm.hpp"
 #include "commands.hpp"
@@ -158,11 +159,12 @@ int shorthand_spec(const CampaignOptions& o, CampaignSpec& spec) {
   return 0;
 }
 
-/// campaign.sqlite → report.md (and figures); the exit status of a finished campaign.
+/// campaign.sqlite → report.md (and figures); the exit status of a finished campaign. The rows
+/// are read from the database one at a time (memory flat in the number of runs).
 int report_campaign(const std::vector<std::string>& dirs, const std::string& out, bool plots_on,
                     bool require_plots, const std::string& timing) {
   CampaignInfo info;
-  const std::vector<CampaignRun> runs = assemble_campaign(dirs, out, info);
+  ResultStore store(assemble_campaign(dirs, out, info));
   info.timing = timing;
   PlotOutcome plots;
   if (plots_on) {
@@ -173,23 +175,22 @@ int report_campaign(const std::vector<std::string>& dirs, const std::string& out
     plots.message = "skipped (--no-plots)";
   }
   const std::string report_path = (fs::path(out) / "report.md").string();
-  write_file_atomically(report_path, campaign_report_markdown(runs, info, plots));
-  const auto diverged =
-      std::count_if(runs.begin(), runs.end(), [](const CampaignRun& r) { return !r.finite; });
-  std::size_t failing = 0;
-  for (const CampaignRun& r : runs) {
-    for (const GoalCheck& g : run_goals(r)) {
-      if (!g.pass) {
-        ++failing;
-        break;
-      }
-    }
-  }
+  write_file_atomically(report_path,
+                        [&](std::ostream& os) { write_campaign_report(os, store, info, plots); });
+  std::size_t runs = 0, diverged = 0, failing = 0;
+  store.each_run([&](const CampaignRun& r) {
+    ++runs;
+    diverged += r.finite ? 0U : 1U;
+    const auto goals = run_goals(r);
+    failing += std::any_of(goals.begin(), goals.end(), [](const GoalCheck& g) { return !g.pass; })
+                   ? 1U
+                   : 0U;
+  });
   std::fprintf(stderr,
-               "campaign: %zu of %zu runs, %zd non-finite, %zu missing a goal, %zu without a "
+               "campaign: %zu of %zu runs, %zu non-finite, %zu missing a goal, %zu without a "
                "result; wrote %s and %s/campaign.sqlite\n",
-               runs.size(), info.planned, static_cast<std::ptrdiff_t>(diverged), failing,
-               info.errors.size(), report_path.c_str(), out.c_str());
+               runs, info.planned, diverged, failing, info.errors.size(), report_path.c_str(),
+               out.c_str());
   if (!info.errors.empty()) return 2;
   if (diverged > 0) return 1;
   if (plots_on && require_plots && !plots.ok) return 3;
@@ -236,7 +237,8 @@ int prepare_out_dir(const CampaignOptions& o, const Plan& plan) {
     std::cerr << "error: " << o.out_dir << ": cannot create: " << ec.message() << "\n";
     return 2;
   }
-  write_file_atomically(plan_path.string(), plan_json(plan));
+  write_file_atomically(plan_path.string(),
+                        [&plan](std::ostream& os) { write_plan_json(os, plan); });
   return 0;
 }
 
@@ -255,7 +257,7 @@ int build_campaign_plan(const CampaignOptions& o, Plan& plan) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
   }
-  if (plan.runs.empty()) {
+  if (plan.size() == 0) {
     std::cerr << "error: the campaign has no runs\n";
     return 2;
   }
@@ -285,8 +287,8 @@ int campaign_command(const CampaignOptions& o) {
   const std::string shard =
       o.shard_n > 1 ? " (shard " + std::to_string(o.shard_k) + "/" + std::to_string(o.shard_n) + ")"
                     : "";
-  std::fprintf(stderr, "campaign: %zu runs%s on %u threads -> %s\n", plan.runs.size(),
-               shard.c_str(), jobs, o.out_dir.c_str());
+  std::fprintf(stderr, "campaign: %zu runs%s on %u threads -> %s\n", plan.size(), shard.c_str(),
+               jobs, o.out_dir.c_str());
   const RunnerOutcome r = run_plan(plan, ro);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
@@ -312,9 +314,7 @@ int campaign_command(const CampaignOptions& o) {
         o.shard_k, o.shard_n, o.out_dir.c_str(), o.out_dir.c_str());
     return r.errors.empty() ? 0 : 2;
   }
-  // The report phase holds every result row; the plan is no longer needed (memory per run).
-  std::vector<PlannedRun>().swap(plan.runs);
-  std::vector<std::vector<std::size_t>>().swap(plan.cells);
+  // The report reads the database row by row.
   char timing[160];
   std::snprintf(timing, sizeof timing,
                 "Timing: %zu runs run now, %zu had results; %u threads, %.1f s.", r.done, r.skipped,

@@ -97,12 +97,17 @@ class NominalCache {
 }  // namespace
 
 void write_file_atomically(const std::string& path, const std::string& text) {
+  write_file_atomically(path, [&text](std::ostream& out) { out << text; });
+}
+
+void write_file_atomically(const std::string& path,
+                           const std::function<void(std::ostream&)>& write) {
   const std::string tmp = path + ".partial." + std::to_string(getpid()) + "." +
                           std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id()));
   {
     std::ofstream out(tmp, std::ios::binary);
     if (!out) throw std::runtime_error(tmp + ": cannot open for writing");
-    out << text;
+    write(out);
     out.flush();
     if (!out) throw std::runtime_error(tmp + ": write failed");
   }
@@ -154,12 +159,13 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
   done.insert(own_ids.begin(), own_ids.end());
 
   std::vector<std::size_t> cells;
-  for (std::size_t c = 0; c < plan.cells.size(); ++c) {
+  for (std::size_t c = 0; c < plan.cell_count(); ++c) {
     if (!in_shard(c, o.shard_k, o.shard_n)) continue;
     std::size_t todo = 0;
-    for (const std::size_t i : plan.cells[c]) {
+    const auto [first, count] = plan.cell(c);
+    for (std::size_t i = first; i < first + count; ++i) {
       ++out.in_shard;
-      if (done.count(plan.runs[i].id) != 0)
+      if (done.count(plan.run(i).id) != 0)
         ++out.skipped;
       else
         ++todo;
@@ -186,16 +192,20 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
     simulation_s += dt;
     return result;
   };
-  const auto do_cell = [&](const std::vector<std::size_t>& cell) {
+  const auto do_cell = [&](std::size_t c) {
     std::vector<std::size_t> todo;
+    std::vector<PlannedRun> planned;  // todo's runs
     std::vector<Experiment> exps;
-    for (const std::size_t i : cell) {
-      if (done.count(plan.runs[i].id) != 0) continue;
+    const auto [first, count] = plan.cell(c);
+    for (std::size_t i = first; i < first + count; ++i) {
+      PlannedRun pr = plan.run(i);
+      if (done.count(pr.id) != 0) continue;
       try {
-        exps.push_back(resolve_experiment(plan.runs[i].options));
+        exps.push_back(resolve_experiment(pr.options));
         todo.push_back(i);
+        planned.push_back(std::move(pr));
       } catch (const std::exception& e) {
-        error(plan.runs[i].id, e.what());
+        error(pr.id, e.what());
         progress.tick(true);
       }
     }
@@ -210,15 +220,15 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
       if (road) conventional = timed(conventional_config(e0));
       passive_metrics = compute_metrics(passive.trace);
     } catch (const std::exception& e) {
-      for (const std::size_t i : todo) {
-        error(plan.runs[i].id, std::string("reference run: ") + e.what());
+      for (const PlannedRun& pr : planned) {
+        error(pr.id, std::string("reference run: ") + e.what());
         progress.tick(true);
       }
       return;
     }
     for (std::size_t k = 0; k < todo.size(); ++k) {
       if (stopped()) return;
-      const PlannedRun& pr = plan.runs[todo[k]];
+      const PlannedRun& pr = planned[k];
       const Experiment& e = exps[k];
       bool failing = true;
       try {
@@ -263,7 +273,7 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
   for (unsigned t = 0; t < threads; ++t) {
     pool.emplace_back([&] {
       const auto started = Clock::now();
-      for (std::size_t i; !stopped() && (i = next++) < cells.size();) do_cell(plan.cells[cells[i]]);
+      for (std::size_t i; !stopped() && (i = next++) < cells.size();) do_cell(cells[i]);
       const double dt = seconds_since(started);
       const std::lock_guard<std::mutex> lock(mutex);
       worker_s += dt;
@@ -278,13 +288,14 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
   return out;
 }
 
-std::vector<CampaignRun> assemble_campaign(const std::vector<std::string>& dirs,
-                                           const std::string& out, CampaignInfo& info) {
+std::string assemble_campaign(const std::vector<std::string>& dirs, const std::string& out,
+                              CampaignInfo& info) {
   if (dirs.empty()) throw std::runtime_error("merge: no campaign folders given");
   Plan plan;
   std::vector<std::string> files;
+  const auto no_runs = [](const PlannedRun&) {};
   for (std::size_t d = 0; d < dirs.size(); ++d) {
-    const Plan p = read_plan_json((fs::path(dirs[d]) / "plan.json").string());
+    const Plan p = read_plan_json((fs::path(dirs[d]) / "plan.json").string(), no_runs);
     if (d == 0)
       plan = p;
     else if (p.fingerprint != plan.fingerprint)
@@ -303,29 +314,25 @@ std::vector<CampaignRun> assemble_campaign(const std::vector<std::string>& dirs,
       fs::copy(runs, out_path / "runs",
                fs::copy_options::recursive | fs::copy_options::overwrite_existing);
   }
-  {
+  if (fs::weakly_canonical(dirs[0]) != out_path) {
     std::ifstream in((fs::path(dirs[0]) / "plan.json").string(), std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (fs::weakly_canonical(dirs[0]) != out_path)
-      write_file_atomically((out_path / "plan.json").string(), text.str());
+    write_file_atomically((out_path / "plan.json").string(),
+                          [&in](std::ostream& o) { o << in.rdbuf(); });
   }
   const std::string db = (out_path / "campaign.sqlite").string();
   merge_results(files, db);
-  ResultStore store(db);
-  std::vector<CampaignRun> runs = store.load();
   info = CampaignInfo{};
   info.tau_s = plan.tau_s;
   info.period_s = plan.period_s;
   info.seeds = plan.seeds_text;
   info.source = plan.source;
-  info.planned = plan.runs.size();
-  std::set<std::string> have;
-  for (const CampaignRun& r : runs) have.insert(r.id);
-  for (const PlannedRun& p : plan.runs)
-    if (have.count(p.id) == 0)
+  ResultStore store(db);
+  read_plan_json((fs::path(dirs[0]) / "plan.json").string(), [&](const PlannedRun& p) {
+    ++info.planned;
+    if (!store.has(p.id))
       info.errors.push_back(p.id + ": no result (reproduce: `" + p.reproduce + "`)");
-  return runs;
+  });
+  return db;
 }
 
 }  // namespace sftc::sil

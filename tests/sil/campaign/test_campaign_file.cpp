@@ -63,6 +63,16 @@ TEST_CASE("a sweep value that is no valid --set fails at the value") {
   CHECK(err.rfind("c.toml:5:", 0) == 0);
 }
 
+TEST_CASE("a key of more dotted parts than the guard allows fails at its line and column") {
+  // Property: a deep key is refused by the scan before toml++ recurses into it (no stack overflow).
+  std::string deep = "  x";
+  for (int i = 0; i < 100000; ++i) deep += ".x";
+  const std::string err =
+      error_of("scenarios = [\"nominal\"]\ncontrollers = [\"apid-smc\"]\n" + deep + " = 1\n");
+  CHECK(err.rfind("c.toml:3:3:", 0) == 0);
+  CHECK(err.find("more than 64 dotted parts") != std::string::npos);
+}
+
 TEST_CASE("the plan gives every run a stable id and the command that reproduces it") {
   // Property: ids name controller, scenario, seed and sweep point; the grid is the product.
   const CampaignSpec spec = parse_campaign_text(
@@ -71,10 +81,10 @@ TEST_CASE("the plan gives every run a stable id and the command that reproduces 
       "c.toml", ".");
   const Plan plan = make_plan(spec);
   // nominal is deterministic (one run per controller), fault-rl seeded: (1 + 2) × 2 × 2 points.
-  REQUIRE(plan.runs.size() == 12);
-  CHECK(plan.runs.front().id == "passive/nominal/seed-0/apid.kp0=1000");
-  CHECK(plan.runs.back().id == "apid-smc/fault-rl/seed-7/apid.kp0=2000.5");
-  CHECK(plan.runs.back().reproduce ==
+  REQUIRE(plan.size() == 12);
+  CHECK(plan.run(0).id == "passive/nominal/seed-0/apid.kp0=1000");
+  CHECK(plan.run(11).id == "apid-smc/fault-rl/seed-7/apid.kp0=2000.5");
+  CHECK(plan.run(11).reproduce ==
         "sftc-sil run --scenario fault-rl --controller apid-smc --seed 7 --duration 1.5 --set "
         "apid.kp0=2000.5");
   CHECK(make_plan(spec).fingerprint == plan.fingerprint);
