@@ -157,6 +157,7 @@ int run(int argc, char** argv) {
   SFTC_NODE_PARSE(app, argc, argv);
   opt.finish();
   if (!opt.run.controller) opt.run.controller = "apid-smc";  // the plant ignores it
+  opt.run.mode = mode;  // the real-time duration limit (run_limits_help)
   sil::Experiment e;
   if (const int rc = sil::resolve_experiment_or_report(opt.run, e); rc != 0) return rc;
 

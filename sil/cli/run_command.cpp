@@ -57,19 +57,25 @@ int run_command(const RunOptions& o) {
 
   const std::string out_dir =
       o.out_dir ? *o.out_dir : "out/run/" + e.scenario.name + "-" + e.controller;
+  // Constant memory in the run's duration (issue 12): no run keeps its trace. The references give
+  // their metrics and ride criteria; the run's rows go to the trace writer (in process) and, with
+  // faults, to the nominal reference stepped beside it for the recovery times.
   RunResult run, passive, nominal, conventional;
-  std::optional<TraceFileWriter> trace_writer;  // in process: trace.csv written as the run goes
+  std::optional<TraceFileWriter> trace_writer;  // in process: the trace written as the run goes
+  std::optional<NominalComparison> comparison;
   const bool faults = e.scenario.faults.any_fault();
   // A road scenario's ride criteria are also given as ratios to the conventional car.
   const bool road = is_road_scenario(e.scenario);
+  const bool binary = o.trace_format == "binary";
+  const auto streamed = [](RunConfig c) {
+    c.on_row = [](const TraceRow&) {};
+    return c;
+  };
   try {
     auto passive_f =
-        std::async(std::launch::async, [&] { return run_in_process(passive_config(e)); });
+        std::async(std::launch::async, [&] { return run_in_process(streamed(passive_config(e))); });
     auto conventional_f = std::async(road ? std::launch::async : std::launch::deferred, [&] {
-      return road ? run_in_process(conventional_config(e)) : RunResult{};
-    });
-    auto nominal_f = std::async(faults ? std::launch::async : std::launch::deferred, [&] {
-      return faults ? run_in_process(nominal_config(e)) : RunResult{};
+      return road ? run_in_process(streamed(conventional_config(e))) : RunResult{};
     });
     if (o.mode == "realtime" && (!o.bus || *o.bus == "inproc")) {
       throw std::invalid_argument(
@@ -79,30 +85,51 @@ int run_command(const RunOptions& o) {
       throw std::invalid_argument(
           "--inject needs the processes on a bus: --bus udp:PORT or a SocketCAN interface");
     }
-    if (o.bus && *o.bus == "inproc") {
-      std::filesystem::create_directories(out_dir);
-      std::ofstream log(out_dir + "/bus.log");
-      run = run_lockstep_in_process(run_config(e), &log);
-    } else if (o.bus) {
-      BusRunRequest request{*o.bus, child_args(o, e), out_dir, o.mode == "realtime", o.inject};
+    // The recovery band needs the passive peaks: the comparison starts at the run's first row.
+    const auto compare = [&](const TraceRow& row) {
+      if (!faults) return;
+      if (!comparison) {
+        passive = passive_f.get();
+        comparison.emplace(e, passive.metrics);
+      }
+      comparison->add(row);
+    };
+    if (o.bus && *o.bus != "inproc") {
+      BusRunRequest request{*o.bus, child_args(o, e), out_dir, o.mode == "realtime", o.inject, {}};
+      // sftc-plant writes trace.csv; the harness reads it back a row at a time, after the run.
+      request.on_row = [&](const TraceRow& row) {
+        if (binary && !trace_writer) trace_writer.emplace(out_dir + "/trace.bin", true);
+        if (trace_writer) trace_writer->add(row);
+        compare(row);
+      };
       if (const int rc = run_over_bus(request, run); rc != 0) return rc;
-    } else if (o.trace_format == "binary") {
-      run = run_in_process(run_config(e));
+      if (trace_writer) trace_writer->finish();
     } else {
-      // trace.csv is written behind the run by a second thread (the rows stay for the metrics).
-      RunConfig config = run_config(e);
       std::filesystem::create_directories(out_dir);
-      Trace trace;
-      const auto rows =
-          static_cast<std::size_t>(e.scenario.duration_s / config.record_period_s) + 2;
-      trace_writer.emplace(out_dir + "/trace.csv", trace, rows);
-      config.on_row = [&](const TraceRow& row) { trace_writer->add(row); };
-      run = run_in_process(config);
+      trace_writer.emplace(out_dir + (binary ? "/trace.bin" : "/trace.csv"), binary);
+      RunConfig config = run_config(e);
+      config.on_row = [&](const TraceRow& row) {
+        trace_writer->add(row);
+        compare(row);
+      };
+      if (o.bus) {  // inproc
+        std::ofstream log(out_dir + "/bus.log");
+        run = run_lockstep_in_process(config, &log);
+      } else {
+        run = run_in_process(config);
+      }
       trace_writer->finish();
-      run.trace = std::move(trace);
     }
-    passive = passive_f.get();
-    nominal = nominal_f.get();
+    if (faults) {
+      if (!comparison) {  // a run without rows
+        passive = passive_f.get();
+        comparison.emplace(e, passive.metrics);
+      }
+      run.recovery = comparison->finish(run.finite);
+      nominal = comparison->nominal();
+    } else {
+      passive = passive_f.get();
+    }
     conventional = conventional_f.get();
   } catch (
       const std::invalid_argument& err) {  // e.g. a period that is no multiple of the plant step
@@ -114,16 +141,12 @@ int run_command(const RunOptions& o) {
   }
 
   const RunRecord record =
-      make_record(e, run, compute_metrics(passive.trace), faults ? &nominal : nullptr,
-                  {passive.ride, conventional.ride});
+      make_record(e, run, passive.metrics, nullptr, {passive.ride, conventional.ride});
   const std::string& dir = out_dir;
   try {
-    // Over a process bus sftc-plant has written trace.csv already (the run's trace was read
-    // from it, to the same doubles): only metrics.json is left to write.
-    const bool binary = o.trace_format == "binary";
-    const bool plant_wrote_trace = o.bus && *o.bus != "inproc";
-    write_run_files(dir, record,
-                    (plant_wrote_trace || trace_writer) && !binary ? nullptr : &run.trace, binary);
+    // The trace is written already (by sftc-plant over a process bus, else by trace_writer):
+    // only metrics.json is left to write.
+    write_run_files(dir, record, nullptr, binary);
     std::error_code ec;  // binary: the trace is trace.bin alone (the plant wrote the csv)
     if (binary) std::filesystem::remove(dir + "/trace.csv", ec);
     if (!binary) std::filesystem::remove(dir + "/trace.bin", ec);

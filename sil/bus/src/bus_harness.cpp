@@ -500,12 +500,21 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
       return 1;
     }
   }
+  // A row at a time (constant memory in the run's duration): the metrics and the caller's rows.
   std::ifstream trace(request.out_dir + "/trace.csv");
-  const std::string what = read_trace_csv(trace, request.out_dir + "/trace.csv", result.trace);
-  if (!what.empty()) {
-    std::cerr << "error: " << what << "\n";
+  TraceCsvReader reader(trace, request.out_dir + "/trace.csv");
+  MetricsAccumulator metrics;
+  TraceRow row;
+  while (reader.next(row)) {
+    metrics.add(row);
+    if (request.on_row) request.on_row(row);
+  }
+  if (!reader.error().empty()) {
+    std::cerr << "error: " << reader.error() << "\n";
     return 1;
   }
+  result.metrics = metrics.result();
+  result.rows = metrics.rows();
   result.finite = WEXITSTATUS(plant_status) == 0;
   return 0;
 }

@@ -143,7 +143,7 @@ CampaignSpec parse_campaign_text(const std::string& text, const std::string& sou
   spec.tau_s = r.seconds(root, "tau_s", kDefaultTau);
   spec.period_s = r.seconds(root, "period_s", kDefaultPeriod);
   if (root.get("duration_s") != nullptr) spec.duration_s = r.seconds(root, "duration_s", 0);
-  if (spec.duration_s && *spec.duration_s > kMaxDuration_s)
+  if (spec.duration_s && *spec.duration_s > kMaxKeptTraceDuration_s)  // its runs keep traces
     r.fail(root.get("duration_s")->source(), "'duration_s' exceeds the run limit");
 
   // Seeds: "A..B" or a list of integers >= 0; default 1..10.

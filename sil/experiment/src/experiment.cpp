@@ -123,6 +123,28 @@ RunConfig nominal_config(const Experiment& e) {
   return c;
 }
 
+NominalComparison::NominalComparison(const Experiment& e, const Metrics& passive)
+    : config_(nominal_config(e)), loop_(config_), recovery_(passive) {}
+
+void NominalComparison::add(const TraceRow& run_row) {
+  ++run_rows_;
+  TraceRow nominal_row;
+  if (nominal_ended_ || !loop_.next(nominal_row)) {
+    nominal_ended_ = true;
+    return;  // unequal lengths: never recovered (finish)
+  }
+  ++nominal_rows_;
+  recovery_.add(run_row, nominal_row);
+}
+
+Recovery NominalComparison::finish(bool run_finite) {
+  TraceRow row;
+  while (!nominal_ended_ && loop_.next(row)) ++nominal_rows_;
+  nominal_ended_ = true;
+  if (run_finite && loop_.result().finite && run_rows_ == nominal_rows_) return recovery_.result();
+  return Recovery{};
+}
+
 RunRecord make_record(const Experiment& e, const RunResult& run, const Metrics& passive,
                       const RunResult* nominal, const RideReferences& ride_refs) {
   RunRecord r;
@@ -136,10 +158,12 @@ RunRecord make_record(const Experiment& e, const RunResult& run, const Metrics& 
   r.period_s = e.period_s;
   r.duration_s = e.scenario.duration_s;
   r.finite = run.finite;
-  r.metrics = compute_metrics(run.trace);
+  r.metrics = run.metrics;
   r.passive = passive;
   r.params = e.params;
-  if (e.scenario.faults.any_fault()) {
+  if (e.scenario.faults.any_fault() && run.recovery) {
+    r.recovery = run.recovery;
+  } else if (e.scenario.faults.any_fault()) {
     if (nominal == nullptr)
       throw std::logic_error("make_record: a fault scenario needs the nominal run");
     if (run.finite && nominal->finite && run.trace.size() == nominal->trace.size()) {

@@ -7,31 +7,9 @@
 namespace sftc::sil {
 namespace {
 
-template <typename Get>
-AxisMetric axis(const Trace& trace, Get get) {
-  AxisMetric m;
-  double sum_sq = 0;
-  for (const TraceRow& r : trace) {
-    const double v = get(r);
-    sum_sq += v * v;
-    m.peak = std::max(m.peak, std::abs(v));
-  }
-  m.rms = trace.empty() ? 0.0 : std::sqrt(sum_sq / static_cast<double>(trace.size()));
-  return m;
-}
-
-template <typename Get>
-std::optional<double> recovery(const Trace& run, const Trace& nominal, double band, Get get) {
-  if (run.size() != nominal.size()) {
-    throw std::invalid_argument("recovery: run and nominal traces differ in length");
-  }
-  for (std::size_t k = run.size(); k-- > 0;) {
-    if (std::abs(get(run[k]) - get(nominal[k])) > band) {
-      if (k + 1 == run.size()) return std::nullopt;
-      return run[k + 1].t_s;
-    }
-  }
-  return run.empty() ? std::nullopt : std::optional<double>(run.front().t_s);
+/// The value of each metric axis in a row, in metric_axes() order: z, θ, φ, z̈, θ̈, φ̈.
+std::array<double, 6> axis_values(const TraceRow& r) {
+  return {r.x[16], r.x[18], r.x[20], r.body_accel[0], r.body_accel[1], r.body_accel[2]};
 }
 
 }  // namespace
@@ -46,27 +24,67 @@ const std::array<MetricAxis, 6>& metric_axes() {
   return axes;
 }
 
-Metrics compute_metrics(const Trace& trace) {
-  Metrics m;
-  m.heave = axis(trace, [](const TraceRow& r) { return r.x[16]; });
-  m.pitch = axis(trace, [](const TraceRow& r) { return r.x[18]; });
-  m.roll = axis(trace, [](const TraceRow& r) { return r.x[20]; });
-  m.acc_heave = axis(trace, [](const TraceRow& r) { return r.body_accel[0]; });
-  m.acc_pitch = axis(trace, [](const TraceRow& r) { return r.body_accel[1]; });
-  m.acc_roll = axis(trace, [](const TraceRow& r) { return r.body_accel[2]; });
+void MetricsAccumulator::add(const TraceRow& row) {
+  const auto v = axis_values(row);
+  const auto& axes = metric_axes();
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    sum_sq_[i] += v[i] * v[i];
+    AxisMetric& m = peaks_.*axes[i].member;
+    m.peak = std::max(m.peak, std::abs(v[i]));
+  }
+  ++rows_;
+}
+
+Metrics MetricsAccumulator::result() const {
+  Metrics m = peaks_;
+  for (std::size_t i = 0; i < sum_sq_.size(); ++i) {
+    (m.*metric_axes()[i].member).rms =
+        rows_ == 0 ? 0.0 : std::sqrt(sum_sq_[i] / static_cast<double>(rows_));
+  }
   return m;
+}
+
+RecoveryAccumulator::RecoveryAccumulator(const Metrics& passive, double band_fraction) {
+  axes_[0].band = band_fraction * passive.heave.peak;
+  axes_[1].band = band_fraction * passive.pitch.peak;
+  axes_[2].band = band_fraction * passive.roll.peak;
+}
+
+void RecoveryAccumulator::add(const TraceRow& run, const TraceRow& nominal) {
+  if (rows_ == 0) first_t_s_ = run.t_s;
+  const auto y = axis_values(run), y_nominal = axis_values(nominal);
+  for (std::size_t i = 0; i < axes_.size(); ++i) {
+    Axis& a = axes_[i];
+    if (a.outside_last) a.back_in_s = run.t_s;
+    a.outside_last = std::abs(y[i] - y_nominal[i]) > a.band;
+  }
+  ++rows_;
+}
+
+Recovery RecoveryAccumulator::result() const {
+  // The earliest time after which the run stays in the band: the row after the last one outside,
+  // the first row if none was, none if the last row is outside (or there are no rows).
+  const auto axis = [&](const Axis& a) -> std::optional<double> {
+    if (rows_ == 0 || a.outside_last) return std::nullopt;
+    return a.back_in_s ? a.back_in_s : std::optional<double>(first_t_s_);
+  };
+  return {axis(axes_[0]), axis(axes_[1]), axis(axes_[2])};
+}
+
+Metrics compute_metrics(const Trace& trace) {
+  MetricsAccumulator m;
+  for (const TraceRow& r : trace) m.add(r);
+  return m.result();
 }
 
 Recovery recovery_times(const Trace& run, const Trace& nominal, const Metrics& passive,
                         double band_fraction) {
-  Recovery r;
-  r.heave = recovery(run, nominal, band_fraction * passive.heave.peak,
-                     [](const TraceRow& row) { return row.x[16]; });
-  r.pitch = recovery(run, nominal, band_fraction * passive.pitch.peak,
-                     [](const TraceRow& row) { return row.x[18]; });
-  r.roll = recovery(run, nominal, band_fraction * passive.roll.peak,
-                    [](const TraceRow& row) { return row.x[20]; });
-  return r;
+  if (run.size() != nominal.size()) {
+    throw std::invalid_argument("recovery: run and nominal traces differ in length");
+  }
+  RecoveryAccumulator r(passive, band_fraction);
+  for (std::size_t k = 0; k < run.size(); ++k) r.add(run[k], nominal[k]);
+  return r.result();
 }
 
 }  // namespace sftc::sil

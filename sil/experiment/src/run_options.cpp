@@ -94,7 +94,9 @@ void check_run_limits(const Experiment& e) {
 }  // namespace
 
 std::string run_limits_help() {
-  return "Limits: --duration in [one period, " + number(kMaxDuration_s) + "] s, --period in [" +
+  return "Limits: --duration in [one period, " + number(kMaxDuration_s) +
+         "] s (2^32-1 periods of the shortest, the SYNC step counter; " +
+         number(kMaxKeptTraceDuration_s) + " s in --mode realtime), --period in [" +
          number(kMinPeriod_s) + ", " + number(kMaxPeriod_s) + "] s, plant step in [" +
          number(kMinPlantStep_s) +
          " s, the period], gains finite as float (|x| <= 3.4e38) and >= 0 where the default is, "
@@ -153,6 +155,10 @@ Experiment resolve_experiment(const RunOptions& o) {
   if (!(std::isfinite(scenario.duration_s) && scenario.duration_s <= kMaxDuration_s))
     throw UsageError("duration " + number(scenario.duration_s) + " s exceeds " +
                      number(kMaxDuration_s) + " s");
+  if (o.mode == "realtime" && scenario.duration_s > kMaxKeptTraceDuration_s)
+    throw UsageError("duration " + number(scenario.duration_s) + " s exceeds " +
+                     number(kMaxKeptTraceDuration_s) +
+                     " s in --mode realtime (the real-time plant keeps its whole trace)");
   if (!(o.tau_s > 0 && o.tau_s <= 10))
     throw UsageError("--tau " + number(o.tau_s) + " s is outside (0, 10] s");
   try {

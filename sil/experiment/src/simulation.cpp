@@ -56,65 +56,124 @@ plant::RoadOptions run_road(const Scenario& scenario, std::uint64_t seed,
   return road;
 }
 
+namespace {
+
+/// A row at a time into config.on_row, or kept in RunResult::trace.
+template <typename Loop>
+RunResult drive(Loop& loop, const RunConfig& config) {
+  Trace trace;
+  if (!config.on_row) {
+    const auto rows = std::llround(config.scenario.duration_s / config.record_period_s);
+    trace.reserve(static_cast<std::size_t>(rows + 1));
+  }
+  TraceRow row;
+  while (loop.next(row)) {
+    if (config.on_row)
+      config.on_row(row);
+    else
+      trace.push_back(row);
+  }
+  RunResult result = loop.result();
+  result.trace = std::move(trace);
+  return result;
+}
+
+/// A result with the vehicle the plant simulates (the plant is built from it).
+RunResult result_for(const RunConfig& config) {
+  RunResult r;
+  r.true_vehicle =
+      true_vehicle(config.scenario, config.seed, config.controller.vehicle.spool_tau_s);
+  return r;
+}
+
+}  // namespace
+
+InProcessLoop::InProcessLoop(const RunConfig& config)
+    : controller_(config.controller),
+      control_([this](const plant::Outputs& y, std::uint64_t t_us, ControlSample& out) {
+        const fw::ControlOutput& o = controller_.step(to_sensor_sample(y), t_us);
+        out.spool_cmd_m = o.spool_cmd_m.cast<double>();
+        out.pressure_ref_pa = o.pressure_ref_pa.cast<double>();
+        out.rho_hat = o.effectiveness.cast<double>();
+        out.bypass_open = o.bypass_open;
+      }),
+      loop_(config, control_) {}
+
 RunResult run_in_process(const RunConfig& config) {
-  fw::Controller controller(config.controller);
-  return run_loop(config,
-                  [&controller](const plant::Outputs& y, std::uint64_t t_us, ControlSample& out) {
-                    const fw::ControlOutput& o = controller.step(to_sensor_sample(y), t_us);
-                    out.spool_cmd_m = o.spool_cmd_m.cast<double>();
-                    out.pressure_ref_pa = o.pressure_ref_pa.cast<double>();
-                    out.rho_hat = o.effectiveness.cast<double>();
-                    out.bypass_open = o.bypass_open;
-                  });
+  InProcessLoop loop(config);
+  return drive(loop, config);
+}
+
+PlantLoop::PlantLoop(const RunConfig& config, const ControlFn& control)
+    : config_(config),
+      control_(control),
+      result_(result_for(config)),
+      plant_(result_.true_vehicle, run_road(config.scenario, config.seed, result_.true_vehicle),
+             config.scenario.plant),
+      h_s_(config.scenario.plant.step_s),
+      // The firmware period is a float; the plant counts whole RK4 steps per period.
+      per_control_(ticks(static_cast<double>(config.controller.period_s), h_s_, "control period")),
+      per_record_(ticks(config.record_period_s, h_s_, "record period")),
+      total_(static_cast<std::int64_t>(std::llround(config.scenario.duration_s / h_s_))),
+      // The controller sees the sensors' reading; the trace keeps the true states.
+      sensed_(config.scenario.sensors.enabled()),
+      sensors_(config.scenario.sensors, config.seed,
+               static_cast<double>(config.controller.period_s)) {
+  if (is_road_scenario(config.scenario)) ride_.emplace(config.scenario.ride);
+}
+
+bool PlantLoop::next(TraceRow& row) {
+  if (row_pending_step_) {
+    row_pending_step_ = false;
+    if (!finish_step()) return false;
+  }
+  while (!done_) {
+    const double t = static_cast<double>(n_) * h_s_;
+    if (n_ % per_control_ == 0) {
+      control_(sensed_ ? sensors_.measure(plant_.outputs()) : plant_.outputs(),
+               static_cast<std::uint64_t>(std::llround(t * 1e6)), out_);
+      plant_.set_bypass_open(out_.bypass_open);
+    }
+    rho_ = config_.scenario.faults.rho(t);
+    if (n_ % per_record_ == 0) {
+      row = trace_row(t, plant_, out_.spool_cmd_m, rho_, out_);
+      metrics_.add(row);
+      // Each record-period sample stands for the interval after it: the criteria cover [0, T).
+      if (ride_ && n_ < total_) ride_->add(ride_sample(plant_), config_.record_period_s);
+      row_pending_step_ = true;
+      return true;
+    }
+    if (!finish_step()) return false;
+  }
+  return false;
+}
+
+bool PlantLoop::finish_step() {
+  if (n_ == total_) {
+    done_ = true;
+    return false;
+  }
+  plant_.step(rho_.cwiseProduct(out_.spool_cmd_m));
+  if (!plant_.state().allFinite()) {
+    result_.finite = false;
+    done_ = true;
+    return false;
+  }
+  ++n_;
+  return true;
+}
+
+RunResult PlantLoop::result() const {
+  RunResult r = result_;
+  r.metrics = metrics_.result();
+  r.rows = metrics_.rows();
+  if (ride_) r.ride = ride_->results();
+  return r;
 }
 
 RunResult run_loop(const RunConfig& config, const ControlFn& control) {
-  const Scenario& sc = config.scenario;
-  RunResult result;
-  result.true_vehicle = true_vehicle(sc, config.seed, config.controller.vehicle.spool_tau_s);
-  plant::Plant plant(result.true_vehicle, run_road(sc, config.seed, result.true_vehicle), sc.plant);
-
-  const double h = sc.plant.step_s;
-  // The firmware period is a float; the plant counts whole RK4 steps per period.
-  const std::int64_t per_control =
-      ticks(static_cast<double>(config.controller.period_s), h, "control period");
-  const std::int64_t per_record = ticks(config.record_period_s, h, "record period");
-  const auto total = static_cast<std::int64_t>(std::llround(sc.duration_s / h));
-  if (!config.on_row) result.trace.reserve(static_cast<std::size_t>(total / per_record + 1));
-  std::optional<RideCriteria> ride;
-  if (is_road_scenario(sc)) ride.emplace(sc.ride);
-
-  ControlSample out;
-  // The controller sees the sensors' reading; the trace keeps the true states.
-  const bool sensed = sc.sensors.enabled();
-  plant::SensorModel sensors(sc.sensors, config.seed,
-                             static_cast<double>(config.controller.period_s));
-  for (std::int64_t n = 0; n <= total; ++n) {
-    const double t = static_cast<double>(n) * h;
-    if (n % per_control == 0) {
-      control(sensed ? sensors.measure(plant.outputs()) : plant.outputs(),
-              static_cast<std::uint64_t>(std::llround(t * 1e6)), out);
-      plant.set_bypass_open(out.bypass_open);
-    }
-    const Eigen::Vector4d& spool_cmd = out.spool_cmd_m;
-    const Eigen::Vector4d rho = sc.faults.rho(t);
-    if (n % per_record == 0) {
-      if (config.on_row)
-        config.on_row(trace_row(t, plant, spool_cmd, rho, out));
-      else
-        result.trace.push_back(trace_row(t, plant, spool_cmd, rho, out));
-      // Each record-period sample stands for the interval after it: the criteria cover [0, T).
-      if (ride && n < total) ride->add(ride_sample(plant), config.record_period_s);
-    }
-    if (n == total) break;
-    plant.step(rho.cwiseProduct(spool_cmd));
-    if (!plant.state().allFinite()) {
-      result.finite = false;
-      break;
-    }
-  }
-  if (ride) result.ride = ride->results();
-  return result;
+  PlantLoop loop(config, control);
+  return drive(loop, config);
 }
 
 }  // namespace sftc::sil

@@ -9,6 +9,7 @@
 #include <istream>
 #include <ostream>
 #include <sstream>
+#include <utility>
 
 #include "vehicle/vehicle_params.hpp"
 
@@ -123,19 +124,25 @@ double get_f64_le(const unsigned char* b) {
 
 }  // namespace
 
-void write_trace_binary(std::ostream& out, const Trace& trace) {
+void write_trace_binary_header(std::ostream& out) {
   static_assert(sizeof(double) == 8, "binary64");
   const std::string header = header_line();
   out.write(kTraceBinaryMagic, sizeof kTraceBinaryMagic);
   put_u32_le(out, static_cast<std::uint32_t>(kTraceColumns));
   put_u32_le(out, static_cast<std::uint32_t>(header.size()));
   out.write(header.data(), static_cast<std::streamsize>(header.size()));
+}
+
+void write_trace_binary_row(std::ostream& out, const TraceRow& r) {
   char row[kTraceColumns * 8];
-  for (const TraceRow& r : trace) {
-    const auto v = row_values(r);
-    for (std::size_t i = 0; i < kTraceColumns; ++i) put_f64_le(row + 8 * i, v[i]);
-    out.write(row, sizeof row);
-  }
+  const auto v = row_values(r);
+  for (std::size_t i = 0; i < kTraceColumns; ++i) put_f64_le(row + 8 * i, v[i]);
+  out.write(row, sizeof row);
+}
+
+void write_trace_binary(std::ostream& out, const Trace& trace) {
+  write_trace_binary_header(out);
+  for (const TraceRow& r : trace) write_trace_binary_row(out, r);
 }
 
 std::string read_trace_binary(std::istream& in, const std::string& file_name, Trace& trace) {
@@ -172,41 +179,53 @@ void write_trace_csv(std::ostream& out, const Trace& trace) {
 
 namespace sftc::sil {
 
-std::string read_trace_csv(std::istream& in, const std::string& file_name, Trace& trace) {
-  std::string line;
-  if (!std::getline(in, line)) return file_name + ":1: empty file, expected the trace.csv header";
-  std::string expected;
-  for (const auto& c : trace_columns()) expected += (expected.empty() ? "" : ",") + c;
-  if (line != expected) return file_name + ":1: header differs from the trace.csv columns";
-  const std::size_t width = trace_columns().size();
-  std::vector<double> v(width);
-  for (std::size_t number = 2; std::getline(in, line); ++number) {
-    std::size_t col = 0;
-    const char* p = line.c_str();
-    const char* const line_end = p + line.size();
-    while (col < width) {
-      // from_chars reads what to_chars (and, before it, %.17g) wrote to the same bits: the
-      // shortest or a 17-digit decimal, "nan", "-nan", "inf", "-inf".
-      const auto [end, ec] = std::from_chars(p, line_end, v[col++]);
-      if (ec != std::errc{} || end == p)
-        return file_name + ":" + std::to_string(number) + ": column " + std::to_string(col) +
-               " is not a number";
-      p = end;
-      if (*p == ',') ++p;
+TraceCsvReader::TraceCsvReader(std::istream& in, std::string file_name)
+    : in_(in), file_name_(std::move(file_name)) {}
+
+bool TraceCsvReader::next(TraceRow& r) {
+  if (!error_.empty()) return false;
+  if (!header_read_) {
+    header_read_ = true;
+    if (!std::getline(in_, line_)) {
+      error_ = file_name_ + ":1: empty file, expected the trace.csv header";
+      return false;
     }
-    if (*p != '\0')
-      return file_name + ":" + std::to_string(number) + ": more columns than the header";
-    TraceRow r;
-    std::size_t k = 0;
-    r.t_s = v[k++];
-    for (double& x : r.x) x = v[k++];
-    for (auto* group : {&r.spool_cmd_m, &r.rho, &r.pressure_ref_pa, &r.rho_hat, &r.road_m}) {
-      for (double& x : *group) x = v[k++];
+    if (line_ != header_line()) {
+      error_ = file_name_ + ":1: header differs from the trace.csv columns";
+      return false;
     }
-    for (double& x : r.body_accel) x = v[k++];
-    trace.push_back(r);
   }
-  return {};
+  if (!std::getline(in_, line_)) return false;
+  ++number_;
+  double v[kTraceColumns];
+  std::size_t col = 0;
+  const char* p = line_.c_str();
+  const char* const line_end = p + line_.size();
+  while (col < kTraceColumns) {
+    // from_chars reads what to_chars (and, before it, %.17g) wrote to the same bits: the
+    // shortest or a 17-digit decimal, "nan", "-nan", "inf", "-inf".
+    const auto [end, ec] = std::from_chars(p, line_end, v[col++]);
+    if (ec != std::errc{} || end == p) {
+      error_ = file_name_ + ":" + std::to_string(number_) + ": column " + std::to_string(col) +
+               " is not a number";
+      return false;
+    }
+    p = end;
+    if (*p == ',') ++p;
+  }
+  if (*p != '\0') {
+    error_ = file_name_ + ":" + std::to_string(number_) + ": more columns than the header";
+    return false;
+  }
+  r = row_of_values(v);
+  return true;
+}
+
+std::string read_trace_csv(std::istream& in, const std::string& file_name, Trace& trace) {
+  TraceCsvReader reader(in, file_name);
+  TraceRow row;
+  while (reader.next(row)) trace.push_back(row);
+  return reader.error();
 }
 
 }  // namespace sftc::sil

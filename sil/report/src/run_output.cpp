@@ -141,13 +141,14 @@ void write_run_files(const std::string& dir, const RunRecord& record, const Trac
         [&](std::ostream& o) { o << metrics_json(record).dump(2) << '\n'; });
 }
 
-TraceFileWriter::TraceFileWriter(const std::string& path, Trace& trace, std::size_t rows)
-    : path_(path), trace_(trace) {
-  trace_.clear();
-  trace_.reserve(rows);
-  out_.open(path);
+TraceFileWriter::TraceFileWriter(const std::string& path, bool binary)
+    : path_(path), binary_(binary), ring_(kRingRows) {
+  out_.open(path, std::ios::binary);
   if (!out_) throw std::runtime_error(path + ": cannot open for writing");
-  write_trace_csv_header(out_);
+  if (binary_)
+    write_trace_binary_header(out_);
+  else
+    write_trace_csv_header(out_);
   writer_ = std::thread([this] { write_behind(); });
 }
 
@@ -155,22 +156,42 @@ TraceFileWriter::~TraceFileWriter() {
   stop_writer();
 }
 
+void TraceFileWriter::write_row(const TraceRow& row) {
+  if (binary_)
+    write_trace_binary_row(out_, row);
+  else
+    write_trace_csv_row(out_, row);
+}
+
 void TraceFileWriter::add(const TraceRow& row) {
-  if (trace_.size() == trace_.capacity()) stop_writer();  // the next push moves the rows
-  trace_.push_back(row);
-  if (!writer_.joinable()) return;
-  published_.store(trace_.size(), std::memory_order_release);
-  if (trace_.size() % kWakeEvery == 0) wake_.notify_one();
+  const std::size_t n = published_.load(std::memory_order_relaxed);
+  if (!writer_.joinable()) {  // finished or stopped: nothing reads the ring any more
+    write_row(row);
+    published_.store(n + 1, std::memory_order_relaxed);
+    written_.store(n + 1, std::memory_order_relaxed);
+    return;
+  }
+  while (n - written_.load(std::memory_order_acquire) >= kRingRows) {  // the writer is behind
+    wake_.notify_one();
+    std::this_thread::yield();
+  }
+  ring_[n % kRingRows] = row;
+  published_.store(n + 1, std::memory_order_release);
+  if ((n + 1) % kWakeEvery == 0) wake_.notify_one();
 }
 
 void TraceFileWriter::write_behind() {
   for (;;) {
     const std::size_t ready = published_.load(std::memory_order_acquire);
-    for (; written_ < ready; ++written_) write_trace_csv_row(out_, trace_[written_]);
+    for (std::size_t w = written_.load(std::memory_order_relaxed); w < ready; ++w) {
+      write_row(ring_[w % kRingRows]);
+      written_.store(w + 1, std::memory_order_release);
+    }
     std::unique_lock<std::mutex> lock(mutex_);
-    if (stopping_ && written_ == published_.load(std::memory_order_acquire)) return;
+    if (stopping_ && written_.load() == published_.load(std::memory_order_acquire)) return;
     wake_.wait_for(lock, std::chrono::milliseconds(2), [&] {
-      return stopping_ || published_.load(std::memory_order_acquire) >= written_ + kWakeEvery;
+      return stopping_ ||
+             published_.load(std::memory_order_acquire) >= written_.load() + kWakeEvery;
     });
   }
 }
@@ -186,8 +207,7 @@ void TraceFileWriter::stop_writer() {
 }
 
 void TraceFileWriter::finish() {
-  stop_writer();
-  for (; written_ < trace_.size(); ++written_) write_trace_csv_row(out_, trace_[written_]);
+  stop_writer();  // the writer returns once every published row is written
   out_.flush();
   if (!out_) throw std::runtime_error(path_ + ": write failed");
   out_.close();

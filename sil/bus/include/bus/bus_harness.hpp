@@ -1,6 +1,8 @@
 #pragma once
 // `sftc-sil run --bus udp:PORT|IFACE`: spawns sftc-ecu and sftc-plant on the bus, records every
-// frame as a candump log, stops the children on failure or SIGINT, and returns the plant's trace.
+// frame as a candump log, stops the children on failure or SIGINT, and returns the metrics of the
+// plant's trace, read back a row at a time.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -16,6 +18,9 @@ struct BusRunRequest {
   /// Fault rules for sftc-can-proxy (bus/fault_injection.hpp); when given, the ECU sits on a
   /// second bus (udp:PORT+4, or the next vcan) behind the proxy, and bus.log is the plant's side.
   std::vector<std::string> inject;
+  /// Each row of the plant's trace.csv as the harness reads it back after the run (in order, a
+  /// row at a time; the harness keeps none: RunResult::trace stays empty).
+  std::function<void(const TraceRow&)> on_row;
 };
 
 /// 0 and `result` filled on success; otherwise prints why and returns the exit code (1 a child

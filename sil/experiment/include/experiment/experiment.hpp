@@ -68,8 +68,31 @@ struct RunRecord {
   std::optional<RideResults> ride_conventional;
 };
 
-/// Fold a run and its references into a record. `nominal` is needed only if the scenario has
-/// faults; a non-finite run or reference (traces of unequal length) gives "never recovered".
+/// The recovery times of a run whose rows come one at a time (in process, or read back from the
+/// plant's trace.csv), against the nominal reference run in process beside it: each run row is
+/// paired with the nominal row of the same step, in constant memory.
+class NominalComparison {
+ public:
+  /// `passive`: the passive reference's metrics (the band); the nominal run is nominal_config(e).
+  NominalComparison(const Experiment& e, const Metrics& passive);
+  void add(const TraceRow& run_row);
+  /// After the run's last row: the nominal run to its end, then the recovery (never recovered
+  /// unless both runs are finite and equally long, as make_record says).
+  Recovery finish(bool run_finite);
+  /// The nominal run's result (its trace empty); whole after finish().
+  RunResult nominal() const { return loop_.result(); }
+
+ private:
+  RunConfig config_;
+  InProcessLoop loop_;
+  RecoveryAccumulator recovery_;
+  std::size_t run_rows_ = 0, nominal_rows_ = 0;
+  bool nominal_ended_ = false;
+};
+
+/// Fold a run and its references into a record. Uses run.metrics, and run.recovery when set.
+/// `nominal` is needed only if the scenario has faults and run.recovery is not set; a non-finite
+/// run or reference (traces of unequal length) gives "never recovered".
 RunRecord make_record(const Experiment& e, const RunResult& run, const Metrics& passive,
                       const RunResult* nominal, const RideReferences& ride_refs = {});
 

@@ -31,6 +31,41 @@ struct MetricAxis {
 };
 const std::array<MetricAxis, 6>& metric_axes();
 
+/// The metrics online: fed one trace row at a time, in constant memory. compute_metrics feeds
+/// one, so the batch and the online metrics are the same code and the same doubles.
+class MetricsAccumulator {
+ public:
+  void add(const TraceRow& row);
+  Metrics result() const;
+  std::size_t rows() const { return rows_; }
+
+ private:
+  std::array<double, 6> sum_sq_{};  ///< per axis, in metric_axes() order
+  Metrics peaks_{};
+  std::size_t rows_ = 0;
+};
+
+/// The recovery times online: fed the run's and the nominal run's rows pairwise, in order, in
+/// constant memory (the band needs the passive peaks, so the passive run comes first).
+/// recovery_times feeds one.
+class RecoveryAccumulator {
+ public:
+  explicit RecoveryAccumulator(const Metrics& passive, double band_fraction = 0.10);
+  void add(const TraceRow& run, const TraceRow& nominal);
+  Recovery result() const;
+  std::size_t rows() const { return rows_; }
+
+ private:
+  struct Axis {
+    double band = 0;
+    bool outside_last = false;        ///< the latest row was outside the band
+    std::optional<double> back_in_s;  ///< t of the row after the latest one outside
+  };
+  std::array<Axis, 3> axes_{};  ///< heave, pitch, roll
+  double first_t_s_ = 0;
+  std::size_t rows_ = 0;
+};
+
 Metrics compute_metrics(const Trace& trace);
 Recovery recovery_times(const Trace& run, const Trace& nominal, const Metrics& passive,
                         double band_fraction = 0.10);

@@ -14,9 +14,18 @@ namespace sftc::sil {
 
 inline constexpr double kDefaultTau = kDefaultSpoolTau_s;
 inline constexpr double kDefaultPeriod = 1e-3;
-/// What a run can hold (the trace is kept in memory) and the firmware's float time base take.
-inline constexpr double kMaxDuration_s = 600.0;
 inline constexpr double kMinPeriod_s = 1e-5;
+/// The lockstep ECU counts control periods in the 32-bit SYNC_StepCounter: a run holds at most
+/// 2^32 - 1 periods, at the shortest period (2^32 - 1)·kMinPeriod_s = 42 949.67 s (11.9 h). The
+/// other counters and times do not bind below it: the plant's step index (int64, exact in the
+/// double t = n·h to 2^53 steps: 9e8 s at the smallest step), the firmware's time (uint64 µs), the
+/// trace rows (size_t). No run keeps its trace in memory (issue 12); trace.csv takes ~0.74 MB per
+/// simulated second at the default 1 kHz rows.
+inline constexpr double kMaxSyncSteps = 4294967295.0;
+inline constexpr double kMaxDuration_s = kMaxSyncSteps * kMinPeriod_s;
+/// What still keeps a whole trace in memory: the real-time plant (sil/bus/src/realtime_loops.cpp)
+/// and the campaign runner's runs (sil/campaign); 600 s of rows is ~220 MB.
+inline constexpr double kMaxKeptTraceDuration_s = 600.0;
 inline constexpr double kMaxPeriod_s = 0.1;
 inline constexpr double kMinPlantStep_s = 1e-7;
 

@@ -7,7 +7,9 @@
 
 #include <optional>
 
+#include "control/controller.hpp"
 #include "control/controller_params.hpp"
+#include "experiment/metrics.hpp"
 #include "experiment/ride_criteria.hpp"
 #include "experiment/scenario.hpp"
 #include "experiment/trace.hpp"
@@ -25,11 +27,16 @@ struct RunConfig {
 };
 
 struct RunResult {
-  Trace trace;
+  Trace trace;        ///< every row, unless RunConfig::on_row took them (or a PlantLoop made them)
+  Metrics metrics{};  ///< over every row, computed online as the rows are made
+  std::size_t rows = 0;  ///< trace rows made
   VehicleParams true_vehicle{};
   bool finite = true;  ///< false if the plant state left the finite numbers (run stopped there)
   /// The ride criteria, sampled every record period over the run; only for road scenarios.
   std::optional<RideResults> ride;
+  /// Against the nominal reference, when computed as the run went (NominalComparison); else
+  /// make_record computes it from the two traces.
+  std::optional<Recovery> recovery;
 };
 
 /// The vehicle the plant simulates: nominal, or drawn from the seed when the scenario is uncertain.
@@ -59,5 +66,56 @@ TraceRow trace_row(double t_s, const plant::Plant& plant, const Eigen::Vector4d&
 
 /// The plant loop with any controller side: in process (run_in_process), or over a bus.
 RunResult run_loop(const RunConfig& config, const ControlFn& control);
+
+/// run_loop one trace row at a time, keeping none (constant memory): run_loop drives one, and
+/// two can go side by side (a run and its nominal reference for the recovery times).
+/// RunConfig::on_row is not called; the caller has each row from next().
+class PlantLoop {
+ public:
+  /// `config` and `control` must outlive the loop.
+  PlantLoop(const RunConfig& config, const ControlFn& control);
+  /// The next trace row; false at the end or where the state left the finite numbers.
+  bool next(TraceRow& row);
+  /// What the rows so far give (RunResult::trace empty); whole once next() returned false.
+  RunResult result() const;
+
+ private:
+  bool finish_step();  ///< the rest of plant step n_: false at the end
+  const RunConfig& config_;
+  const ControlFn& control_;
+  RunResult result_;
+  plant::Plant plant_;
+  double h_s_;
+  std::int64_t per_control_, per_record_, total_;
+  std::optional<RideCriteria> ride_;
+  bool sensed_;
+  plant::SensorModel sensors_;
+  ControlSample out_;
+  Eigen::Vector4d rho_ = Eigen::Vector4d::Ones();
+  MetricsAccumulator metrics_;
+  std::int64_t n_ = 0;
+  bool row_pending_step_ = false;  ///< next() returned the row of step n_, not yet stepped
+  bool done_ = false;
+};
+
+}  // namespace sftc::sil
+
+namespace sftc::sil {
+
+/// run_in_process's loop (the firmware core in process) one row at a time, keeping none.
+class InProcessLoop {
+ public:
+  /// `config` must outlive the loop.
+  explicit InProcessLoop(const RunConfig& config);
+  InProcessLoop(const InProcessLoop&) = delete;
+  InProcessLoop& operator=(const InProcessLoop&) = delete;
+  bool next(TraceRow& row) { return loop_.next(row); }
+  RunResult result() const { return loop_.result(); }
+
+ private:
+  fw::Controller controller_;
+  ControlFn control_;
+  PlantLoop loop_;
+};
 
 }  // namespace sftc::sil

@@ -35,6 +35,9 @@ void write_trace_csv_row(std::ostream& out, const TraceRow& row);
 /// The same doubles as trace.csv, bit for bit; tools/plots read both.
 inline constexpr char kTraceBinaryMagic[8] = {'S', 'F', 'T', 'C', 'T', 'R', 'B', '1'};
 void write_trace_binary(std::ostream& out, const Trace& trace);
+/// The same file a row at a time (write_trace_binary writes the header, then each row).
+void write_trace_binary_header(std::ostream& out);
+void write_trace_binary_row(std::ostream& out, const TraceRow& row);
 /// Read what write_trace_binary wrote; "FILE: what" on error.
 std::string read_trace_binary(std::istream& in, const std::string& file_name, Trace& trace);
 
@@ -42,5 +45,23 @@ std::string read_trace_binary(std::istream& in, const std::string& file_name, Tr
 /// to the same double; files of earlier commits, %.17g, read to the same bits);
 /// "FILE:LINE: what" on error.
 std::string read_trace_csv(std::istream& in, const std::string& file_name, Trace& trace);
+
+/// read_trace_csv a row at a time, keeping none (constant memory); read_trace_csv drives one.
+class TraceCsvReader {
+ public:
+  TraceCsvReader(std::istream& in, std::string file_name);
+  /// The next row; false at the end of the file or at an error (then error() is not empty).
+  bool next(TraceRow& row);
+  /// "FILE:LINE: what", or empty.
+  const std::string& error() const { return error_; }
+
+ private:
+  std::istream& in_;
+  std::string file_name_;
+  std::string line_;
+  std::string error_;
+  std::size_t number_ = 1;  ///< of the line last read
+  bool header_read_ = false;
+};
 
 }  // namespace sftc::sil

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "experiment/experiment.hpp"
 #include "experiment/trace.hpp"
@@ -22,29 +23,32 @@ nlohmann::ordered_json metrics_json(const RunRecord& record);
 void write_run_files(const std::string& dir, const RunRecord& record, const Trace* trace,
                      bool binary_trace = false);
 
-/// trace.csv written by a second thread while the run goes (the recorder off the critical path):
-/// add() appends each row to `trace`, reserved for `rows` so that no row moves while the writer
-/// reads it, and the writer formats what is there. Past `rows` the writer stops and finish()
-/// writes the rest. Throws std::runtime_error naming the file, as write_run_files.
+/// trace.csv (or, binary, trace.bin) written by a second thread while the run goes (the recorder
+/// off the critical path), in constant memory: add() puts each row into a ring of kRingRows rows
+/// and the writer formats them from there; a full ring makes add() wait for the writer.
+/// Throws std::runtime_error naming the file, as write_run_files.
 class TraceFileWriter {
  public:
-  TraceFileWriter(const std::string& path, Trace& trace, std::size_t rows);
+  explicit TraceFileWriter(const std::string& path, bool binary = false);
   ~TraceFileWriter();
   TraceFileWriter(const TraceFileWriter&) = delete;
   TraceFileWriter& operator=(const TraceFileWriter&) = delete;
   void add(const TraceRow& row);
-  /// Waits for the writer, writes any rest, flushes; the file is whole on return.
+  /// Waits for the writer, flushes; the file is whole on return.
   void finish();
 
  private:
+  static constexpr std::size_t kRingRows = 4096;  ///< rows in flight (1.5 MB)
   static constexpr std::size_t kWakeEvery = 512;  ///< rows between the writer's wake-ups
   void write_behind();
+  void write_row(const TraceRow& row);
   void stop_writer();
   std::string path_;
-  Trace& trace_;
+  bool binary_;
+  std::vector<TraceRow> ring_;
   std::ofstream out_;
-  std::atomic<std::size_t> published_{0};
-  std::size_t written_ = 0;  ///< the writer's; read by finish() after the join
+  std::atomic<std::size_t> published_{0};  ///< rows added
+  std::atomic<std::size_t> written_{0};    ///< rows the writer has formatted (their slots free)
   std::mutex mutex_;
   std::condition_variable wake_;
   bool stopping_ = false;
