@@ -42,22 +42,22 @@ fi
   --out "$out/run" >"$out/stdout.txt" 2>"$out/stderr.txt" &
 harness=$!
 start=$(date +%s)
-: >"$out/samples.txt"
+samples=${SOAK_SAMPLES:-$out/samples.txt}  # SOAK_SAMPLES=FILE keeps the samples (written as they come)
+: >"$samples"
 while kill -0 "$harness" 2>/dev/null; do
   now=$(($(date +%s) - start))
   for pid in $harness $(pgrep -P "$harness" || true); do
     name=$(cat "/proc/$pid/comm" 2>/dev/null) || continue
     # VmHWM: the peak between samples too (the harness's last moments, reading the trace back).
     rss=$(awk '/^VmRSS:/ {r=$2} /^VmHWM:/ {h=$2} END {if (r != "") print r, h}' "/proc/$pid/status" 2>/dev/null) || continue
-    [[ -n $rss ]] && echo "$now $name $rss" >>"$out/samples.txt"
+    [[ -n $rss ]] && echo "$now $name $rss" >>"$samples"
   done
   sleep "$every"
 done
 rc=0
 wait "$harness" || rc=$?
 [[ $rc -eq 0 ]] || { echo "bench-soak: the run failed (exit $rc):" >&2; tail -5 "$out/stderr.txt" >&2; exit 1; }
-[[ -n ${SOAK_SAMPLES:-} ]] && cp "$out/samples.txt" "$SOAK_SAMPLES"
-python3 - "$out/samples.txt" "$ref" <<'PY'
+python3 - "$samples" "$ref" <<'PY'
 import collections, sys
 ref = int(sys.argv[2])
 first, peak, last_t = collections.defaultdict(int), collections.defaultdict(int), 0

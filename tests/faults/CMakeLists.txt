@@ -5,7 +5,7 @@
 set(sftc_fault_cases
   ecu_killed plant_killed sigint_group sigterm_harness harness_sigkill plant_no_ecu_flood
   overlapping_runs stray_ecu proxy_same_bus proxy_sigterm usage_exit_codes full_disk
-  stale_outputs realtime_plant_vanishes)
+  stale_outputs realtime_plant_vanishes memory_flat_inproc memory_flat_bus)
 foreach(case IN LISTS sftc_fault_cases)
   add_test(NAME faults_${case}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/faults.sh ${PROJECT_BINARY_DIR}/bin

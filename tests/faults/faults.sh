@@ -266,6 +266,19 @@ assert n_closed <= 53 + 2, f"spools closed only after {n_closed:.1f} periods"
 assert n_safe <= 53 + 10 + 2, f"SAFE status only after {n_safe:.1f} periods"
 PY
     no_orphans ;;
+  memory_flat_inproc|memory_flat_bus)  # peak memory flat in the run's duration (no trace kept)
+    # Peak RSS (the largest process of the run's tree, wait4) of a short and a 10x longer run:
+    # within 10 % + 1 MB. Holding the trace, the long run's harness would take ~0.37 MB per
+    # simulated second more (in process: the run's and the references' traces).
+    [[ -x /usr/bin/time ]] || { echo "SKIP $case: no /usr/bin/time"; exit 77; }
+    if [[ $case == memory_flat_inproc ]]; then short=30 long=300 bus=(); else short=1 long=10 bus=(--bus "udp:$port"); fi
+    for d in $short $long; do
+      /usr/bin/time -o "$work/rss-$d" -f %M "$sil" "${run_args[@]}" --duration $d "${bus[@]}" \
+        --out "$work/d$d" >/dev/null 2>"$work/err-$d" || fail "$d s run: $(tail -3 "$work/err-$d")"
+    done
+    a=$(tail -1 "$work/rss-$short") b=$(tail -1 "$work/rss-$long")
+    echo "$case: peak RSS ${a} KB ($short s), ${b} KB ($long s)"
+    ((b <= a * 110 / 100 + 1024)) || fail "peak RSS grew from ${a} KB ($short s) to ${b} KB ($long s)" ;;
   *) echo "unknown case $case" >&2; exit 2 ;;
 esac
 echo "PASS $case"
