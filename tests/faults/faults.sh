@@ -174,6 +174,10 @@ PY
     check2 "$bin/sftc-can-proxy" --plant-bus "udp:$port" --ecu-bus "udp:$((port + 4))" --inject bogus
     check2 "$sil" "${run_args[@]}" --duration 1 --bus "udp:$port" --inject bogus --out "$work/i"
     check2 "$sil" "${run_args[@]}" --duration inf --bus "udp:$port" --out "$work/i"
+    # Past 2^32 - 1 periods of the shortest period (the SYNC step counter); real time keeps its trace.
+    check2 "$sil" "${run_args[@]}" --duration 42950 --out "$work/i"
+    check2 "$sil" "${run_args[@]}" --duration 601 --mode realtime --bus "udp:$port" --out "$work/i"
+    check2 "$bin/sftc-plant" --bus "udp:$port" --scenario synchronous-faults --duration 601 --mode realtime
     check2 "$sil" "${run_args[@]}" --duration 1 --bus "udp:$port" --out /proc/x
     check2 "$sil" "${run_args[@]}" --duration 0.1 --bus inproc --out /proc/x
     : >"$work/afile"
