@@ -1,11 +1,41 @@
 #include "plant/plant.hpp"
 
 #include <cmath>
+#include <complex>
 
 namespace sftc::plant {
 namespace {
 double sgn(double v) {
   return static_cast<double>((v > 0.0) - (v < 0.0));
+}
+
+/// The ETDRK4 weights of a linear part z = λh (λ ≤ 0) over a step h, by the mean of their
+/// closed forms on a circle of radius 1 around z (Kassam & Trefethen 2005): the closed forms
+/// cancel catastrophically near z = 0, the contour mean does not.
+template <typename Weights>
+Weights exponential_weights(double z, double h) {
+  constexpr int kPoints = 64;
+  constexpr double kPi = 3.14159265358979323846;
+  std::complex<double> q, f1, f2, f3;
+  for (int k = 0; k < kPoints; ++k) {
+    const std::complex<double> r =
+        z + std::exp(std::complex<double>(0.0, kPi * (k + 0.5) / kPoints));
+    const std::complex<double> e = std::exp(r);
+    const std::complex<double> r3 = r * r * r;
+    q += (std::exp(0.5 * r) - 1.0) / r;
+    f1 += (-4.0 - r + e * (4.0 - 3.0 * r + r * r)) / r3;
+    f2 += (2.0 + r + e * (r - 2.0)) / r3;
+    f3 += (-4.0 - 3.0 * r - r * r + e * (4.0 - r)) / r3;
+  }
+  // The points come in conjugate pairs (upper half-circle mirrored): the mean is real.
+  Weights w;
+  w.e = std::exp(z);
+  w.e_half = std::exp(0.5 * z);
+  w.q = h * q.real() / kPoints;
+  w.f1 = h * f1.real() / kPoints;
+  w.f2 = h * f2.real() / kPoints;
+  w.f3 = h * f3.real() / kPoints;
+  return w;
 }
 
 double bump_stop_force_n(const BumpStopOptions& stop, double deflection_m) {
@@ -26,6 +56,10 @@ Plant::Plant(const VehicleParams& vehicle, const RoadOptions& road, const PlantO
     const double axle = i < 2 ? front : 1.0 - front;
     const double side = i % 2 == 0 ? right : 1.0 - right;
     static_load_n_[i] = (p.body_mass_kg * axle * side + p.unsprung_mass_kg[c]) * kGravity_mps2;
+  }
+  if (options_.bypass.enabled) {
+    const double z = -p.alpha_n_per_m5 * options_.bypass.conductance_m3_per_s_pa * options_.step_s;
+    bypass_weights_ = exponential_weights<ExponentialWeights>(z, options_.step_s);
   }
 }
 
@@ -106,16 +140,62 @@ void Plant::step(const Eigen::Vector4d& u) {
   const Eigen::Vector4d r0 = cached_road_step_ == steps_ ? cached_road_ : road_.heights(t);
   const Eigen::Vector4d r_half = road_.heights(t + 0.5 * h);
   const Eigen::Vector4d r1 = road_.heights(t + h);
-  const State k1 = derivative(x_, u, r0);
-  const State k2 = derivative(x_ + 0.5 * h * k1, u, r_half);
-  const State k3 = derivative(x_ + 0.5 * h * k2, u, r_half);
-  const State k4 = derivative(x_ + h * k3, u, r1);
-  x_ += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  if (bypass_leaking()) {
+    x_ = step_with_open_bypass(u, r0, r_half, r1);
+  } else {
+    const State k1 = derivative(x_, u, r0);
+    const State k2 = derivative(x_ + 0.5 * h * k1, u, r_half);
+    const State k3 = derivative(x_ + 0.5 * h * k2, u, r_half);
+    const State k4 = derivative(x_ + h * k3, u, r1);
+    x_ += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
   cached_road_ = r1;
   cached_road_step_ = steps_ + 1;
   last_u_ = u;
   ++steps_;
   if (options_.bump_stop.enabled) count_bump_stop_contacts();
+}
+
+bool Plant::bypass_leaking() const {
+  if (!options_.bypass.enabled || options_.actuators_removed) return false;
+  for (bool open : bypass_open_)
+    if (open) return true;
+  return false;
+}
+
+State Plant::step_with_open_bypass(const Eigen::Vector4d& u, const Eigen::Vector4d& r0,
+                                   const Eigen::Vector4d& r_half, const Eigen::Vector4d& r1) const {
+  // Per state: the linear part L (−α·G_b on an open corner's pressure, 0 elsewhere) and its
+  // weights; where L = 0 they are RK4's (e = 1, q = h/2, f1 = f2 = f3 = h/6).
+  const double h = options_.step_s;
+  const ExponentialWeights& b = bypass_weights_;
+  State lin = State::Zero(), e = State::Ones(), e_half = State::Ones();
+  State q = State::Constant(0.5 * h), f1 = State::Constant(h / 6.0);
+  State f2 = State::Constant(h / 6.0), f3 = State::Constant(h / 6.0);
+  for (int i = 0; i < 4; ++i) {
+    if (!bypass_open_[static_cast<std::size_t>(i)]) continue;
+    const int j = ix::pressure(i);
+    lin[j] = -vehicle_.alpha_n_per_m5 * options_.bypass.conductance_m3_per_s_pa;
+    e[j] = b.e;
+    e_half[j] = b.e_half;
+    q[j] = b.q;
+    f1[j] = b.f1;
+    f2[j] = b.f2;
+    f3[j] = b.f3;
+  }
+  // N(x) = ẋ − L·x: everything but the leak, which the weights integrate exactly.
+  const auto rest = [&](const State& x, const Eigen::Vector4d& road) {
+    return State(derivative(x, u, road) - lin.cwiseProduct(x));
+  };
+  const State n1 = rest(x_, r0);
+  const State a = e_half.cwiseProduct(x_) + q.cwiseProduct(n1);
+  const State n2 = rest(a, r_half);
+  const State bb = e_half.cwiseProduct(x_) + q.cwiseProduct(n2);
+  const State n3 = rest(bb, r_half);
+  const State c = e_half.cwiseProduct(a) + q.cwiseProduct(2.0 * n3 - n1);
+  const State n4 = rest(c, r1);
+  return e.cwiseProduct(x_) + f1.cwiseProduct(n1) + 2.0 * f2.cwiseProduct(n2 + n3) +
+         f3.cwiseProduct(n4);
 }
 
 void Plant::count_bump_stop_contacts() {

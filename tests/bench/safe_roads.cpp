@@ -5,7 +5,7 @@
 // the conventional car (actuators removed) on the same road and seed: worst-corner DTL rms and
 // lift-off, with the bypass (plant.bypass on: SAFE opens it) and without (the locked car).
 // G_B and STEP (optional) replace the bypass conductance [m³/(s·Pa)] and the plant's RK4 step [s]
-// (a larger G_b needs a smaller step: h·α·G_b below RK4's 2.785).
+// (the bypass pole is integrated exactly, so any G_b is stable at the default 0.1 ms).
 //   sftc_safe_roads [SEED] [DROP] [G_B STEP]
 #include <algorithm>
 #include <cstdio>
@@ -69,7 +69,7 @@ double worst(const sil::PerCornerD& v) {
 int main(int argc, char** argv) {
   const std::uint64_t seed = argc > 1 ? std::strtoull(argv[1], nullptr, 10) : 1;
   const auto drop = static_cast<std::uint32_t>(argc > 2 ? std::strtoul(argv[2], nullptr, 10) : 50);
-  const double conductance = argc > 4 ? std::strtod(argv[3], nullptr) : 0.0;
+  const double conductance = argc > 3 ? std::strtod(argv[3], nullptr) : 0.0;
   const double step_s = argc > 4 ? std::strtod(argv[4], nullptr) : 0.0;
   std::printf(
       "SAFE from cycle %u + 53 on, seed %llu: worst-corner DTL rms / conventional's, "
@@ -96,10 +96,8 @@ int main(int argc, char** argv) {
     const sil::RunResult conventional = sil::run_in_process(sil::conventional_config(base));
     const sil::RunResult locked = run_with_sensor_loss(sil::run_config(base), drop);
     sc.plant.bypass.enabled = true;
-    if (conductance > 0.0) {
-      sc.plant.bypass.conductance_m3_per_s_pa = conductance;
-      sc.plant.step_s = step_s;
-    }
+    if (conductance > 0.0) sc.plant.bypass.conductance_m3_per_s_pa = conductance;
+    if (step_s > 0.0) sc.plant.step_s = step_s;
     const sil::Experiment with = sil::make_experiment(sc, "apid-smc", seed, 1.0 / 30.0, 1e-3, {});
     const sil::RunResult bypass = run_with_sensor_loss(sil::run_config(with), drop);
     const double conv = worst(conventional.ride->dtl_rms);

@@ -240,8 +240,10 @@ TEST_CASE(
 // Property: with every bypass open and the spools closed the strut is a damper c_b = A_p²/G_b in
 // parallel with k_s and c_s: released from a heave offset, the symmetric car's body follows the
 // conventional car with dampers c_s + c_b to within 2 % of the offset over 2 s (the Maxwell
-// corner k_h/c_b ≈ 2.9 kHz is far above the body and wheel modes), and the RK4 step integrates the
-// bypass pole stably (finite, decayed).
+// corner k_h/c_b ≈ 14.5 kHz is far above the body and wheel modes), and the step integrates the
+// bypass pole (h·α·G_b ≈ 9, beyond RK4's 2.785) stably: finite, and decayed as far as the
+// equivalent car (less damped than with the old c_b = 281, so the bound is relative to it) to
+// within 5 % of the offset.
 TEST_CASE("Bypass open makes the strut the conventional spring and damper plus c_b",
           "[plant][bypass]") {
   const VehicleParams v = symmetric_vehicle();
@@ -249,7 +251,7 @@ TEST_CASE("Bypass open makes the strut the conventional spring and damper plus c
   with_bypass.bypass.enabled = true;
   const double area = v.piston_area_m2;
   const double c_b = area * area / with_bypass.bypass.conductance_m3_per_s_pa;
-  CHECK(c_b == Approx(280.6).epsilon(0.01));  // the documented value (plant.hpp)
+  CHECK(c_b == Approx(56.1).epsilon(0.01));  // the documented value (plant.hpp)
   VehicleParams conventional_equivalent = v;
   for (std::size_t i = 0; i < 4; ++i) conventional_equivalent.damper_ns_per_m[i] += c_b;
 
@@ -269,7 +271,40 @@ TEST_CASE("Bypass open makes the strut the conventional spring and damper plus c
     REQUIRE(bypassed.state().allFinite());
     worst = std::max(worst, std::abs(bypassed.state()[ix::kHeave] - reference.state()[ix::kHeave]));
   }
-  // The Maxwell spring adds a phase lag of order ω·c_b/k_h ≈ 3e-3 at the body mode: 2 % bound.
+  // The Maxwell spring adds a phase lag of order ω·c_b/k_h ≈ 1e-3 at the body mode: 2 % bound.
   CHECK(worst <= 0.02 * kHeave_m);
-  CHECK(std::abs(bypassed.state()[ix::kHeave]) < 0.05 * kHeave_m);
+  CHECK(std::abs(bypassed.state()[ix::kHeave]) <
+        0.05 * kHeave_m + std::abs(reference.state()[ix::kHeave]));
+}
+
+// Property: while a bypass is open the plant integrates its leak exactly, so the 0.1 ms step
+// follows a 0.5 µs step (h·α·G_b = 0.45, where RK4 is accurate) to 1e-4 of each state's range (the
+// 0.1 ms RK4's own error on the closed corners' pressures is 1.5e-5, the bound's margin) for a
+// conductance 30× beyond RK4's stability limit at 0.1 ms, with a spool driving the pressure, a
+// road under the wheels and one corner open; a classic RK4 at 0.1 ms would diverge there.
+TEST_CASE(
+    "Open bypass is integrated exactly: the 0.1 ms step matches a 0.5 us step far beyond RK4 "
+    "stability",
+    "[plant][bypass]") {
+  PlantOptions coarse;
+  coarse.bypass.enabled = true;
+  coarse.bypass.conductance_m3_per_s_pa = 2e-8;  // h·α·G_b ≈ 91 at 0.1 ms
+  PlantOptions fine = coarse;
+  fine.step_s = 5e-7;
+  const RoadOptions road;  // the paper's road
+  Plant a(kNominalVehicle, road, coarse), b(kNominalVehicle, road, fine);
+  for (Plant* p : {&a, &b}) p->set_bypass_open({true, false, false, false});  // fr only
+  const Eigen::Vector4d u(2e-4, -2e-4, 1e-4, 1e-4);
+  State worst_error = State::Zero(), scale = State::Constant(1e-12);
+  for (int n = 0; n < 5000; ++n) {  // 0.5 s
+    a.step(u);
+    for (int k = 0; k < 200; ++k) b.step(u);
+    REQUIRE(a.state().allFinite());
+    worst_error = worst_error.cwiseMax((a.state() - b.state()).cwiseAbs());
+    scale = scale.cwiseMax(b.state().cwiseAbs());
+  }
+  for (Eigen::Index j = 0; j < worst_error.size(); ++j) {
+    INFO("state " << j);
+    CHECK(worst_error[j] <= 1e-4 * scale[j]);
+  }
 }

@@ -50,15 +50,17 @@ struct BumpStopOptions {
 /// the paper's car does not have. Open, it leaks the load pressure through a laminar conductance
 /// G_b: Ṗ gains −α·G_b·P (model.md §3's pressure equation with Q_b = G_b·P). The strut is then
 /// k_s ∥ c_s ∥ (k_h = αA_p² in series with c_b = A_p²/G_b): below the Maxwell corner k_h/c_b the
-/// actuator is a damper c_b, and the strut is the conventional car's spring and damper plus c_b.
-/// The default G_b is the largest conductance (the strut closest to the conventional one) the
-/// 0.1 ms RK4 step integrates stably on every uncertain vehicle: the bypass pole λ_b = α·G_b is
-/// 18 060 1/s, h·λ_b = 1.81 nominal and 2.17 at α + 20 % (RK4's real-axis limit is 2.785), so
-/// c_b = 281 N·s/m (28 % of the front c_s, 26 % of the rear), k_h/c_b = 18 000 rad/s = 2.9 kHz,
-/// ≈ 24 L/min at 1 MPa. Off: the paper's plant (no bypass, a command is ignored).
+/// actuator is a damper c_b, and the strut is the conventional car's spring and damper plus c_b,
+/// so the conventional car is the limit G_b → ∞ and a bypass is as good as its port is large.
+/// The bypass pole λ_b = α·G_b is far faster than the 0.1 ms step (h·λ_b = 9.1 nominal), so
+/// while a bypass is open the plant integrates that linear term exactly (an exponential RK4,
+/// Plant::step_with_open_bypass) and any G_b is stable. The default G_b = 2·10⁻⁹ m³/(s·Pa)
+/// (120 L/min at 1 MPa: a sharp-edged orifice of ≈ 9 mm at C_d = 0.7) makes c_b = 56 N·s/m, 5.6 %
+/// of the front c_s and 5.2 % of the rear, k_h/c_b = 91 000 rad/s = 14.5 kHz. Off: the paper's
+/// plant (no bypass, a command is ignored).
 struct BypassOptions {
   bool enabled = false;
-  double conductance_m3_per_s_pa = 4.0e-10;  ///< G_b
+  double conductance_m3_per_s_pa = 2.0e-9;  ///< G_b
   /// The plant's own fallback when commands stop (held `hold` periods, then): true opens the
   /// bypasses with the spools closed (a normally-open valve, de-energised); false closes the
   /// spools only (the paper's car, the struts lock). Without a bypass both are closed spools.
@@ -128,6 +130,12 @@ class Plant {
   double strut_deflection_m(const State& x, int corner) const;
   double valve_flow_term(double pressure_pa, double spool_m) const;
   void count_bump_stop_contacts();
+  bool bypass_leaking() const;
+  /// One step while a bypass is open: ETDRK4 (Cox & Matthews 2002) with the linear part the
+  /// bypass leak −α·G_b·P of the open corners' pressures, integrated exactly; every other state
+  /// sees the classic RK4 weights (the scheme reduces to RK4 where the linear part is zero).
+  State step_with_open_bypass(const Eigen::Vector4d& u, const Eigen::Vector4d& r0,
+                              const Eigen::Vector4d& r_half, const Eigen::Vector4d& r1) const;
 
   VehicleParams vehicle_;
   Road road_;
@@ -141,6 +149,12 @@ class Plant {
   Eigen::Vector4d static_load_n_ = Eigen::Vector4d::Zero();
   std::array<std::int64_t, 4> contacts_{};
   std::array<bool, 4> in_contact_{};
+  /// ETDRK4 coefficients of the bypass pole z = −α·G_b·h (constant per plant): e^z, e^{z/2},
+  /// h·(e^{z/2} − 1)/z and h·f1..f3(z).
+  struct ExponentialWeights {
+    double e = 1.0, e_half = 1.0, q = 0.0, f1 = 0.0, f2 = 0.0, f3 = 0.0;
+  };
+  ExponentialWeights bypass_weights_{};
 };
 
 }  // namespace sftc::plant

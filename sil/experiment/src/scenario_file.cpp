@@ -525,8 +525,9 @@ class Reader {
         sc.plant.tyre_lift_off = boolean("plant.tyre_lift_off", *n);
       if (const auto* n = pl->get("bypass")) sc.plant.bypass.enabled = boolean("plant.bypass", *n);
       if (const auto* n = pl->get("bypass_conductance_m3_per_s_pa")) {
-        // RK4 stability of the bypass pole α·G_b at the step (README "The plant's bypass").
-        const double limit = 2.2 / (kNominalVehicle.alpha_n_per_m5 * 1.2 * sc.plant.step_s);
+        // The plant integrates the bypass pole α·G_b exactly (plant.hpp BypassOptions), so no
+        // step bounds it; 1e-6 (c_b = 0.1 N·s/m) is already the conventional strut.
+        const double limit = 1e-6;
         sc.plant.bypass.conductance_m3_per_s_pa =
             number("plant.bypass_conductance_m3_per_s_pa", *n, 0.0, limit, true,
                    "a conductance in m^3/(s*Pa) in (0, " + show(limit) + "] at this step_s");
