@@ -50,6 +50,10 @@ sil::RunConfig config(const std::string& scenario, const std::string& controller
     cfg.controller.faults.model_healthy = std::strtof(v, nullptr);
   if (const char* v = std::getenv("FDI_DEAD"))
     cfg.controller.faults.model_dead = std::strtof(v, nullptr);
+  if (const char* v = std::getenv("FDI_GATE_MPA"))
+    cfg.controller.faults.model_gate_mpa = std::strtof(v, nullptr);
+  if (const char* v = std::getenv("FDI_GATE_S"))
+    cfg.controller.faults.model_gate_filter_s = std::strtof(v, nullptr);
   // FDI_OFF: no ρ̂ at all (≡ 1), to separate what ρ̂ costs from what the chassis law does.
   if (std::getenv("FDI_OFF") != nullptr) cfg.controller.faults.estimate_effectiveness = false;
   cfg.seed = seed;

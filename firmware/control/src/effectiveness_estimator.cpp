@@ -28,9 +28,17 @@ Vec4 EffectivenessEstimator::update(const Vec4& residual_mpa, const FdiInputs& i
   const bool use_model = has_model_ && cfg_.source != EffectivenessSource::kResidual;
   if (!use_model) return recover_limited(residual_target(), dt_s);
   const Real span = cfg_.model_healthy - cfg_.model_dead;
-  const Vec4 from_model = ((model_.update(in) - Vec4::Constant(cfg_.model_dead)) / span)
-                              .cwiseMax(Real(0))
-                              .cwiseMin(Real(1));
+  Vec4 from_model = ((model_.update(in) - Vec4::Constant(cfg_.model_dead)) / span)
+                        .cwiseMax(Real(0))
+                        .cwiseMin(Real(1));
+  if (cfg_.model_gate_mpa > Real(0)) {
+    const Real gate_blend = std::min(Real(1), dt_s / cfg_.model_gate_filter_s);
+    gate_residual_mpa_ += gate_blend * (residual_mpa.cwiseAbs() - gate_residual_mpa_);
+    for (Eigen::Index c = 0; c < 4; ++c) {
+      const bool consistent = gate_residual_mpa_[c] >= cfg_.model_gate_mpa || rho_hat_[c] < Real(1);
+      if (!consistent) from_model[c] = Real(1);
+    }
+  }
   const Vec4 target = cfg_.source == EffectivenessSource::kActuatorModel
                           ? from_model
                           : Vec4(from_model.cwiseMin(residual_target()));

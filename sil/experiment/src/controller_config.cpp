@@ -82,6 +82,8 @@ std::map<std::string, Entry> registry() {
   real("faults.follow_stiffness", "-", [](auto& p) { return &p.faults.follow_stiffness; });
   real("faults.follow_filter", "s", [](auto& p) { return &p.faults.follow_filter_s; });
   real("faults.recovery_rate", "1/s", [](auto& p) { return &p.faults.recovery_rate_per_s; });
+  real("faults.model_gate", "MPa", [](auto& p) { return &p.faults.model_gate_mpa; });
+  real("faults.model_gate_filter", "s", [](auto& p) { return &p.faults.model_gate_filter_s; });
   for (int a = 0; a < 3; ++a) {
     r[std::string("faults.follow_scale.") + axes[a]] =
         Entry{"m | rad", [a](auto& p) { return &p.faults.follow_scale[a]; }, nullptr};

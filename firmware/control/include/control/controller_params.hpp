@@ -78,7 +78,7 @@ struct FaultHandling {
   bool estimate_effectiveness = true;  ///< estimate ρ̂ (else ρ̂ ≡ 1)
   /// The residual by default: the fault modes below were tuned on its ρ̂; driven by the faster
   /// model they miss a dead-corner goal (README "Fault handling").
-  EffectivenessSource source = EffectivenessSource::kResidual;
+  EffectivenessSource source = EffectivenessSource::kActuatorModel;
   /// Actuator-model FDI: bandwidth of the filter ω²/(s+ω)² on every signal [Hz], memory of the
   /// exponentially weighted least squares [s], weight of the prior ρ = 1 [units of H², 1/s²].
   Real model_filter_hz = to_real(4.0);
@@ -89,6 +89,13 @@ struct FaultHandling {
   /// vehicle scales a healthy corner's estimate by up to about 0.57–1.75 (README "Fault handling").
   Real model_healthy = to_real(0.45);
   Real model_dead = to_real(0.15);
+  /// Per-corner consistency: the model may lower a corner's ρ̂ only while that corner's own
+  /// tracking residual |P_d − P|, low-passed over `model_gate_filter_s` [s], is at least
+  /// `model_gate_mpa` [MPa] (a dead corner cannot track its reference), or while its ρ̂ is already
+  /// below 1 (hysteresis: the fault modes shrink a weak corner's reference and its residual).
+  /// 0 disables the gate.
+  Real model_gate_mpa = to_real(3.5);
+  Real model_gate_filter_s = to_real(0.02);
   Real residual_filter_s = to_real(0.3);
   Real residual_healthy_mpa = to_real(2.0);  ///< ē at or below this → ρ̂ = 1
   Real residual_dead_mpa = to_real(2.5);     ///< ē at or above this → ρ̂ = 0

@@ -24,6 +24,7 @@ class EffectivenessEstimator {
 
   void reset() {
     residual_mpa_.setZero();
+    gate_residual_mpa_.setZero();
     rho_hat_.setOnes();
     model_.reset();
   }
@@ -43,6 +44,7 @@ class EffectivenessEstimator {
   ActuatorModelFdi model_{};
   bool has_model_ = false;
   Vec4 residual_mpa_ = Vec4::Zero();
+  Vec4 gate_residual_mpa_ = Vec4::Zero();  ///< |P_d − P| over `model_gate_filter_s` [MPa]
   Vec4 rho_hat_ = Vec4::Ones();
 };
 
