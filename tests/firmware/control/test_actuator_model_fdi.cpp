@@ -5,6 +5,7 @@
 
 #include "control/actuator_model_fdi.hpp"
 #include "control/allocation.hpp"
+#include "control/effectiveness_estimator.hpp"
 
 namespace {
 
@@ -23,10 +24,11 @@ constexpr double kSpoolAmp_m = 4e-4;  // commands of a few tenths of a millimetr
 constexpr double kSpoolHz[4] = {0.7, 1.3, 1.9, 2.9};
 
 /// Body on four struts over a rigid road (wheels fixed): strut velocity = body corner velocity.
-/// The model's own equations with ρ applied to the spool, integrated in double precision.
-Vec4 estimate_after_run(const Vec4& rho) {
+/// The model's own equations with ρ applied to the spool, integrated in double precision; every
+/// period's FdiInputs go to `update`, whose last result is returned.
+template <typename Update>
+Vec4 run_body(const Vec4& rho, Update update) {
   const auto& p = kNominalVehicle;
-  ActuatorModelFdi fdi(FaultHandling{}, p, kPeriod_s);
   // Evaluated here: `auto` would keep a lazy cast of a temporary that dies at the semicolon.
   const Eigen::Matrix<double, 3, 4> w = sftc::fw::allocation_matrix(p).cast<double>();
   const Eigen::Vector3d inertia(p.body_mass_kg, p.pitch_inertia_kgm2, p.roll_inertia_kgm2);
@@ -60,9 +62,14 @@ Vec4 estimate_after_run(const Vec4& rho) {
     in.pressure_pa = pressure.cast<Real>();
     in.rate = rate.cast<Real>();
     in.last_spool_cmd_m = cmd.cast<Real>();
-    out = fdi.update(in);
+    out = update(in);
   }
   return out;
+}
+
+Vec4 estimate_after_run(const Vec4& rho) {
+  ActuatorModelFdi fdi(FaultHandling{}, kNominalVehicle, kPeriod_s);
+  return run_body(rho, [&fdi](const FdiInputs& in) { return fdi.update(in); });
 }
 
 }  // namespace
@@ -102,4 +109,32 @@ TEST_CASE("Actuator-model estimate measures a half-effective actuator", "[effect
   const Vec4 est = estimate_after_run(Vec4(1, 1, Real(0.5), 1));
   INFO("estimate " << est.transpose());
   CHECK(static_cast<double>(est[2]) == Approx(0.5).margin(kTolerance));
+}
+
+// Property: per-corner consistency: with the model source and its gate, a corner the model finds
+// dead keeps ρ̂ = 1 while its own tracking residual stays below the gate, and is declared weak
+// (ρ̂ < 0.5) once the residual is above it; the healthy corners stay at 1 either way.
+TEST_CASE("Model estimate lowers a corner's effectiveness only while that corner fails to track",
+          "[effectiveness]") {
+  FaultHandling cfg;
+  cfg.source = sftc::fw::EffectivenessSource::kActuatorModel;
+  constexpr int kDead = 2;  // rr
+  Vec4 rho = Vec4::Ones();
+  rho[kDead] = Real(0);
+  for (const Real residual_mpa : {Real(0.5) * cfg.model_gate_mpa, Real(2) * cfg.model_gate_mpa}) {
+    sftc::fw::EffectivenessEstimator est(cfg, kNominalVehicle, kPeriod_s);
+    Vec4 residual = Vec4::Zero();
+    residual[kDead] = residual_mpa;
+    const Vec4 rho_hat =
+        run_body(rho, [&](const FdiInputs& in) { return est.update(residual, in, kPeriod_s); });
+    const bool above_gate = residual_mpa >= cfg.model_gate_mpa;
+    INFO("residual " << residual_mpa << " MPa, rho_hat " << rho_hat.transpose());
+    if (above_gate) {
+      CHECK(rho_hat[kDead] < Real(0.5));  // declared weak (kCornerWeak)
+    } else {
+      CHECK(rho_hat[kDead] == Real(1));
+    }
+    for (int c = 0; c < 4; ++c)
+      if (c != kDead) CHECK(rho_hat[c] == Real(1));
+  }
 }

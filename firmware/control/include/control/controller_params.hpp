@@ -78,7 +78,7 @@ struct FaultHandling {
   bool estimate_effectiveness = true;  ///< estimate ρ̂ (else ρ̂ ≡ 1)
   /// The residual by default: the fault modes below were tuned on its ρ̂; driven by the faster
   /// model they miss a dead-corner goal (README "Fault handling").
-  EffectivenessSource source = EffectivenessSource::kActuatorModel;
+  EffectivenessSource source = EffectivenessSource::kResidual;
   /// Actuator-model FDI: bandwidth of the filter ω²/(s+ω)² on every signal [Hz], memory of the
   /// exponentially weighted least squares [s], weight of the prior ρ = 1 [units of H², 1/s²].
   Real model_filter_hz = to_real(4.0);
