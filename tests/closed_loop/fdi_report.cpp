@@ -5,7 +5,8 @@
 //   sftc_fdi_report false-alarms FIRST LAST [source]  fault-free uncertain vehicles × every road
 //   sftc_fdi_report robustness   FIRST LAST [source]  nominal and dead-corner goals vs passive
 // source: both (default, the product), model, residual (the estimator before issue 11).
-// Tools: tools/fdi-report.sh runs all three on the report seeds.
+// Tools: tools/fdi-report.sh runs all three on the report seeds. FDI_GATE_MPA / FDI_GATE_S set
+// faults.model_gate / model_gate_filter (the per-corner consistency gate of the model source).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
