@@ -5,7 +5,8 @@
 //   sftc_fdi_report false-alarms FIRST LAST [source]  fault-free uncertain vehicles × every road
 //   sftc_fdi_report robustness   FIRST LAST [source]  nominal and dead-corner goals vs passive
 // source: both (default, the product), model, residual (the estimator before issue 11).
-// Tools: tools/fdi-report.sh runs all three on the report seeds.
+// Tools: tools/fdi-report.sh runs all three on the report seeds. FDI_GATE_MPA / FDI_GATE_S set
+// faults.model_gate / model_gate_filter (the per-corner consistency gate of the model source).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -50,6 +51,10 @@ sil::RunConfig config(const std::string& scenario, const std::string& controller
     cfg.controller.faults.model_healthy = std::strtof(v, nullptr);
   if (const char* v = std::getenv("FDI_DEAD"))
     cfg.controller.faults.model_dead = std::strtof(v, nullptr);
+  if (const char* v = std::getenv("FDI_GATE_MPA"))
+    cfg.controller.faults.model_gate_mpa = std::strtof(v, nullptr);
+  if (const char* v = std::getenv("FDI_GATE_S"))
+    cfg.controller.faults.model_gate_filter_s = std::strtof(v, nullptr);
   // FDI_OFF: no ρ̂ at all (≡ 1), to separate what ρ̂ costs from what the chassis law does.
   if (std::getenv("FDI_OFF") != nullptr) cfg.controller.faults.estimate_effectiveness = false;
   cfg.seed = seed;
