@@ -19,6 +19,9 @@ Plant::Plant(const VehicleParams& vehicle, const RoadOptions& road, const PlantO
   // The body's weight splits between the axles by the lever arms (front b/(a+b)) and between the
   // sides likewise (right d/(c+d)); model.md's states are deviations from this equilibrium.
   const VehicleParams& p = vehicle_;
+  // The products α·A_p and α·G_b as derivative() evaluated them left to right (bit-identical).
+  alpha_area_ = p.alpha_n_per_m5 * p.piston_area_m2;
+  alpha_bypass_ = p.alpha_n_per_m5 * options_.bypass.conductance_m3_per_s_pa;
   const double front = p.cg_to_rear_m / (p.cg_to_front_m + p.cg_to_rear_m);
   const double right = p.cg_to_left_m / (p.cg_to_right_m + p.cg_to_left_m);
   for (int i = 0; i < 4; ++i) {
@@ -78,11 +81,10 @@ State Plant::derivative(const State& x, const Eigen::Vector4d& u, const Eigen::V
     }
     const double actuator = p.piston_area_m2 * pressure;
     dx[ix::wheel_velocity(i)] = (suspension - actuator - tyre) / p.unsprung_mass_kg[c];
-    dx[ix::pressure(i)] = -p.beta_per_s * pressure -
-                          p.alpha_n_per_m5 * p.piston_area_m2 * (vs - vu) +
+    dx[ix::pressure(i)] = -p.beta_per_s * pressure - alpha_area_ * (vs - vu) +
                           p.gamma_flow * valve_flow_term(pressure, xv) * xv;
     if (options_.bypass.enabled && bypass_open_[c]) {
-      dx[ix::pressure(i)] -= p.alpha_n_per_m5 * options_.bypass.conductance_m3_per_s_pa * pressure;
+      dx[ix::pressure(i)] -= alpha_bypass_ * pressure;
     }
     dx[ix::spool(i)] = (u[i] - xv) / p.spool_tau_s;
     const double body_force = actuator - suspension;

@@ -31,18 +31,18 @@ Road::Road(const RoadOptions& options) : options_(options) {
   }
 }
 
-double Road::front_right(double t_s) const {
-  if (t_s < 0.0) return 0.0;
+void Road::paper_front(double t_s, double& right_m, double& left_m) const {
+  if (t_s < 0.0) {
+    right_m = left_m = 0.0;
+    return;
+  }
+  // The two tracks share the 2ω and 0.2ω sines: the same calls on the same arguments, summed in
+  // the same order as one track at a time (bit-identical).
   const double w = options_.omega_scale;
-  return 0.01 * std::sin(2.0 * w * t_s) + 0.005 * std::sin(10.0 * w * t_s) +
-         0.02 * std::sin(0.2 * w * t_s);
-}
-
-double Road::front_left(double t_s) const {
-  if (t_s < 0.0) return 0.0;
-  const double w = options_.omega_scale;
-  return 0.015 * std::sin(2.0 * w * t_s) + 0.009 * std::sin(11.0 * w * t_s) +
-         0.02 * std::sin(0.2 * w * t_s);
+  const double s2 = std::sin(2.0 * w * t_s);
+  const double s02 = std::sin(0.2 * w * t_s);
+  right_m = 0.01 * s2 + 0.005 * std::sin(10.0 * w * t_s) + 0.02 * s02;
+  left_m = 0.015 * s2 + 0.009 * std::sin(11.0 * w * t_s) + 0.02 * s02;
 }
 
 double Road::track_m(bool left, double x_m) const {
@@ -60,9 +60,25 @@ double Road::track_m(bool left, double x_m) const {
 
 Eigen::Vector4d Road::heights(double t_s) const {
   if (!options_.enabled) return Eigen::Vector4d::Zero();
+  // Exact-time cache: a plant step asks for t + h/2 and t + h, the trace and the ride criteria
+  // for the record time again; the same t gives the same heights, so a hit is bit-identical.
+  for (const CachedHeights& c : cache_) {
+    if (c.valid && c.t_s == t_s) return c.heights_m;
+  }
+  CachedHeights& slot = cache_[cache_next_];
+  cache_next_ = (cache_next_ + 1) % cache_.size();
+  slot.heights_m = compute_heights(t_s);
+  slot.t_s = t_s;
+  slot.valid = true;
+  return slot.heights_m;
+}
+
+Eigen::Vector4d Road::compute_heights(double t_s) const {
   const double t_rear = t_s - options_.rear_delay_s;
   if (options_.type == RoadType::kPaper) {
-    Eigen::Vector4d h{front_right(t_s), front_left(t_s), front_right(t_rear), front_left(t_rear)};
+    Eigen::Vector4d h;
+    paper_front(t_s, h[0], h[1]);
+    paper_front(t_rear, h[2], h[3]);
     if (options_.events.empty()) return h;
     const double x_front = options_.speed_mps * t_s;
     const double x_rear = options_.speed_mps * t_rear;

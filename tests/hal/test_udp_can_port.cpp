@@ -225,3 +225,35 @@ TEST_CASE("udp CAN bus drops and counts another session's datagrams") {
   CHECK(a2.rejects().foreign_session == 1);
   CHECK(b1.counters().errors == 1);
 }
+
+TEST_CASE("udp CAN bus sends only to bound ports and a late joiner hears it within the rescan") {
+  // Property: /proc/net/udp names the bound ports of a range (bit per port) and not the free
+  // ones; an endpoint that binds after the bus was looked up gets frames again within 20 ms.
+  const std::uint16_t base = free_udp_base_port();
+  REQUIRE(base != 0);
+  UdpCanPort sender, early;
+  open_or_fail(sender, bus_config(base));
+  open_or_fail(early, bus_config(base));
+  std::uint32_t mask = 0;
+  in_addr loopback{};
+  REQUIRE(inet_pton(AF_INET, "127.0.0.1", &loopback) == 1);
+  if (!udp_bound_ports(loopback.s_addr, base, UdpCanPort::kDefaultEndpointCount, mask)) {
+    WARN("no /proc/net/udp here: every port is sent to");
+    return;
+  }
+  CHECK(mask == 0x3U);
+  REQUIRE(sender.send(classic_frame(0x301)) == ErrorCode::kOk);  // looks the bus up
+  UdpCanPort late;
+  open_or_fail(late, bus_config(base));
+  REQUIRE(udp_bound_ports(loopback.s_addr, base, UdpCanPort::kDefaultEndpointCount, mask));
+  CHECK(mask == 0x7U);
+  usleep(25000);  // past the rescan period
+  REQUIRE(sender.send(classic_frame(0x302)) == ErrorCode::kOk);
+  CanFrame received;
+  REQUIRE(receive_within(late, received, kDeliveryTimeoutMs) == ErrorCode::kOk);
+  CHECK(received.id == 0x302);
+  for (const std::uint32_t id : {0x301U, 0x302U}) {
+    REQUIRE(receive_within(early, received, kDeliveryTimeoutMs) == ErrorCode::kOk);
+    CHECK(received.id == id);
+  }
+}

@@ -84,3 +84,36 @@ TEST_CASE("Road disabled is flat", "[road]") {
   CHECK(road.heights(0.25) == Eigen::Vector4d::Zero());
   CHECK(road.heights(3.3) == Eigen::Vector4d::Zero());
 }
+
+// Property: heights are a function of the time alone, bit for bit: a road asked for many times
+// in a scrambled order (its exact-time cache hit, missed and overwritten) gives the very bits a
+// fresh road gives for each time, and the paper road's shared sines give the bits of the
+// one-track-at-a-time formula of model.md §8.1.
+TEST_CASE("Road heights are bit-identical however often and in whatever order they are asked",
+          "[road]") {
+  RoadOptions with_event = paper_road();
+  with_event.events.push_back(sftc::plant::RoadEvent{sftc::plant::RoadEventKind::kBump, 5.0, 0.03,
+                                                     1.0, sftc::plant::RoadTracks::kLeft});
+  for (const RoadOptions& options : {paper_road(), with_event}) {
+    const Road cached(options);
+    for (int k = 0; k < 4000; ++k) {
+      const double t_s = static_cast<double>((k * 7919) % 3001) * 1e-4 - 0.01;  // some repeat
+      const Eigen::Vector4d first = cached.heights(t_s);
+      const Eigen::Vector4d again = cached.heights(t_s);
+      const Eigen::Vector4d fresh = Road(options).heights(t_s);
+      for (int i = 0; i < 4; ++i) {
+        CHECK(first[i] == fresh[i]);
+        CHECK(again[i] == fresh[i]);
+      }
+    }
+  }
+  const Road road(paper_road());
+  const double w = kPi;
+  for (const double t_s : {0.0, 1e-4, 0.123456, 3.7, 9.9999}) {
+    const Eigen::Vector4d h = road.heights(t_s);
+    CHECK(h[0] == 0.01 * std::sin(2.0 * w * t_s) + 0.005 * std::sin(10.0 * w * t_s) +
+                      0.02 * std::sin(0.2 * w * t_s));
+    CHECK(h[1] == 0.015 * std::sin(2.0 * w * t_s) + 0.009 * std::sin(11.0 * w * t_s) +
+                      0.02 * std::sin(0.2 * w * t_s));
+  }
+}

@@ -1,6 +1,7 @@
 #include "hal/linux/udp_can_port.hpp"
 
 #include <arpa/inet.h>
+#include <fcntl.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -9,6 +10,7 @@
 #include <cerrno>
 #include <cstring>
 
+#include "hal/linux/realtime.hpp"
 #include "hal/linux/udp_can_datagram.hpp"
 #include "socket_receive.hpp"
 
@@ -27,7 +29,84 @@ bool is_loopback(std::uint32_t address_network_order) {
   return (ntohl(address_network_order) >> 24) == 127U;
 }
 
+int hex_digit(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  return -1;
+}
+
+/// One line of /proc/net/udp ("  sl: AAAAAAAA:PPPP ..."): its local address (as the kernel's
+/// u32, i.e. network byte order read as a host integer) and port; false for the header.
+bool parse_udp_line(const char* line, std::size_t size, std::uint32_t& address,
+                    std::uint16_t& port) {
+  std::size_t i = 0;
+  while (i < size && line[i] != ':') ++i;  // past "sl:"
+  ++i;
+  while (i < size && line[i] == ' ') ++i;
+  std::uint32_t a = 0;
+  std::uint32_t p = 0;
+  int digits = 0;
+  for (; i < size && line[i] != ':'; ++i, ++digits) {
+    const int d = hex_digit(line[i]);
+    if (d < 0) return false;
+    a = (a << 4U) | static_cast<std::uint32_t>(d);
+  }
+  if (digits != 8 || i >= size) return false;
+  digits = 0;
+  for (++i; i < size && line[i] != ' '; ++i, ++digits) {
+    const int d = hex_digit(line[i]);
+    if (d < 0) return false;
+    p = (p << 4U) | static_cast<std::uint32_t>(d);
+  }
+  if (digits != 4) return false;
+  address = a;
+  port = static_cast<std::uint16_t>(p);
+  return true;
+}
+
 }  // namespace
+
+bool udp_bound_ports(std::uint32_t address, std::uint16_t base_port, std::uint16_t count,
+                     std::uint32_t& mask) {
+  const int fd = ::open("/proc/net/udp", O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  // The kernel prints the address's u32 as is: on this (little-endian) host that is the
+  // network-order value read as an integer, which is how sockaddr_in holds it.
+  std::uint32_t found = 0;
+  std::array<char, 4096> buffer{};
+  std::size_t held = 0;
+  bool ok = true;
+  for (;;) {
+    const ssize_t n = read(fd, buffer.data() + held, buffer.size() - held);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      ok = false;
+      break;
+    }
+    held += static_cast<std::size_t>(n);
+    std::size_t start = 0;
+    for (std::size_t i = 0; i < held; ++i) {
+      if (buffer[i] != '\n') continue;
+      std::uint32_t a = 0;
+      std::uint16_t p = 0;
+      if (parse_udp_line(buffer.data() + start, i - start, a, p) && (a == address || a == 0U) &&
+          p >= base_port && p - base_port < count)
+        found |= 1U << static_cast<unsigned>(p - base_port);
+      start = i + 1;
+    }
+    if (n == 0) break;
+    if (start == 0 && held == buffer.size()) {  // a line longer than the buffer: not the format
+      ok = false;
+      break;
+    }
+    std::memmove(buffer.data(), buffer.data() + start, held - start);
+    held -= start;
+  }
+  close(fd);
+  if (ok) mask = found;
+  return ok;
+}
 
 UdpCanPort::~UdpCanPort() {
   if (fd_ >= 0) close(fd_);
@@ -116,10 +195,21 @@ ErrorCode UdpCanPort::send_batch(const CanFrame* frames, std::size_t count) {
   std::array<iovec, kMaxBatchFrames * kMaxEndpointCount> iov{};
   std::array<mmsghdr, kMaxBatchFrames * kMaxEndpointCount> msgs{};
   std::array<bool, kMaxBatchFrames> valid{};
+  // Only to the ports bound now (a datagram to an empty one costs the kernel a lookup and an
+  // ICMP reply on loopback); looked up again every kPeerRescan_ns so that a late joiner hears
+  // the bus within that time. Without /proc/net/udp: every port, as before.
+  const std::uint64_t now_ns = rt::monotonic_ns();
+  if (!peers_scanned_ || now_ns - peers_scanned_ns_ >= kPeerRescan_ns) {
+    std::uint32_t mask = 0;
+    bound_mask_ = udp_bound_ports(address_, base_port_, endpoint_count_, mask) ? mask : ~0U;
+    peers_scanned_ = true;
+    peers_scanned_ns_ = now_ns;
+  }
   unsigned peer_count = 0;
   for (std::uint32_t i = 0; i < endpoint_count_ && peer_count < kMaxEndpointCount; ++i) {
     const auto port = static_cast<std::uint16_t>(base_port_ + i);
     if (port == bound_port_ && !receive_own_) continue;
+    if ((bound_mask_ & (1U << i)) == 0U) continue;
     peers[peer_count++] = loopback_endpoint(address_, port);
   }
   unsigned count_msgs = 0;

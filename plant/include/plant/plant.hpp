@@ -139,6 +139,8 @@ class Plant {
   Eigen::Vector4d cached_road_ = Eigen::Vector4d::Zero();
   std::int64_t cached_road_step_ = -1;  ///< step index whose start time cached_road_ belongs to
   Eigen::Vector4d static_load_n_ = Eigen::Vector4d::Zero();
+  double alpha_area_ = 0.0;    ///< α·A_p, per run
+  double alpha_bypass_ = 0.0;  ///< α·G_b, per run
   std::array<std::int64_t, 4> contacts_{};
   std::array<bool, 4> in_contact_{};
 };

@@ -71,11 +71,14 @@ void PlantLink::operator()(const plant::Outputs& y, std::uint64_t /*t_us*/, Cont
   const hal::CanFrame frames[] = {sensors, sync};
   port_.send_all(frames, 2);  // one hand-over: the ECU finds both when it wakes
 
+  // Wait first, then drain: the answer cannot be there before the ECU ran, and a drain right
+  // after the send would only find the queue empty (one system call a period on a socket).
+  // Nothing is left from the period before: its drain ran to kEmpty.
   bool got_command = false;
-  for (;;) {
+  while (wait_()) {
     hal::CanFrame frame;
     while (port_.receive(frame) == hal::ErrorCode::kOk) on_frame(frame, alive, got_command);
-    if (got_command || !wait_()) break;
+    if (got_command) break;
   }
   if (got_command) {
     missed_ = 0;

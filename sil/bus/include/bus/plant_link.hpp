@@ -25,8 +25,9 @@ struct PlantLinkCounters {
 
 class PlantLink {
  public:
-  /// `wait` is called while no command has arrived; it returns false when the wait is over
-  /// (in process: the ECU is driven right there; across processes: poll with a timeout).
+  /// `wait` is called before each drain of the port while no command has arrived; it returns
+  /// false when the wait is over (in process: the ECU is driven right there; across processes:
+  /// poll with a timeout).
   static constexpr std::uint32_t kDefaultHoldCycles = 3;
   PlantLink(hal::CanPort& port, std::function<bool()> wait,
             std::uint32_t hold_cycles = kDefaultHoldCycles, bool open_bypass_on_timeout = true);

@@ -3,9 +3,11 @@
 //
 // Fan-out with SocketCAN semantics and no broker: a bus is the port range
 // [base_port, base_port + endpoint_count). Each endpoint binds the first free port of the range
-// and sends every frame as one datagram to each other port of the range (unbound ports simply
-// discard it), and to its own port only when receive_own_messages is set. So every other endpoint
-// sees each frame and the sender does not, as on a vcan with CAN_RAW_RECV_OWN_MSGS off.
+// and sends every frame as one datagram to each other port of the range that is bound (looked up
+// in /proc/net/udp every 20 ms: a process that joins late hears the bus within that; every port
+// when the table cannot be read), and to its own port only when receive_own_messages is set. So
+// every other endpoint sees each frame and the sender does not, as on a vcan with
+// CAN_RAW_RECV_OWN_MSGS off.
 // `--bus udp:PORT` gives the base port. Only 127.0.0.0/8 addresses are accepted: this transport
 // must never put frames on a real network.
 #include <array>
@@ -16,6 +18,12 @@
 #include "hal/linux/udp_can_datagram.hpp"
 
 namespace sftc::hal {
+
+/// Which ports of [base_port, base_port + count) have a UDP socket bound on `address` (network
+/// byte order) or on any address, from /proc/net/udp: bit i for base_port + i. False (mask
+/// untouched) when the table cannot be read.
+bool udp_bound_ports(std::uint32_t address, std::uint16_t base_port, std::uint16_t count,
+                     std::uint32_t& mask);
 
 class UdpCanPort final : public PollableCanPort {
  public:
@@ -76,6 +84,11 @@ class UdpCanPort final : public PollableCanPort {
   };
   std::array<Received, kReceiveBatch> received_{};
   std::size_t received_count_ = 0, received_next_ = 0;
+  /// Which ports of the range were bound at the last look (bit i: base_port + i).
+  static constexpr std::uint64_t kPeerRescan_ns = 20000000;  ///< 20 ms
+  std::uint32_t bound_mask_ = ~0U;
+  bool peers_scanned_ = false;
+  std::uint64_t peers_scanned_ns_ = 0;
 
   int fd_ = -1;
   std::uint32_t address_ = 0;  ///< network byte order
