@@ -83,6 +83,10 @@ bool wait_readable_spin_until_ns(int fd, std::uint64_t until_ns,
   do {
     if (poll(&pfd, 1, 0) > 0) return true;
     if (stop != nullptr && *stop != 0) return false;
+    // Hand the core to whoever is runnable on it: with fewer free cores than spinning peers
+    // (the lockstep pair, the recorder, a loaded machine) the answer we spin for comes from a
+    // process this spin would otherwise keep off the core; alone on it, yield returns at once.
+    sched_yield();
   } while (monotonic_ns() < spin_end);
   return wait_readable_until_ns(fd, until_ns, stop);
 }

@@ -35,7 +35,8 @@ bool enter_realtime(const char* who, int priority);
 bool wait_readable_until_ns(int fd, std::uint64_t until_ns,
                             const volatile std::sig_atomic_t* stop = nullptr);
 /// The same, spinning the first 500 us: a lockstep peer's answer usually comes within microseconds
-/// and a blocking poll costs a scheduler round trip. The deadline is absolute, so datagrams that
+/// and a blocking poll costs a scheduler round trip. The spin yields the core between polls, so
+/// a peer waiting for it on the same core runs at once. The deadline is absolute, so datagrams that
 /// are not the answer cannot keep extending the wait.
 bool wait_readable_spin_until_ns(int fd, std::uint64_t until_ns,
                                  const volatile std::sig_atomic_t* stop = nullptr);
