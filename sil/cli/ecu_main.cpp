@@ -121,6 +121,7 @@ int run(int argc, char** argv) {
   }
   hal::BusPortOptions port_options;
   port_options.session = opt.session;
+  port_options.udp_bound_ports_only = mode != "realtime";  // lockstep: not to the empty slots
   auto port = hal::open_bus_port(*bus, port_options, error);
   if (!port) {
     std::cerr << "sftc-ecu: " << error << "\n";

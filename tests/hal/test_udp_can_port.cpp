@@ -232,7 +232,9 @@ TEST_CASE("udp CAN bus sends only to bound ports and a late joiner hears it with
   const std::uint16_t base = free_udp_base_port();
   REQUIRE(base != 0);
   UdpCanPort sender, early;
-  open_or_fail(sender, bus_config(base));
+  UdpCanPort::Config only_bound = bus_config(base);
+  only_bound.bound_ports_only = true;
+  open_or_fail(sender, only_bound);
   open_or_fail(early, bus_config(base));
   std::uint32_t mask = 0;
   in_addr loopback{};

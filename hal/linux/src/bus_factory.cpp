@@ -90,6 +90,7 @@ std::unique_ptr<PollableCanPort> open_bus_port(const BusArgument& bus,
       config.base_port = bus.udp_base_port;
       config.receive_own_messages = options.receive_own_messages;
       config.session = options.session;
+      config.bound_ports_only = options.udp_bound_ports_only;
       if (port->open(config, error) != ErrorCode::kOk) return nullptr;
       return port;
     }

@@ -154,6 +154,7 @@ ErrorCode UdpCanPort::open(const Config& config, std::string& error) {
       endpoint_count_ = config.endpoint_count;
       bound_port_ = static_cast<std::uint16_t>(port);
       receive_own_ = config.receive_own_messages;
+      bound_ports_only_ = config.bound_ports_only;
       session_ = config.session;
       return ErrorCode::kOk;
     }
@@ -198,12 +199,14 @@ ErrorCode UdpCanPort::send_batch(const CanFrame* frames, std::size_t count) {
   // Only to the ports bound now (a datagram to an empty one costs the kernel a lookup and an
   // ICMP reply on loopback); looked up again every kPeerRescan_ns so that a late joiner hears
   // the bus within that time. Without /proc/net/udp: every port, as before.
-  const std::uint64_t now_ns = rt::monotonic_ns();
-  if (!peers_scanned_ || now_ns - peers_scanned_ns_ >= kPeerRescan_ns) {
-    std::uint32_t mask = 0;
-    bound_mask_ = udp_bound_ports(address_, base_port_, endpoint_count_, mask) ? mask : ~0U;
-    peers_scanned_ = true;
-    peers_scanned_ns_ = now_ns;
+  if (bound_ports_only_) {
+    const std::uint64_t now_ns = rt::monotonic_ns();
+    if (!peers_scanned_ || now_ns - peers_scanned_ns_ >= kPeerRescan_ns) {
+      std::uint32_t mask = 0;
+      bound_mask_ = udp_bound_ports(address_, base_port_, endpoint_count_, mask) ? mask : ~0U;
+      peers_scanned_ = true;
+      peers_scanned_ns_ = now_ns;
+    }
   }
   unsigned peer_count = 0;
   for (std::uint32_t i = 0; i < endpoint_count_ && peer_count < kMaxEndpointCount; ++i) {

@@ -30,6 +30,8 @@ struct BusPortOptions {
   bool receive_own_messages = false;
   InMemoryBus* in_process_bus = nullptr;  ///< required for kInProcess; the bus outlives the port
   std::uint32_t session = 0;              ///< udp: the run's session id (udp_can_port.hpp); 0 none
+  /// udp: send only to the ports bound at the last look (udp_can_port.hpp); the lockstep nodes.
+  bool udp_bound_ports_only = false;
 };
 
 /// Opens a port on the bus; nullptr and the reason in error on failure.

@@ -3,9 +3,9 @@
 //
 // Fan-out with SocketCAN semantics and no broker: a bus is the port range
 // [base_port, base_port + endpoint_count). Each endpoint binds the first free port of the range
-// and sends every frame as one datagram to each other port of the range that is bound (looked up
-// in /proc/net/udp every 20 ms: a process that joins late hears the bus within that; every port
-// when the table cannot be read), and to its own port only when receive_own_messages is set. So
+// and sends every frame as one datagram to each other port of the range (unbound ports simply
+// discard it; with bound_ports_only, to the bound ones only), and to its own port only when
+// receive_own_messages is set. So
 // every other endpoint sees each frame and the sender does not, as on a vcan with
 // CAN_RAW_RECV_OWN_MSGS off.
 // `--bus udp:PORT` gives the base port. Only 127.0.0.0/8 addresses are accepted: this transport
@@ -37,6 +37,10 @@ class UdpCanPort final : public PollableCanPort {
     bool receive_own_messages = false;
     /// A run's own bus: every datagram carries it, others' are dropped (counted). 0: none.
     std::uint32_t session = 0;
+    /// Send only to the ports bound at the last look at /proc/net/udp (every 20 ms; a late
+    /// joiner hears the bus within that), not to empty ones. Off: every port, no look-up on the
+    /// send path (the real-time loops).
+    bool bound_ports_only = false;
   };
 
   /// Datagrams dropped by receive(), each also counted in counters().errors.
@@ -96,6 +100,7 @@ class UdpCanPort final : public PollableCanPort {
   std::uint16_t endpoint_count_ = 0;
   std::uint16_t bound_port_ = 0;
   bool receive_own_ = false;
+  bool bound_ports_only_ = false;
   std::uint32_t session_ = 0;
   std::uint32_t kernel_drops_seen_ = 0;
   CanCounters counters_;
