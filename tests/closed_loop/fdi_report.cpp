@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "experiment/controller_config.hpp"
 #include "experiment/controller_variant.hpp"
 #include "experiment/metrics.hpp"
 #include "experiment/simulation.hpp"
@@ -52,7 +53,27 @@ sil::RunConfig config(const std::string& scenario, const std::string& controller
     cfg.controller.faults.model_dead = std::strtof(v, nullptr);
   // FDI_OFF: no ρ̂ at all (≡ 1), to separate what ρ̂ costs from what the chassis law does.
   if (std::getenv("FDI_OFF") != nullptr) cfg.controller.faults.estimate_effectiveness = false;
+  // FDI_SET="key=value,...": controller parameters of the controlled runs (tuning, diagnosis).
+  if (const char* sets = std::getenv("FDI_SET"); sets != nullptr && controller != "passive") {
+    for (std::string rest = sets; !rest.empty();) {
+      const auto comma = rest.find(',');
+      const std::string kv = rest.substr(0, comma);
+      rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
+      const auto eq = kv.find('=');
+      const std::string err =
+          eq == std::string::npos
+              ? "expected KEY=VALUE"
+              : sil::set_controller_param(cfg.controller, kv.substr(0, eq), kv.substr(eq + 1));
+      if (!err.empty()) {
+        std::fprintf(stderr, "FDI_SET %s: %s\n", kv.c_str(), err.c_str());
+        std::exit(2);
+      }
+    }
+  }
   cfg.seed = seed;
+  // FDI_ORACLE: the controller's model is the drawn vehicle (diagnosis: mismatch or physics?).
+  if (std::getenv("FDI_ORACLE") != nullptr && controller != "passive")
+    cfg.controller.vehicle = sil::true_vehicle(cfg.scenario, seed, kTau_s);
   return cfg;
 }
 
@@ -198,6 +219,84 @@ int robustness(std::uint64_t first, std::uint64_t last, fw::EffectivenessSource 
   return 0;
 }
 
+/// Per vehicle: the six ratios to passive and the drawn parameters relative to nominal, one line
+/// each, to correlate failures with the vehicle (issue 11's robustness diagnosis).
+int vehicles(const std::string& sc, std::uint64_t first, std::uint64_t last,
+             fw::EffectivenessSource source) {
+  VehicleParams n = kNominalVehicle;
+  n.spool_tau_s = kTau_s;
+  std::printf(
+      "seed pass heave pitch roll acc_z acc_theta acc_phi saturated | M Ixx Iyy a b c d mu0..3 "
+      "ks0..3 cs0..3 "
+      "Ap Ps alpha beta gamma tau (ratio to nominal)\n");
+  for (std::uint64_t s = first; s <= last; ++s) {
+    const sil::RunConfig cfg = config(sc, "apid-smc", s, source);
+    const sil::RunResult run = sil::run_in_process(cfg);
+    const auto m = sil::compute_metrics(run.trace);
+    // Share of samples with some spool at its limit: a pressure-loop limit cycle shows here.
+    std::size_t saturated = 0;
+    for (const auto& row : run.trace)
+      for (double u : row.spool_cmd_m)
+        if (std::abs(u) >= 0.999 * static_cast<double>(cfg.controller.guards.spool_limit_m)) {
+          ++saturated;
+          break;
+        }
+    const auto p =
+        sil::compute_metrics(sil::run_in_process(config(sc, "passive", s, source)).trace);
+    const std::array<double, 6> r{
+        m.heave.rms / p.heave.rms,         m.pitch.rms / p.pitch.rms,
+        m.roll.rms / p.roll.rms,           m.acc_heave.rms / p.acc_heave.rms,
+        m.acc_pitch.rms / p.acc_pitch.rms, m.acc_roll.rms / p.acc_roll.rms};
+    const bool dead = sc != "uncertain";
+    bool ok = true;
+    for (std::size_t a = 0; a < 6; ++a) {
+      const double limit = dead ? (a == 0 ? 0.5 : 1.0) : (a < 3 ? 0.2 : 0.5);
+      if (!(r[a] <= limit)) ok = false;
+    }
+    const VehicleParams v = sil::true_vehicle(cfg.scenario, s, kTau_s);
+    std::printf("%llu %d %.3f %.3f %.3f %.3f %.3f %.3f %.3f |", static_cast<unsigned long long>(s),
+                ok ? 1 : 0, r[0], r[1], r[2], r[3], r[4], r[5],
+                static_cast<double>(saturated) / static_cast<double>(run.trace.size()));
+    for (const double x :
+         {v.body_mass_kg / n.body_mass_kg, v.roll_inertia_kgm2 / n.roll_inertia_kgm2,
+          v.pitch_inertia_kgm2 / n.pitch_inertia_kgm2, v.cg_to_front_m / n.cg_to_front_m,
+          v.cg_to_rear_m / n.cg_to_rear_m, v.cg_to_right_m / n.cg_to_right_m,
+          v.cg_to_left_m / n.cg_to_left_m})
+      std::printf(" %.3f", x);
+    for (std::size_t c = 0; c < 4; ++c)
+      std::printf(" %.3f", v.unsprung_mass_kg[c] / n.unsprung_mass_kg[c]);
+    for (std::size_t c = 0; c < 4; ++c)
+      std::printf(" %.3f", v.spring_n_per_m[c] / n.spring_n_per_m[c]);
+    for (std::size_t c = 0; c < 4; ++c)
+      std::printf(" %.3f", v.damper_ns_per_m[c] / n.damper_ns_per_m[c]);
+    for (const double x :
+         {v.piston_area_m2 / n.piston_area_m2, v.supply_pressure_pa / n.supply_pressure_pa,
+          v.alpha_n_per_m5 / n.alpha_n_per_m5, v.beta_per_s / n.beta_per_s,
+          v.gamma_flow / n.gamma_flow, v.spool_tau_s / n.spool_tau_s})
+      std::printf(" %.3f", x);
+    std::printf("\n");
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
+/// One run's body pose, controlled and passive, with the pressures and their references, per
+/// recorded sample (diagnosis).
+int pose(const std::string& sc, std::uint64_t seed, fw::EffectivenessSource source) {
+  const sil::RunResult run = sil::run_in_process(config(sc, "apid-smc", seed, source));
+  const sil::RunResult pas = sil::run_in_process(config(sc, "passive", seed, source));
+  for (std::size_t k = 0; k < run.trace.size() && k < pas.trace.size(); ++k) {
+    const auto& r = run.trace[k];
+    std::printf("%.4f %.6g %.6g %.6g %.6g %.6g %.6g", r.t_s, r.x[16], r.x[18], r.x[20],
+                pas.trace[k].x[16], pas.trace[k].x[18], pas.trace[k].x[20]);
+    for (std::size_t c = 0; c < 4; ++c)
+      std::printf(" %.4g %.4g %.4g", r.x[4 * c + 2] / 1e6, r.pressure_ref_pa[c] / 1e6,
+                  r.spool_cmd_m[c] * 1e3);
+    std::printf("\n");
+  }
+  return 0;
+}
+
 /// One run's ρ and ρ̂ every 10 ms with the pressures and strut deflections (diagnosis).
 int trace(const std::string& sc, std::uint64_t seed, fw::EffectivenessSource source) {
   const sil::RunResult run = sil::run_in_process(config(sc, "apid-smc", seed, source));
@@ -233,7 +332,14 @@ int main(int argc, char** argv) {
   if (what == "latency") return latency(first, last, source);
   if (what == "false-alarms") return false_alarms(first, last, source);
   if (what == "trace") return trace(argv[2], last, source);
+  if (what == "pose") return pose(argv[2], last, source);
   if (what == "robustness") return robustness(first, last, source);
+  if (what == "vehicles") {  // vehicles SCENARIO FIRST LAST [source]
+    if (argc < 5) return 2;
+    return vehicles(argv[2], std::strtoull(argv[3], nullptr, 10),
+                    std::strtoull(argv[4], nullptr, 10),
+                    parse_source(argc > 5 ? argv[5] : nullptr));
+  }
   std::fprintf(stderr, "unknown report '%s'\n", what.c_str());
   return 2;
 }

@@ -17,7 +17,7 @@ void AdaptivePid::reset() {
   integral_ = 0;
 }
 
-SpoolCommand AdaptivePid::step(const CornerSignals& in, Real dt_s, bool adapt) {
+SpoolCommand AdaptivePid::step(const CornerSignals& in, Real dt_s, bool adapt, Real fault_blend) {
   const Real e = in.ref_mpa - in.meas_mpa;
   const Real e_dot = in.ref_rate_mpa_per_s - in.meas_rate_mpa_per_s;
   const Vec3 phi(e, integral_, e_dot);
@@ -36,7 +36,9 @@ SpoolCommand AdaptivePid::step(const CornerSignals& in, Real dt_s, bool adapt) {
     const Real s = e_dot + gains_.lambda_per_s * e;
     theta_ += dt_s * s * gains_.adapt_rate.cwiseProduct(phi);
     if (guards_.project_gains) {
-      theta_ = theta_.cwiseMax(gains_.gain_floor * theta0_).cwiseMin(gains_.gain_ceiling * theta0_);
+      const Real ceiling =
+          gains_.gain_ceiling + fault_blend * (gains_.fault_gain_ceiling - gains_.gain_ceiling);
+      theta_ = theta_.cwiseMax(gains_.gain_floor * theta0_).cwiseMin(ceiling * theta0_);
     }
   }
   return cmd;

@@ -131,6 +131,7 @@ const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_u
   const Vec4 ref_mpa = out_.pressure_ref_pa / kPaPerMPa;
   const Vec4 meas_mpa = y.pressure_pa / kPaPerMPa;
   const Vec4 last_spool_cmd_m = out_.spool_cmd_m;  // what the actuators ran on since last step
+  const Real apid_fault_blend = Real(1) - out_.effectiveness.minCoeff();
   for (std::size_t i = 0; i < kCorners; ++i) {
     const auto c = static_cast<Eigen::Index>(i);
     CornerSignals s;
@@ -139,8 +140,9 @@ const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_u
     s.ref_rate_mpa_per_s = ref_rate_[i].update(s.ref_mpa, dt);
     s.meas_rate_mpa_per_s = meas_rate_[i].update(s.meas_mpa, dt);
     s.load_flow_mpa_per_s = load_flow_mpa_per_s[c];
-    const SpoolCommand cmd = params_.kind == ControllerKind::kApidSmc ? apid_[i].step(s, dt, adapt)
-                                                                      : pressure_smc_[i].step(s);
+    const SpoolCommand cmd = params_.kind == ControllerKind::kApidSmc
+                                 ? apid_[i].step(s, dt, adapt, apid_fault_blend)
+                                 : pressure_smc_[i].step(s);
     out_.spool_cmd_m[c] = out_.bypass_open[i] ? Real(0) : cmd.spool_m;
     if (cmd.saturated && !out_.bypass_open[i]) out_.flags |= kSpoolSaturated;
   }

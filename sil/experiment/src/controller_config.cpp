@@ -49,6 +49,7 @@ std::map<std::string, Entry> registry() {
   real("apid.gamma_d", "SI(MPa)", [](auto& p) { return &p.apid.adapt_rate[2]; });
   real("apid.gain_floor", "x initial", [](auto& p) { return &p.apid.gain_floor; });
   real("apid.gain_ceiling", "x initial", [](auto& p) { return &p.apid.gain_ceiling; });
+  real("apid.fault_gain_ceiling", "x initial", [](auto& p) { return &p.apid.fault_gain_ceiling; });
   real("apid.integral_limit", "MPa*s", [](auto& p) { return &p.apid.integral_limit_mpa_s; });
   real("apid.flow_floor", "x P_s", [](auto& p) { return &p.apid.flow_floor; });
   real("pressure_smc.switching", "MPa/s",

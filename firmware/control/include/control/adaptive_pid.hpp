@@ -14,8 +14,9 @@ class AdaptivePid {
   AdaptivePid(const ApidGains& gains, const Guards& guards, const ValveModel& valve);
 
   void reset();
-  /// One period. `adapt` = false freezes the gains (e.g. DEGRADED mode).
-  SpoolCommand step(const CornerSignals& in, Real dt_s, bool adapt);
+  /// One period. `adapt` = false freezes the gains (e.g. DEGRADED mode); `fault_blend` ∈ [0, 1]
+  /// moves the projection box's ceiling from gain_ceiling to fault_gain_ceiling.
+  SpoolCommand step(const CornerSignals& in, Real dt_s, bool adapt, Real fault_blend = Real(0));
 
   /// Current gains θ = [k_p 1/s, k_I 1/s², k_d].
   const Vec3& gains() const { return theta_; }

@@ -28,8 +28,15 @@ struct ApidGains {
   Real kd0 = to_real(13.78);           ///< initial derivative gain (dimensionless)
   Real lambda_per_s = to_real(11.42);  ///< APID sliding surface S = ė + λ e
   Vec3 adapt_rate{to_real(0.945), to_real(6.64e4), to_real(1.9e-4)};  ///< Γ = diag(γp, γI, γd)
-  Real gain_floor = to_real(0.5);             ///< projection box lower bound, × initial gain
-  Real gain_ceiling = to_real(2.08);          ///< projection box upper bound, × initial gain
+  Real gain_floor = to_real(0.5);  ///< projection box lower bound, × initial gain
+  /// Projection box upper bound, × initial gain, while every corner is healthy. 1: the law (40)
+  /// only ever raises k_p and k_d (their updates are e² and ė²), and on vehicles whose valve and
+  /// oil give the loop more gain than the nominal one, raised gains end in a 200 Hz spool limit
+  /// cycle (README "Robustness"); k_I still adapts within [floor, 1], its update takes either sign.
+  Real gain_ceiling = to_real(1.0);
+  /// The upper bound with a dead corner (blended in by 1 − min ρ̂ like the chassis fault gains):
+  /// the healthy corners then carry the load a locked strut puts on them.
+  Real fault_gain_ceiling = to_real(2.08);
   Real integral_limit_mpa_s = to_real(0.05);  ///< |∫e| bound [MPa·s]
   /// Flow-function floor: f_f = √max(P_s − sgn(ū)P, floor·P_s) (eq. 42 with a floor).
   Real flow_floor = to_real(0.04);
