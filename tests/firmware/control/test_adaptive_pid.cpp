@@ -130,6 +130,27 @@ TEST_CASE("Adaptive PID gains stay in the projection box under a long constant e
   CHECK(theta[2] == g.gain_ceiling * theta0[2]);
 }
 
+// Property: the projection box's ceiling is gain_ceiling while every corner is healthy
+// (fault_blend 0) and fault_gain_ceiling with a dead corner (fault_blend 1): the same error that
+// drives k_d up stops it at θ0 in the first case and at fault_gain_ceiling·θ0 in the second.
+TEST_CASE("Adaptive PID ceiling moves from the healthy to the fault bound with the fault blend",
+          "[apid]") {
+  constexpr Real kFallingError_mpa_per_s = Real(-50.0);  // S·ė > 0: k_d adapts upwards
+  ApidGains g = fast_adaptation_gains();
+  g.gain_ceiling = Real(1.0);
+  g.fault_gain_ceiling = Real(2.08);
+  AdaptivePid healthy(g, Guards{}, nominal_valve(0));
+  AdaptivePid faulty(g, Guards{}, nominal_valve(0));
+  for (int k = 0; k < kLongRun; ++k) {
+    const CornerSignals s = constant_error(kModerateError_mpa, kFallingError_mpa_per_s);
+    healthy.step(s, kPeriod_s, true, Real(0));
+    faulty.step(s, kPeriod_s, true, Real(1));
+  }
+  CHECK(healthy.gains()[2] == g.gain_ceiling * g.kd0);
+  // 1 + 1·(2.08 − 1) in float need not round to 2.08f: within float rounding.
+  CHECK(faulty.gains()[2] == Approx(g.fault_gain_ceiling * g.kd0));
+}
+
 // Property: with adaptation switched off (adapt = false) the gains stay exactly at θ0.
 TEST_CASE("Adaptive PID gains do not move with adaptation off", "[apid]") {
   const ApidGains g = fast_adaptation_gains();
