@@ -5,7 +5,7 @@
 # Figures: `sftc-sil run --scenario nominal --controller apid-smc --bus udp:P` whole command (10 s
 # scenario) as x real time; the lockstep loop alone over udp (the plant's own "x real time"
 # line); `sftc-sil run` in process, whole command; campaign throughput per core
-# (`sftc-sil campaign --scenarios uncertain --quick --no-plots --jobs 1`, runs / wall second).
+# (`sftc-sil campaign --scenarios uncertain --quick --no-plots --no-traces --jobs 1`, runs / wall second).
 # Quiet machine wanted: it prints the load average before and after, and each command's CPU
 # time (user + sys, all its processes), which other load changes least.
 set -euo pipefail
@@ -54,7 +54,7 @@ for i in range(runs):
                      "--out", f"{work}/inproc"], "inproc")
     inproc_whole.append(duration_s / wall)
 for i in range(runs):
-    wall, out = timed([sil, "campaign", "--scenarios", "uncertain", "--quick", "--no-plots",
+    wall, out = timed([sil, "campaign", "--scenarios", "uncertain", "--quick", "--no-plots", "--no-traces",
                        "--jobs", "1", "--out", f"{work}/campaign"], "campaign")
     n = int(re.search(r"campaign: (\d+) runs", out).group(1))
     campaign.append(n / wall)

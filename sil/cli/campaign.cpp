@@ -252,6 +252,7 @@ int build_campaign_plan(const CampaignOptions& o, Plan& plan) {
     } else if (const int rc = shorthand_spec(o, spec); rc != 0) {
       return rc;
     }
+    if (o.no_traces) spec.keep_traces.clear();
     plan = make_plan(spec);
   } catch (const CampaignFileError& e) {
     std::cerr << "error: " << e.what() << "\n";

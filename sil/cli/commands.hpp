@@ -39,6 +39,7 @@ struct CampaignOptions {
   bool roads = false;  ///< also every built-in road scenario
   bool plots = true;
   bool require_plots = false;
+  bool no_traces = false;  ///< keep no trace.csv, whatever the shorthand or [keep] asks for
   unsigned shard_k = 1, shard_n = 1;  ///< --shard K/N
   bool resume = false;
   bool progress = true;

@@ -192,6 +192,9 @@ int run(int argc, char** argv) {
   bool no_plots = false;
   c->add_flag("--no-plots", no_plots, "do not run tools/plots/plot_figures.py");
   c->add_flag("--require-plots", campaign.require_plots, "exit 3 if the plots fail");
+  c->add_flag("--no-traces", campaign.no_traces,
+              "write no trace.csv (the flags keep seed 0 and 1's for the plots' time series, a "
+              "file its [keep] traces)");
   CampaignMergeOptions merge;
   bool merge_no_plots = false;
   auto* m = c->add_subcommand("merge",

@@ -184,6 +184,7 @@ PY
     check2 "$sil" "${run_args[@]}" --duration 1 --bus "udp:$port" --out "$work/afile"
     check2 "$sil" "${run_args[@]}" --duration 1 --set apid.kp0=-1
     check2 "$sil" "${run_args[@]}" --duration 1 --set apid.gain_floor=5 --set apid.gain_ceiling=1
+    check2 "$sil" "${run_args[@]}" --duration 1 --set apid.gain_ceiling=5 --set apid.gain_floor=3 --set apid.fault_gain_ceiling=2
     check2 "$sil" "${run_args[@]}" --duration 1 --set guards.spool_limit=-1
     check2 "$sil" "${run_args[@]}" --duration 1e-7 --bus "udp:$port" --out "$work/i"
     check2 "$sil" "${run_args[@]}" --duration 1 --period 1e300

@@ -102,6 +102,10 @@ ResultStore::ResultStore(const std::string& path, bool exclusive) : path_(path) 
   if (exclusive) exec("PRAGMA locking_mode=EXCLUSIVE");
   exec("PRAGMA journal_mode=WAL");
   exec("PRAGMA synchronous=NORMAL");
+  // A bounded page cache (256 KiB, SQLite's default is 2 MiB per connection): the report reads
+  // every group through it, and its growth toward the default cap was most of a big campaign's
+  // memory growth.
+  exec("PRAGMA cache_size=-256");
   exec(schema().c_str());
 }
 
@@ -381,6 +385,7 @@ void merge_results(const std::vector<std::string>& inputs, const std::string& ou
     throw std::runtime_error(partial + ": cannot open");
   }
   sqlite3_busy_timeout(db, 60000);
+  sqlite3_exec(db, "PRAGMA cache_size=-256", nullptr, nullptr, nullptr);  // as ResultStore's
   const auto exec = [&](const std::string& sql) {
     char* err = nullptr;
     if (sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {

@@ -75,7 +75,7 @@ void check_run_limits(const Experiment& e) {
   const fw::ControllerParams defaults{};
   const auto given = controller_param_values(e.params);
   const auto nominal = controller_param_values(defaults);
-  double floor = 0, ceiling = 0;
+  double floor = 0, ceiling = 0, fault_ceiling = 0;
   for (std::size_t i = 0; i < given.size(); ++i) {
     const auto& v = given[i];
     // A float gain: beyond FLT_MAX it would be +-inf in the firmware.
@@ -85,10 +85,14 @@ void check_run_limits(const Experiment& e) {
       throw UsageError(v.key + " = " + number(v.value) + " must be >= 0");
     if (v.key == "apid.gain_floor") floor = v.value;
     if (v.key == "apid.gain_ceiling") ceiling = v.value;
+    if (v.key == "apid.fault_gain_ceiling") fault_ceiling = v.value;
   }
   if (floor > ceiling)
     throw UsageError("apid.gain_floor " + number(floor) + " exceeds apid.gain_ceiling " +
                      number(ceiling));
+  if (floor > fault_ceiling)
+    throw UsageError("apid.gain_floor " + number(floor) + " exceeds apid.fault_gain_ceiling " +
+                     number(fault_ceiling));
 }
 
 }  // namespace
@@ -100,7 +104,7 @@ std::string run_limits_help() {
          number(kMinPeriod_s) + ", " + number(kMaxPeriod_s) + "] s, plant step in [" +
          number(kMinPlantStep_s) +
          " s, the period], gains finite as float (|x| <= 3.4e38) and >= 0 where the default is, "
-         "apid.gain_floor <= apid.gain_ceiling, --seed in 0..2^64-1.";
+         "apid.gain_floor <= apid.gain_ceiling and apid.fault_gain_ceiling, --seed in 0..2^64-1.";
 }
 
 Experiment resolve_experiment(const RunOptions& o) {

@@ -1,7 +1,8 @@
 #!/bin/sh
 # A campaign in 3 shards, merged, gives the one-machine report byte for byte (timing line aside);
 # a campaign killed mid-way finishes with --resume and runs no run twice; a campaign file with a key
-# of 100 000 dotted parts fails at FILE:LINE:COL with exit 2 before any run (no stack overflow).
+# of 100 000 dotted parts fails at FILE:LINE:COL with exit 2 before any run (no stack overflow);
+# --no-traces writes no trace.csv where the shorthand flags would keep seed 1's.
 # Usage: campaign_shards.sh SFTC_SIL WORKDIR
 set -eu
 sil=$1; work=$2
@@ -14,6 +15,13 @@ rc=0; "$sil" campaign deep.toml --out deep --no-plots --no-progress 2>deep.err |
 grep -q '^error: deep.toml:3:1: a key of more than 64 dotted parts' deep.err || {
   cat deep.err; echo "FAIL: no FILE:LINE:COL for the deep key"; exit 1; }
 [ ! -e deep ] || { echo "FAIL: a run started (deep/ exists) despite the bad file"; exit 1; }
+for t in kept none; do
+  flag=; [ $t = none ] && flag=--no-traces
+  "$sil" campaign --scenarios nominal --controllers passive --quick --no-plots --no-progress \
+    --jobs 1 --out "traces-$t" $flag 2>/dev/null
+done
+[ -n "$(find traces-kept -name trace.csv)" ] || { echo "FAIL: the flags kept no trace"; exit 1; }
+[ -z "$(find traces-none -name trace.csv)" ] || { echo "FAIL: --no-traces kept a trace"; exit 1; }
 cat > c.toml <<'TOML'
 scenarios = ["nominal", "fault-rl", "synchronous-faults", "iso-c-20"]
 controllers = ["passive", "apid-smc", "smc"]
