@@ -129,7 +129,9 @@ CONF
   done
   instance_pids "$R" >"$S/pids"
   for i in $(seq 1 60); do
-    sinfo -h -o %T 2>/dev/null | grep -qx idle && { echo "export SLURM_CONF=$SLURM_CONF"; return 0; }
+    # Recorded again once the node is idle: on a loaded machine a pid file can come after the 5 s.
+    sinfo -h -o %T 2>/dev/null | grep -qx idle && {
+      instance_pids "$R" >"$S/pids"; echo "export SLURM_CONF=$SLURM_CONF"; return 0; }
     sleep 0.5
   done
   stop "$R"; skip "the node did not become idle in 30 s (see $R/log)"

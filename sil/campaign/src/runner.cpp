@@ -319,7 +319,7 @@ std::string assemble_campaign(const std::vector<std::string>& dirs, const std::s
     write_file_atomically((out_path / "plan.json").string(),
                           [&in](std::ostream& o) { o << in.rdbuf(); });
   }
-  const std::string db = (out_path / "campaign.sqlite").string();
+  std::string db = (out_path / "campaign.sqlite").string();
   merge_results(files, db);
   info = CampaignInfo{};
   info.tau_s = plan.tau_s;

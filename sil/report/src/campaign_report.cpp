@@ -23,7 +23,7 @@ struct Stat {
 /// the largest need (memory independent of n).
 class OrderStats {
  public:
-  OrderStats(std::size_t n, std::initializer_list<double> qs) : n_(n) {
+  OrderStats(std::size_t n, std::initializer_list<double> qs) {
     for (const double q : qs) {
       if (n == 0) break;
       const double h = q * static_cast<double>(n - 1);
@@ -55,7 +55,7 @@ class OrderStats {
   }
 
  private:
-  std::size_t n_, seen_ = 0;
+  std::size_t seen_ = 0;
   std::map<std::size_t, double> need_;
   double last_ = std::nan("");
   std::string last_id_;
@@ -126,7 +126,8 @@ class Report {
     for (CampaignGroup& g : rows.groups()) {
       if (std::find(order_.begin(), order_.end(), g.scenario) == order_.end())
         order_.push_back(g.scenario);
-      groups_[g.scenario].push_back(Group{std::move(g)});
+      const std::string scenario = g.scenario;  // read before the move below
+      groups_[scenario].push_back(Group{std::move(g)});
     }
     const auto& names = controller_variant_names();
     const auto rank = [&](const std::string& c) {
