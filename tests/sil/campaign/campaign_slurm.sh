@@ -20,7 +20,7 @@ state=${SFTC_SLURM_LOCAL_STATE:-/tmp/sftc-slurm-local-$(id -u)}
 "$src/tools/slurm-local.sh" run -- sleep 600 >stale.out 2>stale.err &
 stale=$!
 i=0
-until pgrep -P "$stale" -x sleep >/dev/null; do
+until pgrep -P "$stale" -xf "sleep 600" >/dev/null; do  # (not start's own short sleeps)
   if ! kill -0 "$stale" 2>/dev/null; then
     rc=0; wait "$stale" || rc=$?
     cat stale.err
@@ -31,7 +31,7 @@ until pgrep -P "$stale" -x sleep >/dev/null; do
   sleep 0.1
 done
 old_ctld=$(awk '$1 == "slurmctld" {print $2}' "$state/pids")
-sleeper=$(pgrep -P "$stale" -x sleep)
+sleeper=$(pgrep -P "$stale" -xf "sleep 600")
 kill -9 "$stale"; kill "$sleeper" 2>/dev/null || true; wait "$stale" 2>/dev/null || true
 [ "$(cat "/proc/$old_ctld/comm" 2>/dev/null)" = slurmctld ] || {
   echo "FAIL: the SIGKILLed instance's slurmctld is not running (nothing to test)"; exit 1; }
