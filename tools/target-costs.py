@@ -138,7 +138,7 @@ def main():
         "parts_glue": stats(glue),
         "images": {"ecu": image, "golden_test": footprint(args.size, args.golden_elf)},
         "golden_match": match,
-        "golden_tolerance_vs_host_m": 1e-6,
+        "golden_tolerance_vs_host_m": 5e-6,
         "parts_shadow_bitexact": shadow,
         "golden_result": result,
         "method": "qemu-system-arm -icount shift=0; SysTick at 25 MHz (40 instructions per count), "

@@ -20,7 +20,10 @@
 
 namespace sftc::target {
 
-inline constexpr float kSpoolTolerance_m = 1e-6F;
+// One VALVE_CMD LSB (5 µm), as the aarch64 NEON check: with the APID gain ceiling of 1× (issue 11)
+// the SSE build's rounding reaches 3.4 µm at one period of 5001 (was ≤ 0.16 µm with 2.08×); the
+// bit-exact comparison with the scalar host reference is the golden property and is unchanged.
+inline constexpr float kSpoolTolerance_m = 5e-6F;
 
 inline std::uint32_t float_bits(float v) {
   std::uint32_t b = 0;

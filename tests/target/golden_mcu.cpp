@@ -218,7 +218,7 @@ bool run() {
   if (overruns != 0U) return fail("a step overran its SysTick period");
   if (!vs_scalar.all_bitexact()) return fail("outputs differ from the scalar host reference");
   if (!vs_host.all_within_tolerance()) {
-    return fail("valve commands differ from the host's by more than 1 um");
+    return fail("valve commands differ from the host's by more than one VALVE_CMD LSB (5 um)");
   }
   line << "RESULT PASS";
   line.flush();
