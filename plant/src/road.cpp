@@ -60,20 +60,6 @@ double Road::track_m(bool left, double x_m) const {
 
 Eigen::Vector4d Road::heights(double t_s) const {
   if (!options_.enabled) return Eigen::Vector4d::Zero();
-  // Exact-time cache: a plant step asks for t + h/2 and t + h, the trace and the ride criteria
-  // for the record time again; the same t gives the same heights, so a hit is bit-identical.
-  for (const CachedHeights& c : cache_) {
-    if (c.valid && c.t_s == t_s) return c.heights_m;
-  }
-  CachedHeights& slot = cache_[cache_next_];
-  cache_next_ = (cache_next_ + 1) % cache_.size();
-  slot.heights_m = compute_heights(t_s);
-  slot.t_s = t_s;
-  slot.valid = true;
-  return slot.heights_m;
-}
-
-Eigen::Vector4d Road::compute_heights(double t_s) const {
   const double t_rear = t_s - options_.rear_delay_s;
   if (options_.type == RoadType::kPaper) {
     Eigen::Vector4d h;

@@ -8,8 +8,6 @@
 // x = v·t and the rear axle at v·(t − τ_c) = v·t − wheelbase; the right track feeds fr and rr, the
 // left track fl and rl; every height is zero before x = 0.
 #include <Eigen/Core>
-#include <array>
-#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -48,9 +46,7 @@ class Road {
  public:
   /// Generates an ISO road here (a few ms). std::invalid_argument for inconsistent options.
   explicit Road(const RoadOptions& options);
-  /// Heights [m] at (fr, fl, rr, rl); zero before t = 0 (and before τ_c at the rear). The last
-  /// few times asked are remembered (exact-time cache): not for concurrent calls on one Road
-  /// (each Plant owns its own).
+  /// Heights [m] at (fr, fl, rr, rl); zero before t = 0 (and before τ_c at the rear).
   Eigen::Vector4d heights(double t_s) const;
   /// Heights of the distance-based part (table, fade-in, events) of one track at distance x_m.
   double left_m(double x_m) const { return track_m(true, x_m); }
@@ -58,19 +54,11 @@ class Road {
   const RoadOptions& options() const { return options_; }
 
  private:
-  struct CachedHeights {
-    double t_s = 0.0;
-    Eigen::Vector4d heights_m = Eigen::Vector4d::Zero();
-    bool valid = false;
-  };
-  Eigen::Vector4d compute_heights(double t_s) const;
   /// The paper's sines of the right and the left track at t_s (zero before 0).
   void paper_front(double t_s, double& right_m, double& left_m) const;
   double track_m(bool left, double x_m) const;
   RoadOptions options_;
   std::shared_ptr<const TrackTable> table_;  ///< null for kPaper and kFlat
-  mutable std::array<CachedHeights, 4> cache_{};
-  mutable std::size_t cache_next_ = 0;
 };
 
 }  // namespace sftc::plant

@@ -27,10 +27,6 @@ const std::vector<std::string> kTopKeys{"name",  "description", "scenarios", "co
                                         "seeds", "tau_s",       "period_s",  "duration_s",
                                         "sweep", "keep"};
 const std::vector<std::string> kKeepKeys{"traces"};
-/// The same guard as scenario files: toml++ recurses once per dotted part, so a key of thousands of
-/// parts would overflow the stack before the parser could report it.
-constexpr std::size_t kMaxTomlKeyParts = 64;
-
 std::string join(const std::vector<std::string>& v) {
   std::string s;
   for (const auto& e : v) s += (s.empty() ? "" : ", ") + e;
@@ -136,6 +132,7 @@ CampaignSpec parse_campaign_text(const std::string& text, const std::string& sou
                                  const std::string& base_dir) {
   const Reader r(source_name);
   toml::table root;
+  // The scenario files' guard: toml++ recurses once per dotted part (stack overflow otherwise).
   if (const TomlKeyDepth deep = find_deep_toml_key(text, kMaxTomlKeyParts); deep.parts != 0) {
     toml::source_region where;
     where.begin = {static_cast<toml::source_index>(deep.line),

@@ -551,8 +551,6 @@ class Reader {
   std::filesystem::path base_dir_;
 };
 
-constexpr std::size_t kMaxTomlKeyParts = 64;
-
 ScenarioFile parse_text(const std::string& text, const std::string& source_name,
                         const std::filesystem::path& base_dir) {
   const Reader reader(source_name, base_dir);

@@ -7,6 +7,9 @@
 
 namespace sftc::sil {
 
+/// Keys of scenario and campaign files have at most three parts; anything past this is refused.
+inline constexpr std::size_t kMaxTomlKeyParts = 64;
+
 struct TomlKeyDepth {
   std::size_t line = 0;    ///< 1-based line of the first key with more than the limit's parts
   std::size_t column = 0;  ///< 1-based column where that key starts
