@@ -85,7 +85,8 @@ void ShadowStep::step(const fw::SensorSample& y, Timer&& time, PartCosts& cost) 
   });
   cost.apid = time([&] {
     for (std::size_t i = 0; i < kCorners; ++i) {
-      spool_[static_cast<Eigen::Index>(i)] = apid_[i].step(s[i], dt, true).spool_m;
+      spool_[static_cast<Eigen::Index>(i)] =
+          apid_[i].step(s[i], dt, true, Real(1) - rho_.minCoeff()).spool_m;
     }
   });
   cost.effectiveness = time([&] {

@@ -108,6 +108,9 @@ const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_u
     return out_;
   }
   const Real dt = params_.period_s;
+  // How far the weakest corner has fallen (last step's ρ̂): blends both the chassis SMC's and the
+  // APID's gains toward their fault sets.
+  const Real fault_blend = Real(1) - out_.effectiveness.minCoeff();
   if (params_.ride.enabled) {
     // README "Ride control": the ride law replaces the chassis SMC (no body reference to hold).
     const RideDemand d = ride_.step(y.pose, y.rate, y.pressure_pa, out_.spool_cmd_m);
@@ -116,10 +119,8 @@ const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_u
         d.body_force, y.pressure_pa, d.wheel_force_n / to_real(params_.vehicle.piston_area_m2));
   } else {
     const BodyReference ref = body_reference(y);
-    const Real fault_blend =
-        params_.faults.schedule_smc_gains ? Real(1) - out_.effectiveness.minCoeff() : Real(0);
-    const Vec3 forces =
-        smc_.step(BodyMeasurement{y.pose, y.rate}, y.pressure_pa, ref, dt, fault_blend);
+    const Vec3 forces = smc_.step(BodyMeasurement{y.pose, y.rate}, y.pressure_pa, ref, dt,
+                                  params_.faults.schedule_smc_gains ? fault_blend : Real(0));
     out_.body_ref = ref.pose;
     out_.pressure_ref_pa = pressure_reference_pa(forces, y.pressure_pa, Vec4::Zero());
   }
@@ -131,7 +132,6 @@ const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_u
   const Vec4 ref_mpa = out_.pressure_ref_pa / kPaPerMPa;
   const Vec4 meas_mpa = y.pressure_pa / kPaPerMPa;
   const Vec4 last_spool_cmd_m = out_.spool_cmd_m;  // what the actuators ran on since last step
-  const Real apid_fault_blend = Real(1) - out_.effectiveness.minCoeff();
   for (std::size_t i = 0; i < kCorners; ++i) {
     const auto c = static_cast<Eigen::Index>(i);
     CornerSignals s;
@@ -141,7 +141,7 @@ const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_u
     s.meas_rate_mpa_per_s = meas_rate_[i].update(s.meas_mpa, dt);
     s.load_flow_mpa_per_s = load_flow_mpa_per_s[c];
     const SpoolCommand cmd = params_.kind == ControllerKind::kApidSmc
-                                 ? apid_[i].step(s, dt, adapt, apid_fault_blend)
+                                 ? apid_[i].step(s, dt, adapt, fault_blend)
                                  : pressure_smc_[i].step(s);
     out_.spool_cmd_m[c] = out_.bypass_open[i] ? Real(0) : cmd.spool_m;
     if (cmd.saturated && !out_.bypass_open[i]) out_.flags |= kSpoolSaturated;
