@@ -2,6 +2,7 @@
 add_library(sftc_plant
   src/plant.cpp
   src/road.cpp
+  src/road_samples.cpp
   src/road_track.cpp
   src/road_iso8608.cpp
   src/road_events.cpp

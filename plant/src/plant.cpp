@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <complex>
+#include <stdexcept>
+#include <utility>
 
 namespace sftc::plant {
 namespace {
@@ -46,6 +48,19 @@ double bump_stop_force_n(const BumpStopOptions& stop, double deflection_m) {
 
 Plant::Plant(const VehicleParams& vehicle, const RoadOptions& road, const PlantOptions& options)
     : vehicle_(vehicle), road_(road), options_(options) {
+  init();
+}
+
+Plant::Plant(const VehicleParams& vehicle, std::shared_ptr<const RoadSamples> road,
+             const PlantOptions& options)
+    : vehicle_(vehicle), road_(road->road()), options_(options), samples_(std::move(road)) {
+  if (samples_->step_s() != options_.step_s) {
+    throw std::invalid_argument("plant: the road was sampled at another step than the plant's");
+  }
+  init();
+}
+
+void Plant::init() {
   // The body's weight splits between the axles by the lever arms (front b/(a+b)) and between the
   // sides likewise (right d/(c+d)); model.md's states are deviations from this equilibrium.
   const VehicleParams& p = vehicle_;
@@ -140,8 +155,9 @@ void Plant::step(const Eigen::Vector4d& u) {
   const double t = time_s();
   // The road at this step's start is the last step's end (saves a third of the road sines).
   const Eigen::Vector4d r0 = cached_road_step_ == steps_ ? cached_road_ : road_.heights(t);
-  const Eigen::Vector4d r_half = road_.heights(t + 0.5 * h);
-  const Eigen::Vector4d r1 = road_.heights(t + h);
+  const bool sampled = samples_ && steps_ < samples_->steps();
+  const Eigen::Vector4d r_half = sampled ? samples_->half(steps_) : road_.heights(t + 0.5 * h);
+  const Eigen::Vector4d r1 = sampled ? samples_->end(steps_) : road_.heights(t + h);
   if (bypass_leaking()) {
     x_ = step_with_open_bypass(u, r0, r_half, r1);
   } else {

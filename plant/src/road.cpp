@@ -1,5 +1,6 @@
 #include "plant/road.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -10,7 +11,25 @@ constexpr double kPi = 3.14159265358979323846;
 bool applies(RoadTracks tracks, bool left) {
   return tracks == RoadTracks::kBoth || (tracks == RoadTracks::kLeft) == left;
 }
+bool same_event(const RoadEvent& a, const RoadEvent& b) {
+  return a.kind == b.kind && a.start_m == b.start_m && a.height_m == b.height_m &&
+         a.length_m == b.length_m && a.tracks == b.tracks;
+}
+
+bool same_iso(const Iso8608Options& a, const Iso8608Options& b) {
+  return a.gd_n0_m3 == b.gd_n0_m3 && a.waviness == b.waviness && a.band_low_cpm == b.band_low_cpm &&
+         a.band_high_cpm == b.band_high_cpm && a.seed == b.seed && a.tracks == b.tracks &&
+         a.coherence_cutoff_cpm == b.coherence_cutoff_cpm && a.spacing_m == b.spacing_m &&
+         a.period_m == b.period_m;
+}
 }  // namespace
+
+bool same_road(const RoadOptions& a, const RoadOptions& b) {
+  return a.enabled == b.enabled && a.type == b.type && a.omega_scale == b.omega_scale &&
+         a.rear_delay_s == b.rear_delay_s && a.speed_mps == b.speed_mps &&
+         same_iso(a.iso8608, b.iso8608) && a.profile == b.profile && a.fade_in_m == b.fade_in_m &&
+         std::equal(a.events.begin(), a.events.end(), b.events.begin(), b.events.end(), same_event);
+}
 
 Road::Road(const RoadOptions& options) : options_(options) {
   const bool by_distance = options_.type != RoadType::kPaper || !options_.events.empty();

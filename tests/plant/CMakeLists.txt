@@ -3,6 +3,7 @@
 add_executable(sftc_plant_tests
   test_plant_physics.cpp
   test_road.cpp
+  test_road_samples.cpp
   test_road_iso8608.cpp
   test_road_events.cpp
   test_road_profile_csv.cpp

@@ -86,9 +86,8 @@ TEST_CASE("Road disabled is flat", "[road]") {
 }
 
 // Property: heights are a function of the time alone, bit for bit: a road asked for many times
-// in a scrambled order (its exact-time cache hit, missed and overwritten) gives the very bits a
-// fresh road gives for each time, and the paper road's shared sines give the bits of the
-// one-track-at-a-time formula of model.md §8.1.
+// in a scrambled order, some times again, gives the very bits a fresh road gives for each time, and
+// the paper road's shared sines give the bits of the one-track-at-a-time formula of model.md §8.1.
 TEST_CASE("Road heights are bit-identical however often and in whatever order they are asked",
           "[road]") {
   RoadOptions with_event = paper_road();

@@ -4,8 +4,10 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <memory>
 
 #include "plant/road.hpp"
+#include "plant/road_samples.hpp"
 #include "vehicle/vehicle_params.hpp"
 
 namespace sftc::plant {
@@ -98,6 +100,11 @@ struct CornerSignals {
 class Plant {
  public:
   Plant(const VehicleParams& vehicle, const RoadOptions& road, const PlantOptions& options = {});
+  /// The same plant on a road sampled once for several (RoadSamples): it reads the road's heights
+  /// instead of evaluating them, bit-identical. std::invalid_argument if the samples' step is not
+  /// options.step_s.
+  Plant(const VehicleParams& vehicle, std::shared_ptr<const RoadSamples> road,
+        const PlantOptions& options = {});
 
   /// ẋ at (x, t) with applied valve input u (= ρ·u_cmd, held) and road heights z_r.
   State derivative(const State& x, const Eigen::Vector4d& u_applied_m,
@@ -127,6 +134,7 @@ class Plant {
   const PlantOptions& options() const { return options_; }
 
  private:
+  void init();  ///< the constructors' common part: static loads, per-run products
   double strut_deflection_m(const State& x, int corner) const;
   double valve_flow_term(double pressure_pa, double spool_m) const;
   void count_bump_stop_contacts();
@@ -140,6 +148,7 @@ class Plant {
   VehicleParams vehicle_;
   Road road_;
   PlantOptions options_;
+  std::shared_ptr<const RoadSamples> samples_;  ///< null: the plant evaluates road_ itself
   State x_ = State::Zero();
   Eigen::Vector4d last_u_ = Eigen::Vector4d::Zero();
   BypassState bypass_open_{};

@@ -42,6 +42,10 @@ struct RoadOptions {
   }
 };
 
+/// Whether two roads give the same heights at every time: every option equal, a profile the same
+/// loaded table (by identity). Keep it in step with RoadOptions and its members.
+bool same_road(const RoadOptions& a, const RoadOptions& b);
+
 class Road {
  public:
   /// Generates an ISO road here (a few ms). std::invalid_argument for inconsistent options.

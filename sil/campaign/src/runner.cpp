@@ -12,7 +12,6 @@
 #include <memory>
 #include <mutex>
 #include <set>
-#include <sstream>
 #include <thread>
 
 #include "campaign/result_store.hpp"
@@ -215,10 +214,31 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
     const bool faults = e0.scenario.faults.any_fault();
     RunResult passive, conventional;
     Metrics passive_metrics;
+    // The cell's runs drive one vehicle over one road: its heights are evaluated once for all.
+    std::shared_ptr<const plant::RoadSamples> road_samples;
+    // Without faults (no recovery to compare with the nominal run's trace) and with no trace to
+    // keep, the cell's runs stream their rows: none holds its trace.
+    const bool stream = !faults && std::none_of(planned.begin(), planned.end(),
+                                                [](const PlannedRun& p) { return p.keep_trace; });
+    const auto simulate = [&](RunConfig config, FaultedCorners& faulted) {
+      config.road_samples = road_samples;
+      if (stream) config.on_row = [&faulted](const TraceRow& row) { faulted.add(row); };
+      RunResult result = timed(config);
+      faulted.add(result.trace);  // empty when streamed
+      return result;
+    };
+    FaultedCorners passive_faulted, conventional_faulted;
     try {
-      passive = timed(passive_config(e0));
-      if (road) conventional = timed(conventional_config(e0));
-      passive_metrics = compute_metrics(passive.trace);
+      {  // part of the simulation time: the road's heights, once for the cell
+        const auto t = Clock::now();
+        road_samples = sample_road(passive_config(e0));
+        const double dt = seconds_since(t);
+        const std::lock_guard<std::mutex> lock(mutex);
+        simulation_s += dt;
+      }
+      passive = simulate(passive_config(e0), passive_faulted);
+      if (road) conventional = simulate(conventional_config(e0), conventional_faulted);
+      passive_metrics = passive.metrics;
     } catch (const std::exception& e) {
       for (const PlannedRun& pr : planned) {
         error(pr.id, std::string("reference run: ") + e.what());
@@ -233,13 +253,18 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
       bool failing = true;
       try {
         RunResult own_run;
+        FaultedCorners own_faulted;
         const RunResult* run = &own_run;
-        if (e.controller == "passive")
+        const FaultedCorners* faulted = &own_faulted;
+        if (e.controller == "passive") {
           run = &passive;
-        else if (road && e.controller == kConventional)
+          faulted = &passive_faulted;
+        } else if (road && e.controller == kConventional) {
           run = &conventional;
-        else
-          own_run = timed(run_config(e));
+          faulted = &conventional_faulted;
+        } else {
+          own_run = simulate(run_config(e), own_faulted);
+        }
         std::shared_ptr<const RunResult> nominal;
         if (faults) nominal = nominal_cache.get(e, pr.options);
         const RunRecord rec =
@@ -247,12 +272,11 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
         const fs::path dir = fs::path(o.out_dir) / "runs" / pr.id;
         fs::create_directories(dir);
         if (pr.keep_trace) {
-          std::ostringstream csv;
-          write_trace_csv(csv, run->trace);
-          write_file_atomically((dir / "trace.csv").string(), csv.str());
+          write_file_atomically((dir / "trace.csv").string(),
+                                [run](std::ostream& file) { write_trace_csv(file, run->trace); });
         }
         write_file_atomically((dir / "metrics.json").string(), metrics_json(rec).dump(2) + "\n");
-        const CampaignRun row = campaign_run(rec, run->trace, pr.id, pr.point, pr.reproduce);
+        const CampaignRun row = campaign_run(rec, faulted->count(), pr.id, pr.point, pr.reproduce);
         failing = false;
         for (const GoalCheck& g : run_goals(row)) failing = failing || !g.pass;
         store.insert(row, todo[k]);  // the run counts as done from here

@@ -86,7 +86,26 @@ RunResult result_for(const RunConfig& config) {
   return r;
 }
 
+plant::Plant make_plant(const RunConfig& config, const VehicleParams& vehicle) {
+  const plant::RoadOptions road = run_road(config.scenario, config.seed, vehicle);
+  // Samples of another road or step (a campaign point that sets the road): evaluated here.
+  const auto& s = config.road_samples;
+  if (!s || !plant::same_road(s->road().options(), road) ||
+      s->step_s() != config.scenario.plant.step_s) {
+    return plant::Plant(vehicle, road, config.scenario.plant);
+  }
+  return plant::Plant(vehicle, s, config.scenario.plant);
+}
+
 }  // namespace
+
+std::shared_ptr<const plant::RoadSamples> sample_road(const RunConfig& config) {
+  const VehicleParams vehicle = result_for(config).true_vehicle;
+  const double h = config.scenario.plant.step_s;
+  return std::make_shared<const plant::RoadSamples>(run_road(config.scenario, config.seed, vehicle),
+                                                    h,
+                                                    std::llround(config.scenario.duration_s / h));
+}
 
 InProcessLoop::InProcessLoop(const RunConfig& config)
     : controller_(config.controller),
@@ -108,8 +127,7 @@ PlantLoop::PlantLoop(const RunConfig& config, const ControlFn& control)
     : config_(config),
       control_(control),
       result_(result_for(config)),
-      plant_(result_.true_vehicle, run_road(config.scenario, config.seed, result_.true_vehicle),
-             config.scenario.plant),
+      plant_(make_plant(config, result_.true_vehicle)),
       h_s_(config.scenario.plant.step_s),
       // The firmware period is a float; the plant counts whole RK4 steps per period.
       per_control_(ticks(static_cast<double>(config.controller.period_s), h_s_, "control period")),

@@ -595,8 +595,8 @@ double quantile_sorted(const std::vector<double>& v, double q) {
   return quantile_of(v.size(), q, [&v](std::size_t i) { return v[i]; });
 }
 
-CampaignRun campaign_run(const RunRecord& rec, const Trace& trace, std::string id,
-                         std::string point, std::string reproduce) {
+CampaignRun campaign_run(const RunRecord& rec, int fault_corners, std::string id, std::string point,
+                         std::string reproduce) {
   CampaignRun r;
   r.id = std::move(id);
   r.point = std::move(point);
@@ -608,11 +608,7 @@ CampaignRun campaign_run(const RunRecord& rec, const Trace& trace, std::string i
   r.period_s = rec.period_s;
   r.duration_s = rec.duration_s;
   r.finite = rec.finite;
-  for (std::size_t j = 0; j < 4; ++j) {
-    const bool faulted = std::any_of(trace.begin(), trace.end(),
-                                     [j](const TraceRow& row) { return row.rho[j] < 1.0; });
-    r.fault_corners += faulted ? 1 : 0;
-  }
+  r.fault_corners = fault_corners;
   r.metrics = rec.metrics;
   r.passive = rec.passive;
   r.recovery = rec.recovery;

@@ -9,6 +9,12 @@ add_test(NAME sil_campaign_shards_merge_and_resume_match_one_machine
 set_tests_properties(sil_campaign_shards_merge_and_resume_match_one_machine PROPERTIES
   LABELS campaign)
 
+add_test(NAME sil_campaign_runs_are_byte_identical_to_single_runs
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaign_single.sh $<TARGET_FILE:sftc-sil>
+          ${CMAKE_CURRENT_BINARY_DIR}/single)
+set_tests_properties(sil_campaign_runs_are_byte_identical_to_single_runs PROPERTIES
+  LABELS campaign)
+
 # Label slurm: a one-node Slurm (tools/slurm-local.sh, root and Debian's slurm packages); skipped
 # (exit 77) where it cannot start.
 add_test(NAME sil_campaign_slurm_job_array_matches_local

@@ -32,7 +32,7 @@ struct RunnerOutcome {
   std::vector<std::string> errors;  ///< "ID: what" for runs that failed to run or be written
   bool interrupted = false;
   double elapsed_s = 0;
-  double simulation_s = 0;  ///< summed over workers: time inside run_in_process
+  double simulation_s = 0;  ///< summed over workers: time inside run_in_process and sampling roads
   double worker_s = 0;      ///< summed over workers: their whole time (overhead = worker/sim − 1)
 };
 

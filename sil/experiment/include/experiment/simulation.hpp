@@ -3,6 +3,7 @@
 // RK4 step; the controller runs once per control period on y, its command held in between.
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include <optional>
@@ -24,6 +25,10 @@ struct RunConfig {
   /// When set, run_loop hands each trace row here as it makes it and keeps none (constant
   /// memory: a writer that streams the trace while the run goes); RunResult::trace stays empty.
   std::function<void(const TraceRow&)> on_row;
+  /// The road sampled once for the runs that drive it (sample_road): the same heights, computed
+  /// once. Used when it is this run's road at its plant step; else (or null) the plant evaluates
+  /// its road itself. Either way the same trace, bit for bit.
+  std::shared_ptr<const plant::RoadSamples> road_samples;
 };
 
 struct RunResult {
@@ -48,6 +53,11 @@ plant::RoadOptions run_road(const Scenario& scenario, std::uint64_t seed,
                             const VehicleParams& vehicle);
 
 RunResult run_in_process(const RunConfig& config);
+
+/// config's road sampled at its plant step for its duration, for RunConfig::road_samples of every
+/// run on the same road: the same scenario, seed and vehicle (a run, its passive and conventional
+/// references, a campaign cell's controllers).
+std::shared_ptr<const plant::RoadSamples> sample_road(const RunConfig& config);
 
 /// What the controller side returns each control period (the trace records it).
 struct ControlSample {

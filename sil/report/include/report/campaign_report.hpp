@@ -4,6 +4,7 @@
 // It is made from the rows of campaign.sqlite (campaign/result_store.hpp), so a merged campaign
 // and a one-machine campaign give the same report; it reads them through CampaignRows, streamed
 // and ordered by the database, so its memory does not grow with the number of runs.
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -51,8 +52,28 @@ struct CampaignRun {
   std::optional<FlatCriteria> ride, ride_conventional, ride_locked;  ///< road scenarios only
 };
 
-/// A run's row from its record: `trace` gives the faulted corners.
-CampaignRun campaign_run(const RunRecord& record, const Trace& trace, std::string id,
+/// The corners whose effectiveness ρ fell below 1 in any row, a row at a time (a streamed run)
+/// or over a kept trace.
+class FaultedCorners {
+ public:
+  void add(const TraceRow& row) {
+    for (std::size_t j = 0; j < 4; ++j) faulted_[j] = faulted_[j] || row.rho[j] < 1.0;
+  }
+  void add(const Trace& trace) {
+    for (const TraceRow& row : trace) add(row);
+  }
+  int count() const {
+    int n = 0;
+    for (bool f : faulted_) n += f ? 1 : 0;
+    return n;
+  }
+
+ private:
+  std::array<bool, 4> faulted_{};
+};
+
+/// A run's row from its record and its count of faulted corners (FaultedCorners).
+CampaignRun campaign_run(const RunRecord& record, int fault_corners, std::string id,
                          std::string point, std::string reproduce);
 
 /// One per-run goal (README "Campaigns"): whether it applies to a run, whether the run meets it,

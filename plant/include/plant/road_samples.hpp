@@ -1,0 +1,47 @@
+#pragma once
+// The road at the stage times of the plant's RK4 steps, evaluated once and read by every plant
+// that drives the same road with the same step: a run and its passive and conventional references,
+// the controllers of a campaign cell. Step n evaluates the road at n·h + h/2 and n·h + h (its start
+// is the last step's end); the samples are those calls on the same arguments, so a plant reading
+// them is bit-identical to one evaluating its own road. Why: the road's sines are a third of a
+// paper-road run's CPU.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "plant/road.hpp"
+
+namespace sftc::plant {
+
+class RoadSamples {
+ public:
+  /// Steps kept at most (64 bytes each, 16 MiB): a plant evaluates later steps itself, so the
+  /// memory stays bounded however long the run.
+  static constexpr std::int64_t kMaxSteps = std::int64_t{1} << 18;
+
+  /// The road of `options` sampled for min(steps, kMaxSteps) RK4 steps of `step_s`.
+  /// std::invalid_argument for a bad road or step.
+  RoadSamples(const RoadOptions& options, double step_s, std::int64_t steps);
+
+  const Road& road() const { return road_; }
+  double step_s() const { return step_s_; }
+  /// Steps sampled: half() and end() take n < steps().
+  std::int64_t steps() const { return static_cast<std::int64_t>(samples_.size()); }
+  /// Heights at n·h + h/2 and at n·h + h.
+  const Eigen::Vector4d& half(std::int64_t n) const {
+    return samples_[static_cast<std::size_t>(n)].half;
+  }
+  const Eigen::Vector4d& end(std::int64_t n) const {
+    return samples_[static_cast<std::size_t>(n)].end;
+  }
+
+ private:
+  struct Step {
+    Eigen::Vector4d half, end;
+  };
+  Road road_;
+  double step_s_;
+  std::vector<Step> samples_;
+};
+
+}  // namespace sftc::plant

@@ -1,0 +1,98 @@
+// The road sampled once and shared between plants (plant/road_samples.hpp).
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include "plant/plant.hpp"
+#include "plant/road_samples.hpp"
+#include "vehicle/vehicle_params.hpp"
+
+namespace {
+
+using sftc::kNominalVehicle;
+using sftc::plant::Plant;
+using sftc::plant::PlantOptions;
+using sftc::plant::RoadEvent;
+using sftc::plant::RoadEventKind;
+using sftc::plant::RoadOptions;
+using sftc::plant::RoadSamples;
+using sftc::plant::RoadTracks;
+using sftc::plant::RoadType;
+
+RoadOptions paper_road() {
+  RoadOptions r;
+  r.set_kinematics(r.speed_mps, kNominalVehicle.wheelbase_m());
+  return r;
+}
+
+RoadOptions iso_road_with_bump() {
+  RoadOptions r = paper_road();
+  r.type = RoadType::kIso8608;
+  r.iso8608.seed = 7;
+  r.fade_in_m = 1.0;
+  r.events.push_back(RoadEvent{RoadEventKind::kBump, 2.0, 0.03, 0.5, RoadTracks::kLeft});
+  return r;
+}
+
+// A valve command that moves every state: a different sine per corner.
+Eigen::Vector4d command_m(int n) {
+  const double t = static_cast<double>(n) * 1e-4;
+  return {0.004 * std::sin(9.0 * t), -0.003 * std::sin(13.0 * t), 0.002 * std::cos(7.0 * t),
+          0.001 * std::sin(21.0 * t)};
+}
+
+}  // namespace
+
+// Property: a plant reading shared samples reaches the very bits of a plant evaluating its own
+// road, on the paper road and on an ISO road with an event, before and past the samples' end.
+TEST_CASE("A plant on shared road samples is bit-identical to one evaluating its road",
+          "[road][samples]") {
+  for (const RoadOptions& road : {paper_road(), iso_road_with_bump()}) {
+    const PlantOptions options;
+    constexpr int kSampled = 3000, kSteps = 4000;  // the last 1000 past the samples
+    auto samples = std::make_shared<const RoadSamples>(road, options.step_s, kSampled);
+    REQUIRE(samples->steps() == kSampled);
+    Plant own(kNominalVehicle, road, options);
+    Plant shared(kNominalVehicle, samples, options);
+    for (int n = 0; n < kSteps; ++n) {
+      own.step(command_m(n));
+      shared.step(command_m(n));
+      for (int i = 0; i < sftc::plant::kStates; ++i) REQUIRE(shared.state()[i] == own.state()[i]);
+    }
+    CHECK(own.state().norm() > 0.0);
+  }
+}
+
+// Property: the samples keep at most kMaxSteps steps, whatever the run's length asks.
+TEST_CASE("Road samples are bounded in memory", "[road][samples]") {
+  const RoadSamples few(paper_road(), 1e-3, 10);
+  CHECK(few.steps() == 10);
+  CHECK(RoadSamples(paper_road(), 1e-3, -5).steps() == 0);
+  const RoadSamples many(paper_road(), 1e-3, RoadSamples::kMaxSteps * 4);
+  CHECK(many.steps() == RoadSamples::kMaxSteps);
+}
+
+// Property: samples made at another step than the plant's are refused, and a bad step is named.
+TEST_CASE("A plant refuses road samples of another step", "[road][samples]") {
+  auto samples = std::make_shared<const RoadSamples>(paper_road(), 2e-4, 10);
+  CHECK_THROWS_AS(Plant(kNominalVehicle, samples, PlantOptions{}), std::invalid_argument);
+  CHECK_THROWS_AS(RoadSamples(paper_road(), 0.0, 10), std::invalid_argument);
+}
+
+// Property: same_road tells the roads apart by every option that changes a height.
+TEST_CASE("same_road tells roads apart by every option that changes a height", "[road][samples]") {
+  const RoadOptions base = iso_road_with_bump();
+  CHECK(same_road(base, base));
+  std::vector<RoadOptions> others(8, base);
+  others[0].rear_delay_s += 1e-9;
+  others[1].speed_mps = 20.0;
+  others[2].iso8608.seed = 8;
+  others[3].events[0].height_m = 0.04;
+  others[4].events.clear();
+  others[5].type = RoadType::kPaper;
+  others[6].fade_in_m = 2.0;
+  others[7].iso8608.gd_n0_m3 *= 4.0;
+  for (const RoadOptions& other : others) CHECK_FALSE(same_road(base, other));
+}
