@@ -19,9 +19,14 @@ class RoadSamples {
   /// memory stays bounded however long the run.
   static constexpr std::int64_t kMaxSteps = std::int64_t{1} << 18;
 
+  /// No steps sampled (a plant on it evaluates its road itself); assign() fills it.
+  RoadSamples();
   /// The road of `options` sampled for min(steps, kMaxSteps) RK4 steps of `step_s`.
   /// std::invalid_argument for a bad road or step.
   RoadSamples(const RoadOptions& options, double step_s, std::int64_t steps);
+  /// The same for another road, in the memory of the last (a campaign worker's cell after cell:
+  /// no fresh pages to fault in). No plant may be reading these samples meanwhile.
+  void assign(const RoadOptions& options, double step_s, std::int64_t steps);
 
   const Road& road() const { return road_; }
   double step_s() const { return step_s_; }
@@ -37,10 +42,11 @@ class RoadSamples {
 
  private:
   struct Step {
+    Step() {}  // NOLINT(modernize-use-equals-default): user-provided, so resize() leaves it unset
     Eigen::Vector4d half, end;
   };
   Road road_;
-  double step_s_;
+  double step_s_ = 0.0;
   std::vector<Step> samples_;
 };
 

@@ -191,7 +191,8 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
     simulation_s += dt;
     return result;
   };
-  const auto do_cell = [&](std::size_t c) {
+  // `worker_road`: the worker's road samples, refilled cell after cell in the same memory.
+  const auto do_cell = [&](std::size_t c, std::shared_ptr<plant::RoadSamples>& worker_road) {
     std::vector<std::size_t> todo;
     std::vector<PlannedRun> planned;  // todo's runs
     std::vector<Experiment> exps;
@@ -231,7 +232,10 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
     try {
       {  // part of the simulation time: the road's heights, once for the cell
         const auto t = Clock::now();
-        road_samples = sample_road(passive_config(e0));
+        if (!worker_road || worker_road.use_count() != 1)
+          worker_road = std::make_shared<plant::RoadSamples>();
+        sample_road(passive_config(e0), *worker_road);
+        road_samples = worker_road;
         const double dt = seconds_since(t);
         const std::lock_guard<std::mutex> lock(mutex);
         simulation_s += dt;
@@ -297,7 +301,9 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
   for (unsigned t = 0; t < threads; ++t) {
     pool.emplace_back([&] {
       const auto started = Clock::now();
-      for (std::size_t i; !stopped() && (i = next++) < cells.size();) do_cell(cells[i]);
+      std::shared_ptr<plant::RoadSamples> worker_road;
+      for (std::size_t i; !stopped() && (i = next++) < cells.size();)
+        do_cell(cells[i], worker_road);
       const double dt = seconds_since(started);
       const std::lock_guard<std::mutex> lock(mutex);
       worker_s += dt;

@@ -99,12 +99,17 @@ plant::Plant make_plant(const RunConfig& config, const VehicleParams& vehicle) {
 
 }  // namespace
 
-std::shared_ptr<const plant::RoadSamples> sample_road(const RunConfig& config) {
+void sample_road(const RunConfig& config, plant::RoadSamples& samples) {
   const VehicleParams vehicle = result_for(config).true_vehicle;
   const double h = config.scenario.plant.step_s;
-  return std::make_shared<const plant::RoadSamples>(run_road(config.scenario, config.seed, vehicle),
-                                                    h,
-                                                    std::llround(config.scenario.duration_s / h));
+  samples.assign(run_road(config.scenario, config.seed, vehicle), h,
+                 std::llround(config.scenario.duration_s / h));
+}
+
+std::shared_ptr<const plant::RoadSamples> sample_road(const RunConfig& config) {
+  auto samples = std::make_shared<plant::RoadSamples>();
+  sample_road(config, *samples);
+  return samples;
 }
 
 InProcessLoop::InProcessLoop(const RunConfig& config)

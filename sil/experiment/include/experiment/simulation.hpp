@@ -58,6 +58,8 @@ RunResult run_in_process(const RunConfig& config);
 /// run on the same road: the same scenario, seed and vehicle (a run, its passive and conventional
 /// references, a campaign cell's controllers).
 std::shared_ptr<const plant::RoadSamples> sample_road(const RunConfig& config);
+/// The same into `samples`, in their memory (no plant may be reading them meanwhile).
+void sample_road(const RunConfig& config, plant::RoadSamples& samples);
 
 /// What the controller side returns each control period (the trace records it).
 struct ControlSample {
