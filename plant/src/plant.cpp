@@ -155,9 +155,14 @@ void Plant::step(const Eigen::Vector4d& u) {
   const double t = time_s();
   // The road at this step's start is the last step's end (saves a third of the road sines).
   const Eigen::Vector4d r0 = cached_road_step_ == steps_ ? cached_road_ : road_.heights(t);
-  const bool sampled = samples_ && steps_ < samples_->steps();
-  const Eigen::Vector4d r_half = sampled ? samples_->half(steps_) : road_.heights(t + 0.5 * h);
-  const Eigen::Vector4d r1 = sampled ? samples_->end(steps_) : road_.heights(t + h);
+  Eigen::Vector4d r_half, r1;
+  if (samples_ && steps_ < samples_->steps()) {
+    r_half = samples_->half(steps_);
+    r1 = samples_->end(steps_);
+  } else {
+    r_half = road_.heights(t + 0.5 * h);
+    r1 = road_.heights(t + h);
+  }
   if (bypass_leaking()) {
     x_ = step_with_open_bypass(u, r0, r_half, r1);
   } else {

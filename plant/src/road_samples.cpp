@@ -2,9 +2,32 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 #include <stdexcept>
+#include <utility>
+
+#include <sys/mman.h>
 
 namespace sftc::plant {
+namespace {
+constexpr std::size_t kHugePage_bytes = std::size_t{2} << 20U;
+constexpr std::size_t kDoublesPerStep = 8;
+
+/// Memory for `doubles`, in whole huge pages (aligned to one) and advised as such.
+double* allocate_heights(std::size_t doubles) {
+  const std::size_t bytes = doubles * sizeof(double);
+  const std::size_t whole = (bytes + kHugePage_bytes - 1) / kHugePage_bytes * kHugePage_bytes;
+  void* p = std::aligned_alloc(kHugePage_bytes, whole);
+  if (p == nullptr) throw std::bad_alloc();
+  (void)madvise(p, whole, MADV_HUGEPAGE);  // a hint: without it, 4 KiB pages
+  return static_cast<double*>(p);
+}
+}  // namespace
+
+void RoadSamples::Free::operator()(double* p) const {
+  std::free(p);  // NOLINT(cppcoreguidelines-no-malloc): aligned_alloc's memory
+}
 
 RoadSamples::RoadSamples() : road_(RoadOptions{}) {}
 
@@ -17,16 +40,22 @@ void RoadSamples::assign(const RoadOptions& options, double step_s, std::int64_t
   if (!(step_s > 0.0 && std::isfinite(step_s))) {
     throw std::invalid_argument("road samples: the step must be > 0 s");
   }
-  road_ = Road(options);  // may throw: then these samples stay as they were
-  step_s_ = step_s;
+  Road road(options);  // these two may throw: then the samples stay as they were
   const std::int64_t n_max = std::clamp<std::int64_t>(steps, 0, kMaxSteps);
-  samples_.resize(static_cast<std::size_t>(n_max));
+  if (n_max > capacity_) {
+    heights_.reset(allocate_heights(static_cast<std::size_t>(n_max) * kDoublesPerStep));
+    capacity_ = n_max;
+  }
+  road_ = std::move(road);
+  step_s_ = step_s;
+  steps_ = n_max;
   for (std::int64_t n = 0; n < n_max; ++n) {
     // Plant::step's expressions, t = n·h then t + 0.5·h and t + h: the same doubles.
     const double t = static_cast<double>(n) * step_s_;
-    Step& s = samples_[static_cast<std::size_t>(n)];
-    s.half = road_.heights(t + 0.5 * step_s_);
-    s.end = road_.heights(t + step_s_);
+    double* at = heights_.get() + static_cast<std::size_t>(n) * kDoublesPerStep;
+    Eigen::Map<Eigen::Vector4d> half_at(at), end_at(at + 4);
+    half_at = road_.heights(t + 0.5 * step_s_);
+    end_at = road_.heights(t + step_s_);
   }
 }
 

@@ -7,7 +7,7 @@
 // paper-road run's CPU.
 #include <Eigen/Core>
 #include <cstdint>
-#include <vector>
+#include <memory>
 
 #include "plant/road.hpp"
 
@@ -31,23 +31,26 @@ class RoadSamples {
   const Road& road() const { return road_; }
   double step_s() const { return step_s_; }
   /// Steps sampled: half() and end() take n < steps().
-  std::int64_t steps() const { return static_cast<std::int64_t>(samples_.size()); }
+  std::int64_t steps() const { return steps_; }
   /// Heights at n·h + h/2 and at n·h + h.
-  const Eigen::Vector4d& half(std::int64_t n) const {
-    return samples_[static_cast<std::size_t>(n)].half;
+  Eigen::Map<const Eigen::Vector4d> half(std::int64_t n) const {
+    return Eigen::Map<const Eigen::Vector4d>(heights_.get() + 8 * n);
   }
-  const Eigen::Vector4d& end(std::int64_t n) const {
-    return samples_[static_cast<std::size_t>(n)].end;
+  Eigen::Map<const Eigen::Vector4d> end(std::int64_t n) const {
+    return Eigen::Map<const Eigen::Vector4d>(heights_.get() + 8 * n + 4);
   }
 
  private:
-  struct Step {
-    Step() {}  // NOLINT(modernize-use-equals-default): user-provided, so resize() leaves it unset
-    Eigen::Vector4d half, end;
+  struct Free {
+    void operator()(double* p) const;
   };
   Road road_;
   double step_s_ = 0.0;
-  std::vector<Step> samples_;
+  std::int64_t steps_ = 0, capacity_ = 0;
+  /// Per step the 4 heights at n·h + h/2, then the 4 at n·h + h. In huge pages where the kernel
+  /// gives them: a fresh 4 KiB page costs a fault each (1 600 for a 10 s run, as much CPU as the
+  /// sines they save on this machine), a 2 MiB page one fault per 32 768 steps.
+  std::unique_ptr<double[], Free> heights_;
 };
 
 }  // namespace sftc::plant
