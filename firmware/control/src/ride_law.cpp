@@ -26,7 +26,26 @@ RideLaw::RideLaw(const RideGains& gains, const VehicleParams& vehicle, Real peri
       gamma_(to_real(vehicle.gamma_flow)),
       spool_step_(to_real(1.0 - std::exp(-static_cast<double>(period_s) / vehicle.spool_tau_s))),
       body_step_(low_pass_step(gains.body_follow_s, period_s)),
-      wheel_step_(low_pass_step(gains.wheel_follow_s, period_s)) {}
+      wheel_step_(low_pass_step(gains.wheel_follow_s, period_s)),
+      tyre_step_(low_pass_step(gains.tyre_load_filter_s, period_s)),
+      deflection_keep_(Real(1) - low_pass_step(gains.deflection_follow_s, period_s)) {
+  // Static tyre loads: the body's weight shared front/rear by the lever arms and right/left by
+  // the track halves (the equilibrium model.md's states are deviations from), plus the wheel.
+  const double front = vehicle.cg_to_rear_m / vehicle.wheelbase_m();
+  const double right = vehicle.cg_to_left_m / (vehicle.cg_to_right_m + vehicle.cg_to_left_m);
+  constexpr double kGravity_mps2 = 9.80665;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const auto c = static_cast<Eigen::Index>(i);
+    const double axle = i < 2 ? front : 1.0 - front;
+    const double side = i % 2 == 0 ? right : 1.0 - right;
+    unsprung_kg_[c] = to_real(vehicle.unsprung_mass_kg[i]);
+    spring_n_per_m_[c] = to_real(vehicle.spring_n_per_m[i]);
+    damper_ns_per_m_[c] = to_real(vehicle.damper_ns_per_m[i]);
+    static_load_n_[c] =
+        to_real((vehicle.body_mass_kg * axle * side + vehicle.unsprung_mass_kg[i]) * kGravity_mps2);
+  }
+  tyre_load_n_ = static_load_n_;
+}
 
 void RideLaw::reset() {
   rate_low_.setZero();
@@ -35,6 +54,9 @@ void RideLaw::reset() {
   strut_velocity_.setZero();
   wheel_velocity_.setZero();
   wheel_low_.setZero();
+  prev_wheel_velocity_.setZero();
+  deflection_m_.setZero();
+  tyre_load_n_ = static_load_n_;
   have_previous_ = false;
 }
 
@@ -43,7 +65,8 @@ RideDemand RideLaw::step(const Vec3& pose, const Vec3& rate, const Vec4& pressur
   // The spool over the last period: the command sent then, through the first-order lag.
   const Vec4 spool_start = spool_m_;
   spool_m_ += spool_step_ * (last_spool_cmd_m - spool_m_);
-  if (!have_previous_) {
+  const bool first = !have_previous_;
+  if (first) {
     rate_low_ = rate;
     prev_pressure_pa_ = pressure_pa;
   }
@@ -66,6 +89,18 @@ RideDemand RideLaw::step(const Vec3& pose, const Vec3& rate, const Vec4& pressur
   const Vec3 rate_scaled(rate[0], std::cos(pose[1]) * rate[1], std::cos(pose[2]) * rate[2]);
   const Vec4 body_point = w_.transpose() * rate_scaled;
   wheel_velocity_ = body_point - strut_velocity_;
+  if (first) prev_wheel_velocity_ = wheel_velocity_;
+
+  // Tyre load from the wheel's force balance m_u·z̈_u = k_s·Δ + c_s·v − A_p·P + F_t,dyn: no road
+  // height needed. Δ is v̂ integrated with a leak (its slow drift would bias the spring force).
+  deflection_m_ = deflection_keep_ * deflection_m_ + period_s_ * strut_velocity_;
+  const Vec4 wheel_accel = (wheel_velocity_ - prev_wheel_velocity_) / period_s_;
+  prev_wheel_velocity_ = wheel_velocity_;
+  const Vec4 suspension_n = spring_n_per_m_.cwiseProduct(deflection_m_) +
+                            damper_ns_per_m_.cwiseProduct(strut_velocity_) -
+                            piston_area_m2_ * pressure_pa;
+  const Vec4 tyre_now = static_load_n_ + unsprung_kg_.cwiseProduct(wheel_accel) - suspension_n;
+  tyre_load_n_ += tyre_step_ * (tyre_now - tyre_load_n_);
 
   // Skyhook above the body-follow corner: the body follows the road's low frequencies on its
   // springs (no position loop, so the travel stays the spring's), and is held still above it.
@@ -75,8 +110,17 @@ RideDemand RideLaw::step(const Vec3& pose, const Vec3& rate, const Vec4& pressur
   // Groundhook above the wheel-follow corner: the wheel's road-following motion is left alone,
   // its hop (≈ 10 Hz) is damped by pushing the wheel against its own velocity.
   wheel_low_ += wheel_step_ * (wheel_velocity_ - wheel_low_);
-  d.wheel_force_n = gains_.groundhook_ns_per_m * (wheel_velocity_ - wheel_low_) +
-                    gains_.damper_cancel_ns_per_m * strut_velocity_;
+  d.wheel_force_n = gains_.groundhook_ns_per_m * (wheel_velocity_ - wheel_low_);
+  // Lift-off guard: a corner whose tyre load falls below the threshold gets a push on the wheel
+  // in proportion to the deficit and its damper back (the damper cancel's price is wheel damping).
+  for (Eigen::Index i = 0; i < 4; ++i) {
+    const Real deficit_n = gains_.lift_guard_below * static_load_n_[i] - tyre_load_n_[i];
+    if (gains_.lift_guard_gain > Real(0) && deficit_n > Real(0)) {
+      d.wheel_force_n[i] += gains_.lift_guard_gain * deficit_n;
+    } else {
+      d.wheel_force_n[i] += gains_.damper_cancel_ns_per_m * strut_velocity_[i];
+    }
+  }
   return d;
 }
 

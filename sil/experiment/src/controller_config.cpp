@@ -99,6 +99,11 @@ std::map<std::string, Entry> registry() {
   real("ride.damper_cancel", "N*s/m", [](auto& p) { return &p.ride.damper_cancel_ns_per_m; });
   real("ride.wheel_follow", "s", [](auto& p) { return &p.ride.wheel_follow_s; });
   real("ride.load_flow_feedforward", "-", [](auto& p) { return &p.ride.load_flow_feedforward; });
+  // Lift-off guard (README "Ride control" step 6).
+  real("ride.tyre_load_filter", "s", [](auto& p) { return &p.ride.tyre_load_filter_s; });
+  real("ride.deflection_follow", "s", [](auto& p) { return &p.ride.deflection_follow_s; });
+  real("ride.lift_guard_below", "-", [](auto& p) { return &p.ride.lift_guard_below; });
+  real("ride.lift_guard_gain", "N/N", [](auto& p) { return &p.ride.lift_guard_gain; });
   return r;
 }
 

@@ -1,5 +1,7 @@
 // Ride law for real roads (control/ride_law.hpp, README "Ride control"): the strut- and
 // wheel-velocity estimate from the pressure equation, the skyhook's follow band, the groundhook.
+#include <algorithm>
+#include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -110,4 +112,80 @@ TEST_CASE("ride law groundhook pushes a rising wheel down and ignores the body's
   }
   for (int i = 0; i < 4; ++i) CHECK(d.wheel_force_n[i] > Real(0));
   CHECK(d.body_force.isZero());
+}
+
+namespace {
+
+/// A wheel under a body held still, on a sinusoidal road, with its strut's pressure equation and
+/// spool lag integrated finely (model.md §3): the true tyre load against the ride law's estimate.
+struct WheelCorner {
+  std::size_t corner = 0;
+  double wheel_m = 0.0, wheel_mps = 0.0, pressure_pa = 0.0, spool_m = 0.0;
+  double tyre_load_n = 0.0;  ///< F_static + k_u·(z_r − z_u) at the end of the last advance
+  void advance(double command_m, double t0_s, double period_s, double static_n) {
+    const auto& v = kNominalVehicle;
+    const double h = period_s / kSubsteps;
+    for (int k = 0; k < kSubsteps; ++k) {
+      const double road_m = kRoad_m * std::sin(kRoadRad_per_s * (t0_s + k * h));
+      const double strut_mps = -wheel_mps;  // body still: ż_s − ż_u = −ż_u
+      const double suspension_n =
+          v.spring_n_per_m[corner] * -wheel_m + v.damper_ns_per_m[corner] * strut_mps;
+      const double tyre_n = v.tyre_n_per_m[corner] * (road_m - wheel_m);
+      const double drop = v.supply_pressure_pa - (spool_m >= 0 ? pressure_pa : -pressure_pa);
+      const double flow = v.gamma_flow * std::copysign(std::sqrt(std::abs(drop)), drop) * spool_m;
+      const double accel =
+          (suspension_n - v.piston_area_m2 * pressure_pa + tyre_n) / v.unsprung_mass_kg[corner];
+      pressure_pa += h * (-v.beta_per_s * pressure_pa -
+                          v.alpha_n_per_m5 * v.piston_area_m2 * strut_mps + flow);
+      spool_m += h * (command_m - spool_m) / v.spool_tau_s;
+      wheel_m += h * wheel_mps;
+      wheel_mps += h * accel;
+    }
+    const double road_m = kRoad_m * std::sin(kRoadRad_per_s * (t0_s + period_s));
+    tyre_load_n = static_n + v.tyre_n_per_m[corner] * (road_m - wheel_m);
+  }
+  static constexpr double kRoad_m = 0.005;
+  static constexpr double kRoadRad_per_s = 2.0 * 3.14159265358979 * 8.0;  // near wheel hop
+};
+
+}  // namespace
+
+TEST_CASE("ride law estimates each tyre's load from the wheel's force balance") {
+  // Property: with the body still and the wheel driven by an 8 Hz road through its tyre, the
+  // estimate F_static + m_u·z̈_u − (k_s·Δ + c_s·v̂) + A_p·P (no road height used) follows the true
+  // tyre load within 5 % of its swing (the backward differences lag half a period: 2.5 % at 8 Hz).
+  RideGains g = gains_with(Real(0), Real(0));
+  g.tyre_load_filter_s = Real(0);  // the raw estimate; the filter only adds its own known lag
+  RideLaw law(g, kNominalVehicle, kPeriod_s);
+  std::array<WheelCorner, 4> corners;
+  for (std::size_t i = 0; i < 4; ++i) corners[i].corner = i;
+  // A pressure regulator toward 0 so the strut moves (a closed spool would lock it).
+  constexpr double kRegulator_m_per_pa = 2e-10;
+  Vec4 last_command = Vec4::Zero();
+  double worst_error_n = 0.0, swing_n = 0.0;
+  const int steps = 3000;
+  for (int k = 0; k < steps; ++k) {
+    Vec4 pressure;
+    for (std::size_t i = 0; i < 4; ++i) pressure[i] = Real(corners[i].pressure_pa);
+    law.step(Vec3::Zero(), Vec3::Zero(), pressure, last_command);
+    if (k >= steps / 2) {  // after the deflection integral's leak (1 s) has settled
+      for (std::size_t i = 0; i < 4; ++i) {
+        const auto c = static_cast<Eigen::Index>(i);
+        worst_error_n = std::max(worst_error_n, std::abs(static_cast<double>(law.tyre_load_n()[c]) -
+                                                         corners[i].tyre_load_n));
+        swing_n = std::max(swing_n, std::abs(corners[i].tyre_load_n -
+                                             static_cast<double>(law.static_tyre_load_n()[c])));
+      }
+    }
+    for (std::size_t i = 0; i < 4; ++i) {
+      const auto c = static_cast<Eigen::Index>(i);
+      last_command[c] = Real(-kRegulator_m_per_pa * corners[i].pressure_pa);
+      corners[i].advance(static_cast<double>(last_command[c]), k * static_cast<double>(kPeriod_s),
+                         static_cast<double>(kPeriod_s),
+                         static_cast<double>(law.static_tyre_load_n()[c]));
+    }
+  }
+  INFO("worst error " << worst_error_n << " N of a swing of " << swing_n << " N");
+  REQUIRE(swing_n > 100.0);  // the road really loads the tyre
+  CHECK(worst_error_n < 0.05 * swing_n);
 }
