@@ -18,9 +18,10 @@ struct RidePair {
   sil::RideResults product, conventional;
 };
 
-RidePair ride_pair(const std::string& scenario, double tau_s, double period_s) {
-  const sil::Experiment e = sil::make_experiment(*sil::builtin_scenario(scenario), "apid-smc",
-                                                 kRoadSeed, tau_s, period_s, {});
+RidePair ride_pair(const std::string& scenario, double tau_s, double period_s,
+                   std::uint64_t seed = kRoadSeed, const sil::ParamOverrides& overrides = {}) {
+  const sil::Experiment e = sil::make_experiment(*sil::builtin_scenario(scenario), "apid-smc", seed,
+                                                 tau_s, period_s, overrides);
   const sil::RunResult product = sil::run_in_process(sil::run_config(e));
   const sil::RunResult conventional = sil::run_in_process(sil::conventional_config(e));
   REQUIRE(product.finite);
@@ -96,4 +97,18 @@ TEST_CASE("On the road events the ride law neither hits a bump stop nor lifts a 
       }
     }
   }
+}
+
+TEST_CASE("The lift-off guard keeps a tyre on the road that the ride law alone lifts",
+          "[closed-loop]") {
+  // Property: on iso-c-20 at τ = 1/30 s, road seed 9 (a tuning seed on which the ride law without
+  // the guard lifts a tyre and the conventional car does not), the guard's tyre-load estimate and
+  // push keep every tyre on the road.
+  constexpr std::uint64_t kLiftingSeed = 9;
+  const RidePair guarded = ride_pair("iso-c-20", kSlowTau_s, 1e-3, kLiftingSeed);
+  const RidePair unguarded =
+      ride_pair("iso-c-20", kSlowTau_s, 1e-3, kLiftingSeed, {{"ride.lift_guard_gain", "0"}});
+  REQUIRE(worst(guarded.conventional.lift_off_fraction) == 0.0);
+  CHECK(worst(unguarded.product.lift_off_fraction) > 0.0);
+  CHECK(worst(guarded.product.lift_off_fraction) == 0.0);
 }

@@ -16,6 +16,7 @@ Real low_pass_step(Real time_constant_s, Real period_s) {
 RideLaw::RideLaw(const RideGains& gains, const VehicleParams& vehicle, Real period_s)
     : gains_(gains),
       w_(allocation_matrix(vehicle)),
+      w_plus_(weighted_right_inverse(w_, Vec4::Ones())),
       inertia_(to_real(vehicle.body_mass_kg), to_real(vehicle.pitch_inertia_kgm2),
                to_real(vehicle.roll_inertia_kgm2)),
       period_s_(period_s),
@@ -112,11 +113,15 @@ RideDemand RideLaw::step(const Vec3& pose, const Vec3& rate, const Vec4& pressur
   wheel_low_ += wheel_step_ * (wheel_velocity_ - wheel_low_);
   d.wheel_force_n = gains_.groundhook_ns_per_m * (wheel_velocity_ - wheel_low_);
   // Lift-off guard: a corner whose tyre load falls below the threshold gets a push on the wheel
-  // in proportion to the deficit and its damper back (the damper cancel's price is wheel damping).
+  // in proportion to the deficit, its damper back (the damper cancel's price is wheel damping)
+  // and, optionally, its share of the skyhook taken back (at the unloading that share is what
+  // pulls the wheel up: measured −2 MPa at a lift-off on iso-c-30).
+  Vec4 skyhook_share_n = Vec4::Zero();
+  if (gains_.lift_guard_drops_skyhook) skyhook_share_n = w_plus_ * d.body_force;
   for (Eigen::Index i = 0; i < 4; ++i) {
     const Real deficit_n = gains_.lift_guard_below * static_load_n_[i] - tyre_load_n_[i];
     if (gains_.lift_guard_gain > Real(0) && deficit_n > Real(0)) {
-      d.wheel_force_n[i] += gains_.lift_guard_gain * deficit_n;
+      d.wheel_force_n[i] += gains_.lift_guard_gain * deficit_n - skyhook_share_n[i];
     } else {
       d.wheel_force_n[i] += gains_.damper_cancel_ns_per_m * strut_velocity_[i];
     }

@@ -104,6 +104,7 @@ std::map<std::string, Entry> registry() {
   real("ride.deflection_follow", "s", [](auto& p) { return &p.ride.deflection_follow_s; });
   real("ride.lift_guard_below", "-", [](auto& p) { return &p.ride.lift_guard_below; });
   real("ride.lift_guard_gain", "N/N", [](auto& p) { return &p.ride.lift_guard_gain; });
+  flag("ride.lift_guard_drops_skyhook", [](auto& p) { return &p.ride.lift_guard_drops_skyhook; });
   return r;
 }
 

@@ -152,15 +152,17 @@ struct RideGains {
   // from the wheel's force balance, F_t = F_static + m_u·z̈_u − (k_s·Δ + c_s·v̂) + A_p·P, with v̂
   // the strut-velocity estimate above, Δ its leaky integral and z̈_u the difference of ż_u.
   /// Low-pass time constant of the tyre-load estimate [s] (it differences ż_u, itself from Ṗ).
-  Real tyre_load_filter_s = to_real(0.002);
+  Real tyre_load_filter_s = to_real(0.0005);
   /// The strut deflection Δ is v̂ integrated with this leak time constant [s] (no drift).
   Real deflection_follow_s = to_real(1.0);
   /// The guard acts on a corner whose estimated tyre load is below this share of its static
   /// load (0 … 1): it pushes the wheel down (actuator force up on the body) by
   /// `lift_guard_gain`·(share·F_static − F̂_t) and drops that corner's damper cancel.
-  Real lift_guard_below = to_real(0.5);
+  Real lift_guard_below = to_real(0.7);
   /// Force per newton of tyre-load deficit below the guard's threshold [N/N]; 0 = guard off.
-  Real lift_guard_gain = to_real(0.0);
+  Real lift_guard_gain = to_real(0.5);
+  /// While a corner is guarded its share of the skyhook's body force (W⁺·u) is taken back too.
+  bool lift_guard_drops_skyhook = true;
 };
 
 struct ControllerParams {

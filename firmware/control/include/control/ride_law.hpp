@@ -41,7 +41,8 @@ class RideLaw {
  private:
   RideGains gains_{};
   Mat34 w_ = Mat34::Zero();
-  Vec3 inertia_ = Vec3::Ones();  // (M, I_yy, I_xx)
+  Mat43 w_plus_ = Mat43::Zero();  ///< corner forces of a body demand, all corners healthy [N per N]
+  Vec3 inertia_ = Vec3::Ones();   // (M, I_yy, I_xx)
   Real period_s_ = Real(1e-3);
   Real piston_area_m2_ = 0;
   Real supply_pa_ = 0;
