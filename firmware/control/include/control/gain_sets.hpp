@@ -23,10 +23,13 @@ inline ControllerParams fast_spool_params(ControllerParams p) {
   p.smc.epsilon = Vec3(to_real(0.3138), to_real(0.2129), to_real(0.07614));
   p.faults.estimate_effectiveness = false;
   // Ride law (README "Ride control"): the fast spool can carry a groundhook and the load-flow
-  // feed-forward, which at τ = 1/30 s arrive too late to help.
+  // feed-forward, which at τ = 1/30 s arrive too late to help. The groundhook over a wider band
+  // (0.1 s) with most of the passive damper cancelled is the measured frontier's point at the
+  // old DTL (issue 11 item 1, road seeds 1-2: Wk 0.79 at DTL 1.03; the old set 0.84 at 1.02).
   p.ride.skyhook_per_s = Vec3::Constant(to_real(10.0));
-  p.ride.groundhook_ns_per_m = to_real(500.0);
-  p.ride.damper_cancel_ns_per_m = to_real(200.0);
+  p.ride.groundhook_ns_per_m = to_real(1000.0);
+  p.ride.wheel_follow_s = to_real(0.1);
+  p.ride.damper_cancel_ns_per_m = to_real(900.0);
   p.ride.load_flow_feedforward = to_real(1.0);
   return p;
 }
