@@ -61,20 +61,12 @@ Plant::Plant(const VehicleParams& vehicle, std::shared_ptr<const RoadSamples> ro
 }
 
 void Plant::init() {
-  // The body's weight splits between the axles by the lever arms (front b/(a+b)) and between the
-  // sides likewise (right d/(c+d)); model.md's states are deviations from this equilibrium.
   const VehicleParams& p = vehicle_;
   // The products α·A_p and α·G_b as derivative() evaluated them left to right (bit-identical).
   alpha_area_ = p.alpha_n_per_m5 * p.piston_area_m2;
   alpha_bypass_ = p.alpha_n_per_m5 * options_.bypass.conductance_m3_per_s_pa;
-  const double front = p.cg_to_rear_m / (p.cg_to_front_m + p.cg_to_rear_m);
-  const double right = p.cg_to_left_m / (p.cg_to_right_m + p.cg_to_left_m);
-  for (int i = 0; i < 4; ++i) {
-    const auto c = static_cast<std::size_t>(i);
-    const double axle = i < 2 ? front : 1.0 - front;
-    const double side = i % 2 == 0 ? right : 1.0 - right;
-    static_load_n_[i] = (p.body_mass_kg * axle * side + p.unsprung_mass_kg[c]) * kGravity_mps2;
-  }
+  // model.md's states are deviations from the static equilibrium.
+  for (int i = 0; i < 4; ++i) static_load_n_[i] = p.static_tyre_load_n(static_cast<std::size_t>(i));
   if (options_.bypass.enabled) {
     const double z = -p.alpha_n_per_m5 * options_.bypass.conductance_m3_per_s_pa * options_.step_s;
     bypass_weights_ = exponential_weights<ExponentialWeights>(z, options_.step_s);

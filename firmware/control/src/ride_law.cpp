@@ -30,20 +30,12 @@ RideLaw::RideLaw(const RideGains& gains, const VehicleParams& vehicle, Real peri
       wheel_step_(low_pass_step(gains.wheel_follow_s, period_s)),
       tyre_step_(low_pass_step(gains.tyre_load_filter_s, period_s)),
       deflection_keep_(Real(1) - low_pass_step(gains.deflection_follow_s, period_s)) {
-  // Static tyre loads: the body's weight shared front/rear by the lever arms and right/left by
-  // the track halves (the equilibrium model.md's states are deviations from), plus the wheel.
-  const double front = vehicle.cg_to_rear_m / vehicle.wheelbase_m();
-  const double right = vehicle.cg_to_left_m / (vehicle.cg_to_right_m + vehicle.cg_to_left_m);
-  constexpr double kGravity_mps2 = 9.80665;
   for (std::size_t i = 0; i < 4; ++i) {
     const auto c = static_cast<Eigen::Index>(i);
-    const double axle = i < 2 ? front : 1.0 - front;
-    const double side = i % 2 == 0 ? right : 1.0 - right;
     unsprung_kg_[c] = to_real(vehicle.unsprung_mass_kg[i]);
     spring_n_per_m_[c] = to_real(vehicle.spring_n_per_m[i]);
     damper_ns_per_m_[c] = to_real(vehicle.damper_ns_per_m[i]);
-    static_load_n_[c] =
-        to_real((vehicle.body_mass_kg * axle * side + vehicle.unsprung_mass_kg[i]) * kGravity_mps2);
+    static_load_n_[c] = to_real(vehicle.static_tyre_load_n(i));
   }
   tyre_load_n_ = static_load_n_;
 }

@@ -72,8 +72,7 @@ struct BypassOptions {
 /// The bypass state of each corner (fr, fl, rr, rl): true = open.
 using BypassState = std::array<bool, 4>;
 
-/// Standard gravity: the static tyre loads.
-inline constexpr double kGravity_mps2 = 9.80665;
+using ::sftc::kGravity_mps2;  // the static tyre loads (vehicle_params.hpp)
 
 struct PlantOptions {
   double step_s = 1e-4;      ///< RK4 step h

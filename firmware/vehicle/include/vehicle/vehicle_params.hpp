@@ -15,6 +15,9 @@ inline constexpr std::array<const char*, kCorners> kCornerNames{"fr", "fl", "rr"
 /// The spool-valve time constant of the paper's default experiment [s] (model.md §6: τ = 1/30 s).
 inline constexpr double kDefaultSpoolTau_s = 1.0 / 30.0;
 
+/// Standard gravity [m/s²]: the static tyre loads.
+inline constexpr double kGravity_mps2 = 9.80665;
+
 template <typename T>
 using PerCorner = std::array<T, kCorners>;
 
@@ -46,6 +49,16 @@ struct VehicleParams {
   /// a + b. The rear wheels see the front road delayed by the wheelbase over the forward speed,
   /// which is the road's (plant::RoadOptions::speed_mps), not the vehicle's.
   constexpr double wheelbase_m() const { return cg_to_front_m + cg_to_rear_m; }
+  /// Static tyre load of corner i [N]: the body's weight shared front/rear by the lever arms and
+  /// right/left by the track halves (the equilibrium model.md's states are deviations from), plus
+  /// the wheel's, times standard gravity. The plant and the ride law's tyre-load estimate both.
+  constexpr double static_tyre_load_n(std::size_t i) const {
+    const double front = cg_to_rear_m / (cg_to_front_m + cg_to_rear_m);
+    const double right = cg_to_left_m / (cg_to_right_m + cg_to_left_m);
+    const double axle = i < 2 ? front : 1.0 - front;
+    const double side = i % 2 == 0 ? right : 1.0 - right;
+    return (body_mass_kg * axle * side + unsprung_mass_kg[i]) * kGravity_mps2;
+  }
 };
 
 /// model.md §6 (sources S1, S2, S4, S5). c = d = 1.5 m follows S1 (flagged there as a wide track).
