@@ -40,6 +40,8 @@ sil::RunConfig config(const std::string& scenario, const std::string& controller
   sil::RunConfig cfg;
   cfg.scenario = *sil::builtin_scenario(scenario);
   cfg.scenario.uncertain = std::getenv("FDI_NOMINAL") == nullptr;  // seeded uncertain vehicle
+  // FDI_NO_BUMP_STOP: the plant without its bump stops (diagnosis: an unmodelled strut force).
+  if (std::getenv("FDI_NO_BUMP_STOP") != nullptr) cfg.scenario.plant.bump_stop.enabled = false;
   cfg.controller = *sil::controller_variant(controller, kTau_s);
   cfg.controller.faults.source = source;
   if (const char* v = std::getenv("FDI_FILTER_HZ"))
@@ -79,6 +81,33 @@ sil::RunConfig config(const std::string& scenario, const std::string& controller
   // FDI_ORACLE: the controller's model is the drawn vehicle (diagnosis: mismatch or physics?).
   if (std::getenv("FDI_ORACLE") != nullptr && controller != "passive")
     cfg.controller.vehicle = sil::true_vehicle(cfg.scenario, seed, kTau_s);
+  // FDI_ORACLE_ONLY=body|strut|actuator|flow|tau: only that group of parameters is the drawn one.
+  if (const char* g = std::getenv("FDI_ORACLE_ONLY"); g != nullptr && controller != "passive") {
+    const VehicleParams t = sil::true_vehicle(cfg.scenario, seed, kTau_s);
+    VehicleParams& v = cfg.controller.vehicle;
+    const std::string group = g;
+    if (group == "body") {
+      v.body_mass_kg = t.body_mass_kg;
+      v.roll_inertia_kgm2 = t.roll_inertia_kgm2;
+      v.pitch_inertia_kgm2 = t.pitch_inertia_kgm2;
+      v.cg_to_front_m = t.cg_to_front_m;
+      v.cg_to_rear_m = t.cg_to_rear_m;
+      v.cg_to_right_m = t.cg_to_right_m;
+      v.cg_to_left_m = t.cg_to_left_m;
+    } else if (group == "strut") {
+      v.spring_n_per_m = t.spring_n_per_m;
+      v.damper_ns_per_m = t.damper_ns_per_m;
+    } else if (group == "actuator") {
+      v.piston_area_m2 = t.piston_area_m2;
+      v.alpha_n_per_m5 = t.alpha_n_per_m5;
+      v.beta_per_s = t.beta_per_s;
+    } else if (group == "flow") {
+      v.supply_pressure_pa = t.supply_pressure_pa;
+      v.gamma_flow = t.gamma_flow;
+    } else if (group == "tau") {
+      v.spool_tau_s = t.spool_tau_s;
+    }
+  }
   return cfg;
 }
 
@@ -107,15 +136,21 @@ bool wrong_corner_flagged(const sil::Trace& tr, double record_s) {
 }
 
 int latency(std::uint64_t first, std::uint64_t last, fw::EffectivenessSource source) {
-  std::printf("scenario corner runs detected median_ms p95_ms worst_ms wrong_corner_runs\n");
+  // The last two columns count from when the road reaches the corner's axle (the rear one a
+  // wheelbase later): before that a corner dead from t = 0 has nothing to do and shows nothing.
+  std::printf(
+      "scenario corner runs detected median_ms p95_ms worst_ms wrong_corner_runs "
+      "median_from_axle_ms worst_from_axle_ms\n");
   for (const std::string sc :
        {"fault-fr", "fault-fl", "fault-rr", "fault-rl", "synchronous-faults"}) {
-    std::array<std::vector<double>, 4> lat;
+    std::array<std::vector<double>, 4> lat, lat_axle;
     std::array<int, 4> runs{}, missed{};
     int wrong = 0;
     for (std::uint64_t s = first; s <= last; ++s) {
       const sil::RunConfig cfg = config(sc, "apid-smc", s, source);
       const sil::RunResult run = sil::run_in_process(cfg);
+      const double rear_arrival_s =
+          sil::true_vehicle(cfg.scenario, s, kTau_s).wheelbase_m() / cfg.scenario.road.speed_mps;
       if (wrong_corner_flagged(run.trace, cfg.record_period_s)) ++wrong;
       for (std::size_t c = 0; c < 4; ++c) {
         double t_fault = -1, t_detect = -1, t_onset = -1;
@@ -133,13 +168,18 @@ int latency(std::uint64_t first, std::uint64_t last, fw::EffectivenessSource sou
           continue;
         }
         lat[c].push_back(1e3 * (t_detect - t_fault));
+        const double t_axle = c < 2 ? 0.0 : rear_arrival_s;
+        lat_axle[c].push_back(1e3 * (t_detect - std::max(t_fault, t_axle)));
       }
     }
     for (std::size_t c = 0; c < 4; ++c) {
       if (runs[c] == 0) continue;
-      std::printf("%s %s %d %d %.0f %.0f %.0f %d\n", sc.c_str(), kCornerNames[c], runs[c],
-                  runs[c] - missed[c], percentile(lat[c], 0.5), percentile(lat[c], 0.95),
-                  lat[c].empty() ? 0.0 : *std::max_element(lat[c].begin(), lat[c].end()), wrong);
+      std::printf(
+          "%s %s %d %d %.0f %.0f %.0f %d %.0f %.0f\n", sc.c_str(), kCornerNames[c], runs[c],
+          runs[c] - missed[c], percentile(lat[c], 0.5), percentile(lat[c], 0.95),
+          lat[c].empty() ? 0.0 : *std::max_element(lat[c].begin(), lat[c].end()), wrong,
+          percentile(lat_axle[c], 0.5),
+          lat_axle[c].empty() ? 0.0 : *std::max_element(lat_axle[c].begin(), lat_axle[c].end()));
     }
     std::fflush(stdout);
   }

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <limits>
 
 #include "control/allocation.hpp"
 
@@ -29,6 +30,7 @@ ActuatorModelFdi::ActuatorModelFdi(const FaultHandling& cfg, const VehicleParams
                   to_real(vehicle.roll_inertia_kgm2));
   w_ = allocation_matrix(vehicle);
   prior_weight_ = cfg.model_prior_weight;
+  motion_weight_ = cfg.model_motion_weight;
 }
 
 void ActuatorModelFdi::reset() {
@@ -71,14 +73,25 @@ const Vec4& ActuatorModelFdi::update(const FdiInputs& in) {
   const Vec4 sfvp = -strut_stiffness_inv_ * (ddp + beta_per_s_ * pressure_.sf);
   const Vec4 known_force_rate = area_m2_ * pressure_.sf - spring_n_per_m_.cwiseProduct(fvp) -
                                 damper_ns_per_m_.cwiseProduct(sfvp);
-  const Vec3 z = ddr - (w_ * known_force_rate).cwiseQuotient(inertia_);
+  const Vec3 known = (w_ * known_force_rate).cwiseQuotient(inertia_);
+  const Vec3 z = ddr - known;
   const Vec4 psi =
       spring_n_per_m_.cwiseProduct(v_cmd_.f) + damper_ns_per_m_.cwiseProduct(v_cmd_.sf);
   Mat34 h = -w_ * psi.asDiagonal();
   for (Eigen::Index r = 0; r < 3; ++r) h.row(r) /= inertia_[r];
   // Exponentially weighted means (not sums), so the prior weight is in the units of H².
-  const Real keep = forget_;
-  const Real take = Real(1) - forget_;
+  Real keep = forget_;
+  Real take = Real(1) - forget_;
+  if (motion_weight_ > Real(0)) {
+    // Trust in this period's equation: the commanded flow's effect on the body against what the
+    // measured pressures and strut motion explain, whose error is a share of its size (±20 % on
+    // the vehicle). A period in which the road drives the struts far harder than the spools do
+    // holds the estimate instead of moving it.
+    const Real evidence = (h * Vec4::Ones()).squaredNorm();
+    const Real doubt = motion_weight_ * motion_weight_ * known.squaredNorm();
+    take *= evidence / (evidence + doubt + std::numeric_limits<Real>::min());
+    keep = Real(1) - take;
+  }
   info_ = keep * info_ + take * (h.transpose() * h);
   moment_ = keep * moment_ + take * (h.transpose() * z);
   Eigen::Matrix<Real, 4, 4> a = info_;

@@ -1,6 +1,7 @@
 // ρ from the actuator model against the body's response (control/actuator_model_fdi.hpp).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "control/actuator_model_fdi.hpp"
@@ -23,11 +24,18 @@ constexpr double kSpoolAmp_m = 4e-4;  // commands of a few tenths of a millimetr
 // Separate frequencies per corner, within the spool's bandwidth (1/τ = 30 rad/s).
 constexpr double kSpoolHz[4] = {0.7, 1.3, 1.9, 2.9};
 
-/// Body on four struts over a rigid road (wheels fixed): strut velocity = body corner velocity.
-/// The model's own equations with ρ applied to the spool, integrated in double precision; every
-/// period's FdiInputs go to `update`, whose last result is returned.
-template <typename Update>
-Vec4 run_body(const Vec4& rho, Update update) {
+/// No road motion: the wheels are fixed.
+Eigen::Vector4d still_road(double /*t_s*/) {
+  return Eigen::Vector4d::Zero();
+}
+
+/// Body on four struts whose lower ends move at `road_mps(t)` (wheels that follow the road):
+/// strut velocity = body corner velocity − road velocity. The model's own equations with ρ
+/// applied to the spool, integrated in double precision; every period's FdiInputs go to `update`,
+/// whose last result is returned.
+template <typename Update, typename Road = decltype(&still_road)>
+Vec4 run_body(const Vec4& rho, Update update, Road road_mps = &still_road,
+              double spool_amp_m = kSpoolAmp_m) {
   const auto& p = kNominalVehicle;
   // Evaluated here: `auto` would keep a lazy cast of a temporary that dies at the semicolon.
   const Eigen::Matrix<double, 3, 4> w = sftc::fw::allocation_matrix(p).cast<double>();
@@ -35,14 +43,17 @@ Vec4 run_body(const Vec4& rho, Update update) {
   Eigen::Vector3d pose = Eigen::Vector3d::Zero(), rate = Eigen::Vector3d::Zero();
   Eigen::Vector4d pressure = Eigen::Vector4d::Zero(), spool = Eigen::Vector4d::Zero();
   const double h = static_cast<double>(kPeriod_s) / kSubsteps;
+  Eigen::Vector4d road_m = Eigen::Vector4d::Zero();
   Vec4 out = Vec4::Ones();
   for (int k = 0; k * static_cast<double>(kPeriod_s) < kRun_s; ++k) {
     const double t = k * static_cast<double>(kPeriod_s);
     Eigen::Vector4d cmd;
-    for (int c = 0; c < 4; ++c) cmd[c] = kSpoolAmp_m * std::sin(2 * M_PI * kSpoolHz[c] * t);
+    for (int c = 0; c < 4; ++c) cmd[c] = spool_amp_m * std::sin(2 * M_PI * kSpoolHz[c] * t);
     for (int n = 0; n < kSubsteps; ++n) {
-      const Eigen::Vector4d zs = w.transpose() * pose;  // small angles
-      const Eigen::Vector4d vs = w.transpose() * rate;
+      const Eigen::Vector4d v_road = road_mps(t + n * h);
+      road_m += h * v_road;
+      const Eigen::Vector4d zs = w.transpose() * pose - road_m;  // small angles
+      const Eigen::Vector4d vs = w.transpose() * rate - v_road;
       Eigen::Vector4d force;
       for (int c = 0; c < 4; ++c) {
         const auto i = static_cast<std::size_t>(c);
@@ -137,4 +148,46 @@ TEST_CASE("Model estimate lowers a corner's effectiveness only while that corner
     for (int c = 0; c < 4; ++c)
       if (c != kDead) CHECK(rho_hat[c] == Real(1));
   }
+}
+
+// Property: on a healthy car whose estimator has the wrong actuator (the ±20 % of an uncertain
+// vehicle: the piston area, oil stiffness and valve gain off by 20 %), a rough road that drives
+// the struts far harder than the spools do leaves every corner's estimate above the level that
+// declares it weak, with the feasibility weighting; without it the same run drives a corner down.
+TEST_CASE(
+    "Actuator-model estimate stays healthy while the road moves the struts harder than the spools",
+    "[effectiveness]") {
+  constexpr double kWeakEstimate = 0.3;  // ρ̂ = 0.5 with the default map (0.15 .. 0.45)
+  constexpr double kRoadAmp_mps = 0.3;   // strut speeds of a rough road at the wheel-hop band
+  constexpr double kRoadHz[4] = {9.1, 10.3, 11.7, 8.3};
+  constexpr double kCommandAmp_m = 1e-3;
+  sftc::VehicleParams wrong = kNominalVehicle;
+  wrong.piston_area_m2 *= 1.2;
+  wrong.alpha_n_per_m5 *= 0.8;
+  wrong.gamma_flow *= 1.2;
+  const auto road = [&](double t_s) {
+    Eigen::Vector4d v;
+    for (int c = 0; c < 4; ++c) v[c] = kRoadAmp_mps * std::sin(2 * M_PI * kRoadHz[c] * t_s + c);
+    return v;
+  };
+  const auto lowest_estimate = [&](const FaultHandling& cfg) {
+    ActuatorModelFdi fdi(cfg, wrong, kPeriod_s);
+    double lowest = 1;
+    run_body(
+        Vec4::Ones(),
+        [&](const FdiInputs& in) {
+          const Vec4& rho = fdi.update(in);
+          lowest = std::min(lowest, static_cast<double>(rho.minCoeff()));
+          return rho;
+        },
+        road, kCommandAmp_m);
+    return lowest;
+  };
+  FaultHandling unweighted;
+  unweighted.model_motion_weight = Real(0);
+  const double weighted_min = lowest_estimate(FaultHandling{});
+  const double unweighted_min = lowest_estimate(unweighted);
+  INFO("lowest estimate: weighted " << weighted_min << ", unweighted " << unweighted_min);
+  CHECK(weighted_min >= kWeakEstimate);
+  CHECK(unweighted_min < kWeakEstimate);  // the run is hard: the weighting is what holds it
 }

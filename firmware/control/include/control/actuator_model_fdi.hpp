@@ -66,6 +66,8 @@ class ActuatorModelFdi {
   Mat34 w_ = Mat34::Zero();  ///< rows heave, pitch, roll over (M, I_yy, I_xx)
   Vec3 inertia_ = Vec3::Ones();
   Real prior_weight_ = Real(0);
+  Real motion_weight_ =
+      Real(0);  ///< κ of the per-period trust (FaultHandling::model_motion_weight)
 
   Vec4 spool_m_ = Vec4::Zero();  ///< x̂_v
   Vec4 v_cmd_mps_ = Vec4::Zero();

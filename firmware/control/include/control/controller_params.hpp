@@ -89,7 +89,7 @@ struct FaultHandling {
   /// Actuator-model FDI: bandwidth of the filter ω²/(s+ω)² on every signal [Hz], memory of the
   /// exponentially weighted least squares [s], weight of the prior ρ = 1 [units of H², 1/s²].
   Real model_filter_hz = to_real(4.0);
-  Real model_memory_s = to_real(0.1);
+  Real model_memory_s = to_real(0.2);
   Real model_prior_weight = to_real(2.0);
   /// The model's least-squares ρ maps to ρ̂ = 1 at or above `model_healthy`, 0 at or below
   /// `model_dead`, linear between: ρ̂ crosses 0.5 at an estimate of 0.3, because ±20 % on the
@@ -103,6 +103,11 @@ struct FaultHandling {
   /// 0 disables the gate.
   Real model_gate_mpa = to_real(3.5);
   Real model_gate_filter_s = to_real(0.02);
+  /// Feasibility weighting of the model's evidence (issue 11, FDI): each period enters the least
+  /// squares with the trust e/(e + κ²k), e = |H·1|² the body response the commanded flow makes,
+  /// k = |the response the measured pressures and strut motion explain|², whose error is a share
+  /// κ of its size on an uncertain vehicle; 0 disables (every period counts fully).
+  Real model_motion_weight = to_real(5.0);
   Real residual_filter_s = to_real(0.3);
   Real residual_healthy_mpa = to_real(2.0);  ///< ē at or below this → ρ̂ = 1
   Real residual_dead_mpa = to_real(2.5);     ///< ē at or above this → ρ̂ = 0
