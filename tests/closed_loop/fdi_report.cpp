@@ -4,9 +4,12 @@
 //   sftc_fdi_report latency      FIRST LAST [source]  per fault scenario: ρ crosses 0.5 → ρ̂ < 0.5
 //   sftc_fdi_report false-alarms FIRST LAST [source]  fault-free uncertain vehicles × every road
 //   sftc_fdi_report robustness   FIRST LAST [source]  nominal and dead-corner goals vs passive
-// source: both (default, the product), model, residual (the estimator before issue 11).
+// source: both (this tool's default), model, residual (the product's default, faults.source).
 // Tools: tools/fdi-report.sh runs all three on the report seeds. FDI_GATE_MPA / FDI_GATE_S set
-// faults.model_gate / model_gate_filter (the per-corner consistency gate of the model source).
+// faults.model_gate / model_gate_filter (the per-corner consistency gate of the model source);
+// FDI_SET=faults.model_motion_weight=0 with FDI_MEMORY_S=0.1 is the model before its feasibility
+// weighting. Diagnosis: FDI_ORACLE / FDI_ORACLE_ONLY (the drawn vehicle, or one group of it, as
+// the controller's model), FDI_NO_BUMP_STOP (the plant without its bump stops).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
