@@ -1,5 +1,6 @@
 #include "control/ride_law.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "control/allocation.hpp"
@@ -108,15 +109,19 @@ RideDemand RideLaw::step(const Vec3& pose, const Vec3& rate, const Vec4& pressur
   // in proportion to the deficit, its damper back (the damper cancel's price is wheel damping)
   // and, optionally, its share of the skyhook taken back (at the unloading that share is what
   // pulls the wheel up: measured −2 MPa at a lift-off on iso-c-30).
+  // The hand-over is a ramp across the band, not a switch: the law stays continuous.
   Vec4 skyhook_share_n = Vec4::Zero();
   if (gains_.lift_guard_drops_skyhook) skyhook_share_n = w_plus_ * d.body_force;
+  const bool guard = gains_.lift_guard_gain > Real(0);
   for (Eigen::Index i = 0; i < 4; ++i) {
-    const Real deficit_n = gains_.lift_guard_below * static_load_n_[i] - tyre_load_n_[i];
-    if (gains_.lift_guard_gain > Real(0) && deficit_n > Real(0)) {
-      d.wheel_force_n[i] += gains_.lift_guard_gain * deficit_n - skyhook_share_n[i];
-    } else {
-      d.wheel_force_n[i] += gains_.damper_cancel_ns_per_m * strut_velocity_[i];
-    }
+    const Real deficit_n =
+        std::max(gains_.lift_guard_below * static_load_n_[i] - tyre_load_n_[i], Real(0));
+    const Real band_n = gains_.lift_guard_band * static_load_n_[i];
+    Real engaged = Real(0);  // 0 … 1 across the band (a zero band: the switch at the threshold)
+    if (guard && deficit_n > Real(0)) engaged = deficit_n >= band_n ? Real(1) : deficit_n / band_n;
+    const Real push_n = guard ? gains_.lift_guard_gain * deficit_n : Real(0);
+    d.wheel_force_n[i] += push_n - engaged * skyhook_share_n[i] +
+                          (Real(1) - engaged) * gains_.damper_cancel_ns_per_m * strut_velocity_[i];
   }
   return d;
 }

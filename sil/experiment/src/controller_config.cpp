@@ -106,6 +106,7 @@ std::map<std::string, Entry> registry() {
   real("ride.lift_guard_below", "-", [](auto& p) { return &p.ride.lift_guard_below; });
   real("ride.lift_guard_gain", "N/N", [](auto& p) { return &p.ride.lift_guard_gain; });
   flag("ride.lift_guard_drops_skyhook", [](auto& p) { return &p.ride.lift_guard_drops_skyhook; });
+  real("ride.lift_guard_band", "-", [](auto& p) { return &p.ride.lift_guard_band; });
   return r;
 }
 

@@ -168,6 +168,10 @@ struct RideGains {
   Real lift_guard_gain = to_real(0.5);
   /// While a corner is guarded its share of the skyhook's body force (W⁺·u) is taken back too.
   bool lift_guard_drops_skyhook = true;
+  /// The damper cancel and the skyhook share are handed over across this band of the deficit, a
+  /// share of the static load (0 at the threshold, whole at `lift_guard_below` − band): a law
+  /// without a step, so a rounding difference cannot switch it (the SSE and scalar builds).
+  Real lift_guard_band = to_real(0.1);
 };
 
 struct ControllerParams {
