@@ -5,8 +5,10 @@
 //   sftc_fdi_report false-alarms FIRST LAST [source]  fault-free uncertain vehicles × every road
 //   sftc_fdi_report robustness   FIRST LAST [source]  nominal and dead-corner goals vs passive
 // source: both (default, the product), model, residual (the estimator before issue 11).
-// Tools: tools/fdi-report.sh runs all three on the report seeds. FDI_GATE_MPA / FDI_GATE_S set
-// faults.model_gate / model_gate_filter (the per-corner consistency gate of the model source).
+// FDI_BYPASS=1 runs the controlled car with the bypass valves (`vehicles fault-rl ...` per
+// vehicle). Tools: tools/fdi-report.sh runs all three on the report seeds. FDI_GATE_MPA /
+// FDI_GATE_S set faults.model_gate / model_gate_filter (the per-corner consistency gate of the
+// model source).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -74,6 +76,12 @@ sil::RunConfig config(const std::string& scenario, const std::string& controller
         std::exit(2);
       }
     }
+  }
+  // FDI_BYPASS: the controlled runs on a car with the bypass valves (plant.bypass), the ECU opening
+  // a dead corner's bypass; the passive reference stays the locked car (as sftc_dead_corner_sweep).
+  if (std::getenv("FDI_BYPASS") != nullptr && controller != "passive") {
+    cfg.scenario.plant.bypass.enabled = true;
+    cfg.controller.faults.bypass_dead_corner = true;
   }
   cfg.seed = seed;
   // FDI_ORACLE: the controller's model is the drawn vehicle (diagnosis: mismatch or physics?).
@@ -231,7 +239,8 @@ int vehicles(const std::string& sc, std::uint64_t first, std::uint64_t last,
   VehicleParams n = kNominalVehicle;
   n.spool_tau_s = kTau_s;
   std::printf(
-      "seed pass heave pitch roll acc_z acc_theta acc_phi saturated | M Ixx Iyy a b c d mu0..3 "
+      "seed pass heave pitch roll acc_z acc_theta acc_phi saturated weak_corners | M Ixx Iyy a b c "
+      "d mu0..3 "
       "ks0..3 cs0..3 "
       "Ap Ps alpha beta gamma tau (ratio to nominal)\n");
   for (std::uint64_t s = first; s <= last; ++s) {
@@ -258,10 +267,17 @@ int vehicles(const std::string& sc, std::uint64_t first, std::uint64_t last,
       const double limit = dead ? (a == 0 ? 0.5 : 1.0) : (a < 3 ? 0.2 : 0.5);
       if (!(r[a] <= limit)) ok = false;
     }
+    // The corners ρ̂ ever declared weak (< 0.5; with FDI_BYPASS, the bypasses opened), as fr fl rr
+    // rl.
+    std::string weak = "----";
+    for (const auto& row : run.trace)
+      for (std::size_t c = 0; c < 4; ++c)
+        if (row.rho_hat[c] < kWeak) weak[c] = 'x';
     const VehicleParams v = sil::true_vehicle(cfg.scenario, s, kTau_s);
-    std::printf("%llu %d %.3f %.3f %.3f %.3f %.3f %.3f %.3f |", static_cast<unsigned long long>(s),
-                ok ? 1 : 0, r[0], r[1], r[2], r[3], r[4], r[5],
-                static_cast<double>(saturated) / static_cast<double>(run.trace.size()));
+    std::printf("%llu %d %.3f %.3f %.3f %.3f %.3f %.3f %.3f %s |",
+                static_cast<unsigned long long>(s), ok ? 1 : 0, r[0], r[1], r[2], r[3], r[4], r[5],
+                static_cast<double>(saturated) / static_cast<double>(run.trace.size()),
+                weak.c_str());
     for (const double x :
          {v.body_mass_kg / n.body_mass_kg, v.roll_inertia_kgm2 / n.roll_inertia_kgm2,
           v.pitch_inertia_kgm2 / n.pitch_inertia_kgm2, v.cg_to_front_m / n.cg_to_front_m,

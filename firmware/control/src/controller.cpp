@@ -39,6 +39,7 @@ void Controller::reset() {
   ride_.reset();
   effectiveness_.reset();
   dead_corner_ref_.reset();
+  weak_for_s_ = PerCorner<Real>{};
   for (std::size_t i = 0; i < kCorners; ++i) {
     apid_[i].reset();
     ref_rate_[i].reset();
@@ -151,9 +152,15 @@ const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_u
     out_.effectiveness = effectiveness_.update(ref_mpa - meas_mpa, fdi, dt);
   }
   if (params_.faults.bypass_dead_corner) {
+    // The latches are read before this step's: corners falling together are each a first bypass.
+    const bool some_open =
+        std::any_of(out_.bypass_open.begin(), out_.bypass_open.end(), [](bool b) { return b; });
     for (std::size_t i = 0; i < kCorners; ++i) {
-      const bool dead =
+      const bool weak =
           out_.effectiveness[static_cast<Eigen::Index>(i)] < params_.faults.bypass_below;
+      weak_for_s_[i] = weak ? weak_for_s_[i] + dt : Real(0);
+      // With a bypass open, the others must stay weak past its switching transient (README).
+      const bool dead = weak && (!some_open || weak_for_s_[i] >= params_.faults.bypass_confirm_s);
       out_.bypass_open[i] = out_.bypass_open[i] || dead;
     }
   }

@@ -80,6 +80,7 @@ std::map<std::string, Entry> registry() {
   flag("faults.schedule_smc_gains", [](auto& p) { return &p.faults.schedule_smc_gains; });
   flag("faults.bypass_dead_corner", [](auto& p) { return &p.faults.bypass_dead_corner; });
   real("faults.bypass_below", "-", [](auto& p) { return &p.faults.bypass_below; });
+  real("faults.bypass_confirm", "s", [](auto& p) { return &p.faults.bypass_confirm_s; });
   real("faults.follow_stiffness", "-", [](auto& p) { return &p.faults.follow_stiffness; });
   real("faults.follow_filter", "s", [](auto& p) { return &p.faults.follow_filter_s; });
   real("faults.recovery_rate", "1/s", [](auto& p) { return &p.faults.recovery_rate_per_s; });

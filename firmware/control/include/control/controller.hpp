@@ -69,6 +69,8 @@ class Controller {
   PerCorner<RateEstimator> meas_rate_{};
   EffectivenessEstimator effectiveness_;
   DeadCornerReference dead_corner_ref_;
+  /// How long each corner's ρ̂ has stayed below faults.bypass_below [s] (the bypass confirmation).
+  PerCorner<Real> weak_for_s_{};
   ControlOutput out_{};
 };
 

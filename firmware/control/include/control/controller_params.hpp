@@ -126,6 +126,14 @@ struct FaultHandling {
   /// does not follow it (the follow reference is for a rigid corner).
   bool bypass_dead_corner = false;
   Real bypass_below = to_real(0.5);
+  /// Issue 11 robustness (README "Robustness on unseen vehicles"): while some bypass is already
+  /// open, a further corner is declared dead only after its ρ̂ has stayed below `bypass_below` this
+  /// long [s]. Opening a bypass steps the car from a locked to a conventional corner; while the
+  /// body settles, the healthy corners lose tracking (their residual rises for up to ≈ 0.4 s,
+  /// measured on tuning vehicles 1–100), which the residual cannot tell from a fault, and a latched
+  /// bypass on a healthy corner leaves two actuators for three body axes. The first bypass is not
+  /// delayed.
+  Real bypass_confirm_s = to_real(0.5);
 };
 
 /// Ride law for real roads (README "Ride control"), in place of the chassis SMC when enabled: the
