@@ -10,7 +10,8 @@ add_executable(sftc_control_tests
   control/test_effectiveness_estimator.cpp
   control/test_actuator_model_fdi.cpp
   control/test_controller_guards.cpp
-  control/test_ride_law.cpp)
+  control/test_ride_law.cpp
+  control/test_bypass_latch.cpp)
 target_link_libraries(sftc_control_tests PRIVATE sftc_control sftc_catch_main sftc_warnings)
 catch_discover_tests(sftc_control_tests)
 

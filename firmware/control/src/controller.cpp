@@ -39,7 +39,7 @@ void Controller::reset() {
   ride_.reset();
   effectiveness_.reset();
   dead_corner_ref_.reset();
-  weak_for_s_ = PerCorner<Real>{};
+  bypass_ = BypassLatch{};
   for (std::size_t i = 0; i < kCorners; ++i) {
     apid_[i].reset();
     ref_rate_[i].reset();
@@ -101,11 +101,12 @@ const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_u
   if (params_.guards.reject_non_finite && !all_finite(y)) {
     // A corrupt sample cannot be trusted for one period or for the loop memories built from it;
     // a corner declared dead stays so (the bypass latch is not a loop memory).
-    const std::array<bool, kCorners> bypass = out_.bypass_open;
+    const BypassLatch bypass = bypass_;
     reset();
+    bypass_ = bypass;
     out_.time_us = now_us;
     out_.flags = kInputRejected;
-    out_.bypass_open = bypass;
+    out_.bypass_open = bypass_.open();
     return out_;
   }
   const Real dt = params_.period_s;
@@ -152,17 +153,7 @@ const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_u
     out_.effectiveness = effectiveness_.update(ref_mpa - meas_mpa, fdi, dt);
   }
   if (params_.faults.bypass_dead_corner) {
-    // The latches are read before this step's: corners falling together are each a first bypass.
-    const bool some_open =
-        std::any_of(out_.bypass_open.begin(), out_.bypass_open.end(), [](bool b) { return b; });
-    for (std::size_t i = 0; i < kCorners; ++i) {
-      const bool weak =
-          out_.effectiveness[static_cast<Eigen::Index>(i)] < params_.faults.bypass_below;
-      weak_for_s_[i] = weak ? weak_for_s_[i] + dt : Real(0);
-      // With a bypass open, the others must stay weak past its switching transient (README).
-      const bool dead = weak && (!some_open || weak_for_s_[i] >= params_.faults.bypass_confirm_s);
-      out_.bypass_open[i] = out_.bypass_open[i] || dead;
-    }
+    out_.bypass_open = bypass_.update(out_.effectiveness, params_.faults, dt);
   }
   if (params_.guards.reject_non_finite &&
       !(out_.spool_cmd_m.allFinite() && out_.pressure_ref_pa.allFinite())) {

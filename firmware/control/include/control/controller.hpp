@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "control/adaptive_pid.hpp"
+#include "control/bypass_latch.hpp"
 #include "control/chassis_smc.hpp"
 #include "control/controller_params.hpp"
 #include "control/dead_corner_reference.hpp"
@@ -69,8 +70,7 @@ class Controller {
   PerCorner<RateEstimator> meas_rate_{};
   EffectivenessEstimator effectiveness_;
   DeadCornerReference dead_corner_ref_;
-  /// How long each corner's ρ̂ has stayed below faults.bypass_below [s] (the bypass confirmation).
-  PerCorner<Real> weak_for_s_{};
+  BypassLatch bypass_{};  ///< the corners declared dead (faults.bypass_dead_corner)
   ControlOutput out_{};
 };
 
