@@ -239,9 +239,8 @@ int vehicles(const std::string& sc, std::uint64_t first, std::uint64_t last,
   VehicleParams n = kNominalVehicle;
   n.spool_tau_s = kTau_s;
   std::printf(
-      "seed pass heave pitch roll acc_z acc_theta acc_phi saturated weak_corners | M Ixx Iyy a b c "
-      "d mu0..3 "
-      "ks0..3 cs0..3 "
+      "seed pass heave pitch roll acc_z acc_theta acc_phi saturated weak_corners | "
+      "M Ixx Iyy a b c d mu0..3 ks0..3 cs0..3 "
       "Ap Ps alpha beta gamma tau (ratio to nominal)\n");
   for (std::uint64_t s = first; s <= last; ++s) {
     const sil::RunConfig cfg = config(sc, "apid-smc", s, source);
@@ -267,8 +266,7 @@ int vehicles(const std::string& sc, std::uint64_t first, std::uint64_t last,
       const double limit = dead ? (a == 0 ? 0.5 : 1.0) : (a < 3 ? 0.2 : 0.5);
       if (!(r[a] <= limit)) ok = false;
     }
-    // The corners ρ̂ ever declared weak (< 0.5; with FDI_BYPASS, the bypasses opened), as fr fl rr
-    // rl.
+    // The corners (fr fl rr rl) ρ̂ ever declared weak, < 0.5: with FDI_BYPASS, the bypasses opened.
     std::string weak = "----";
     for (const auto& row : run.trace)
       for (std::size_t c = 0; c < 4; ++c)
