@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "control/adaptive_pid.hpp"
+#include "control/bypass_latch.hpp"
 #include "control/chassis_smc.hpp"
 #include "control/controller_params.hpp"
 #include "control/dead_corner_reference.hpp"
@@ -69,6 +70,7 @@ class Controller {
   PerCorner<RateEstimator> meas_rate_{};
   EffectivenessEstimator effectiveness_;
   DeadCornerReference dead_corner_ref_;
+  BypassLatch bypass_{};  ///< the corners declared dead (faults.bypass_dead_corner)
   ControlOutput out_{};
 };
 
