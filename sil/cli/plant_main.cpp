@@ -179,16 +179,6 @@ int run(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   sil::signal_ready(ready_fd);
-  // Lockstep: the road is sampled while the ECU and the proxy start, off the period's round trip.
-  std::shared_ptr<const plant::RoadSamples> road_samples;
-  if (mode != "realtime") {
-    try {
-      road_samples = sil::sample_road(sil::run_config(e));
-    } catch (const std::invalid_argument& err) {
-      std::cerr << "sftc-plant: " << err.what() << "\n";
-      return 2;
-    }
-  }
   if (!sil::wait_for_go(go_fd, kGoTimeout_ms, &g_stop)) {
     std::cerr << "sftc-plant: no go from the harness (it is gone, or a signal came)\n";
     return kExitStopped;
@@ -246,7 +236,6 @@ int run(int argc, char** argv) {
       result = sil::run_plant_realtime(sil::run_config(e), *port, {}, g_stop, rt);
     } else {
       sil::RunConfig config = sil::run_config(e);
-      config.road_samples = road_samples;
       config.on_row = [&](const sil::TraceRow& row) { streamed->add(row); };
       result = sil::run_loop(config, std::ref(link));
     }
