@@ -67,16 +67,14 @@ int run_command(const RunOptions& o) {
   // A road scenario's ride criteria are also given as ratios to the conventional car.
   const bool road = is_road_scenario(e.scenario);
   const bool binary = o.trace_format == "binary";
-  // In process, the run and its references drive one vehicle over one road: its heights are
-  // evaluated once for all (a third of a paper-road run's CPU), before they start.
-  std::shared_ptr<const plant::RoadSamples> road_samples;
-  const auto streamed = [&road_samples](RunConfig c) {
+  // The run and its references evaluate the road each on its own thread: sampling it first
+  // (RoadSamples, as a campaign cell does) saves CPU but puts the sampling and its fresh pages on
+  // the run's critical path (measured slower in wall time here).
+  const auto streamed = [](RunConfig c) {
     c.on_row = [](const TraceRow&) {};
-    c.road_samples = road_samples;
     return c;
   };
   try {
-    if (!o.bus || *o.bus == "inproc") road_samples = sample_road(run_config(e));
     auto passive_f =
         std::async(std::launch::async, [&] { return run_in_process(streamed(passive_config(e))); });
     auto conventional_f = std::async(road ? std::launch::async : std::launch::deferred, [&] {
@@ -113,7 +111,6 @@ int run_command(const RunOptions& o) {
       std::filesystem::create_directories(out_dir);
       trace_writer.emplace(out_dir + (binary ? "/trace.bin" : "/trace.csv"), binary);
       RunConfig config = run_config(e);
-      config.road_samples = road_samples;
       config.on_row = [&](const TraceRow& row) {
         trace_writer->add(row);
         compare(row);
