@@ -222,9 +222,8 @@ void Plant::count_bump_stop_contacts() {
   }
 }
 
-CornerSignals Plant::corner_signals() const {
+CornerSignals Plant::corner_signals(const Eigen::Vector4d& zr) const {
   const VehicleParams& p = vehicle_;
-  const Eigen::Vector4d zr = road_.heights(time_s());
   CornerSignals s;
   for (int i = 0; i < 4; ++i) {
     const auto c = static_cast<std::size_t>(i);
@@ -253,7 +252,11 @@ Outputs Plant::outputs() const {
 }
 
 Eigen::Vector3d Plant::body_acceleration() const {
-  const State dx = derivative(x_, last_u_, road_.heights(time_s()));
+  return body_acceleration(road_now_m());
+}
+
+Eigen::Vector3d Plant::body_acceleration(const Eigen::Vector4d& road_now_m) const {
+  const State dx = derivative(x_, last_u_, road_now_m);
   return {dx[ix::kHeaveRate], dx[ix::kPitchRate], dx[ix::kRollRate]};
 }
 

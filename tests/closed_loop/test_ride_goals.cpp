@@ -103,14 +103,15 @@ TEST_CASE("The lift-off guard keeps a tyre on the road that the ride law alone l
           "[closed-loop]") {
   // Property: on iso-c-20, at τ = 1/30 s road seed 9 and at τ = 3 ms road seed 5 (tuning seeds on
   // which the ride law without the guard lifts a tyre and the conventional car does not), the
-  // guard's tyre-load estimate and push keep every tyre on the road.
+  // guard (off by default, on here at 0.5 N/N) keeps every tyre on the road.
   struct Case {
     double tau_s, period_s;
     std::uint64_t seed;
   };
   for (const Case c : {Case{kSlowTau_s, 1e-3, 9}, Case{kFastTau_s, kFastPeriod_s, 5}}) {
     INFO("tau " << c.tau_s << " s, road seed " << c.seed);
-    const RidePair guarded = ride_pair("iso-c-20", c.tau_s, c.period_s, c.seed);
+    const RidePair guarded =
+        ride_pair("iso-c-20", c.tau_s, c.period_s, c.seed, {{"ride.lift_guard_gain", "0.5"}});
     const RidePair unguarded =
         ride_pair("iso-c-20", c.tau_s, c.period_s, c.seed, {{"ride.lift_guard_gain", "0"}});
     REQUIRE(worst(guarded.conventional.lift_off_fraction) == 0.0);

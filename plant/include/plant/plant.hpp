@@ -121,8 +121,13 @@ class Plant {
   Outputs outputs() const;
   /// Body accelerations [z̈, θ̈, φ̈] at the current state, time and last applied input.
   Eigen::Vector3d body_acceleration() const;
+  /// The same with the road heights now given (road_now_m(): evaluated once for several).
+  Eigen::Vector3d body_acceleration(const Eigen::Vector4d& road_now_m) const;
+  /// The road heights under the tyres at the current time.
+  Eigen::Vector4d road_now_m() const { return road_.heights(time_s()); }
   /// Tyre forces, strut deflections, flows at the current state and time.
-  CornerSignals corner_signals() const;
+  CornerSignals corner_signals() const { return corner_signals(road_now_m()); }
+  CornerSignals corner_signals(const Eigen::Vector4d& road_now_m) const;
   /// Static tyre load per corner: the body's share by lever arms plus the wheel, times g.
   const Eigen::Vector4d& static_tyre_load_n() const { return static_load_n_; }
   /// Entries into bump-stop contact per corner since construction (zero when the stop is off).

@@ -93,6 +93,16 @@ RideSample ride_sample(const plant::Plant& plant) {
   return s;
 }
 
+RideSample ride_sample(const plant::Plant& plant, const TraceRow& now) {
+  RideSample s;
+  s.body_accel = Eigen::Vector3d(now.body_accel[0], now.body_accel[1], now.body_accel[2]);
+  s.corners = plant.corner_signals(
+      Eigen::Vector4d(now.road_m[0], now.road_m[1], now.road_m[2], now.road_m[3]));
+  s.bump_stop_contacts = plant.bump_stop_contacts();
+  s.supply_pressure_pa = plant.vehicle().supply_pressure_pa;
+  return s;
+}
+
 RideCriteria::RideCriteria(const RideCriteriaOptions& options) : options_(options) {}
 
 void RideCriteria::add(const RideSample& s, double dt_s) {

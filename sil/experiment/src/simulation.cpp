@@ -36,8 +36,15 @@ TraceRow trace_row(double t_s, const plant::Plant& plant, const Eigen::Vector4d&
   copy_to(row.rho, rho);
   copy_to(row.pressure_ref_pa, control.pressure_ref_pa);
   copy_to(row.rho_hat, control.rho_hat);
-  copy_to(row.road_m, plant.road().heights(t_s));
-  copy_to(row.body_accel, plant.body_acceleration());
+  // The road at the plant's own time serves the row and the body's acceleration both.
+  if (t_s == plant.time_s()) {
+    const Eigen::Vector4d road_m = plant.road_now_m();
+    copy_to(row.road_m, road_m);
+    copy_to(row.body_accel, plant.body_acceleration(road_m));
+  } else {
+    copy_to(row.road_m, plant.road().heights(t_s));
+    copy_to(row.body_accel, plant.body_acceleration());
+  }
   return row;
 }
 
@@ -162,7 +169,7 @@ bool PlantLoop::next(TraceRow& row) {
       row = trace_row(t, plant_, out_.spool_cmd_m, rho_, out_);
       metrics_.add(row);
       // Each record-period sample stands for the interval after it: the criteria cover [0, T).
-      if (ride_ && n_ < total_) ride_->add(ride_sample(plant_), config_.record_period_s);
+      if (ride_ && n_ < total_) ride_->add(ride_sample(plant_, row), config_.record_period_s);
       row_pending_step_ = true;
       return true;
     }

@@ -172,8 +172,11 @@ struct RideGains {
   /// load (0 … 1): it pushes the wheel down (actuator force up on the body) by
   /// `lift_guard_gain`·(share·F_static − F̂_t) and drops that corner's damper cancel.
   Real lift_guard_below = to_real(0.7);
-  /// Force per newton of tyre-load deficit below the guard's threshold [N/N]; 0 = guard off.
-  Real lift_guard_gain = to_real(0.5);
+  /// Force per newton of tyre-load deficit below the guard's threshold [N/N]; 0 = guard off,
+  /// the default: F̂_t sees the spool commands through v̂ (the pressure equation), so the guard
+  /// closes a loop through the actuator model that an open-loop replay drives unstable (the
+  /// MCU golden run left the SSE host's commands by 12.8 mm at 0.5 N/N; README step 6).
+  Real lift_guard_gain = to_real(0.0);
   /// While a corner is guarded its share of the skyhook's body force (W⁺·u) is taken back too.
   bool lift_guard_drops_skyhook = true;
   /// The damper cancel and the skyhook share are handed over across this band of the deficit, a

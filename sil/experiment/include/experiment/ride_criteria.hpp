@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "experiment/trace.hpp"
 #include "plant/plant.hpp"
 
 namespace sftc::sil {
@@ -58,6 +59,9 @@ struct RideSample {
 };
 
 RideSample ride_sample(const plant::Plant& plant);
+/// The same with the body's acceleration and the road taken from the plant's trace row of now
+/// (trace_row), not evaluated again.
+RideSample ride_sample(const plant::Plant& plant, const TraceRow& now);
 
 using PerCornerD = std::array<double, 4>;
 
