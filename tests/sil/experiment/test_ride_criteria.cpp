@@ -5,6 +5,7 @@
 #include <set>
 
 #include "experiment/ride_criteria.hpp"
+#include "experiment/simulation.hpp"
 
 namespace {
 
@@ -184,4 +185,30 @@ TEST_CASE("Ride criteria of the conventional car on an ISO road", "[ride]") {
   CHECK(r.wk_rms_cg_mps2 > 0.05);
   CHECK(r.dtl_rms[0] > 0.01);
   CHECK(r.travel_rms_m[0] > 1e-3);
+}
+
+// Property: a ride sample built from the plant's trace row of now (road and body acceleration
+// evaluated once for both) is the very sample the plant gives on its own, bit for bit.
+TEST_CASE("A ride sample from the trace row equals the plant's own", "[ride]") {
+  sftc::plant::RoadOptions road;
+  road.type = sftc::plant::RoadType::kIso8608;
+  road.set_kinematics(20.0, 3.1);
+  sftc::plant::PlantOptions options;
+  options.bump_stop.enabled = true;
+  sftc::plant::Plant plant(sftc::kNominalVehicle, road, options);
+  const sftc::sil::ControlSample control;
+  for (int n = 0; n < 3000; ++n) {
+    plant.step(Eigen::Vector4d::Constant(2e-3 * std::sin(0.01 * n)));
+    if (n % 10 != 0) continue;
+    const auto row = sftc::sil::trace_row(plant.time_s(), plant, Eigen::Vector4d::Zero(),
+                                          Eigen::Vector4d::Ones(), control);
+    const RideSample own = sftc::sil::ride_sample(plant);
+    const RideSample from_row = sftc::sil::ride_sample(plant, row);
+    for (int i = 0; i < 3; ++i) REQUIRE(from_row.body_accel[i] == own.body_accel[i]);
+    for (int i = 0; i < 4; ++i) {
+      REQUIRE(from_row.corners.tyre_force_n[i] == own.corners.tyre_force_n[i]);
+      REQUIRE(from_row.corners.deflection_m[i] == own.corners.deflection_m[i]);
+      REQUIRE(row.road_m[static_cast<std::size_t>(i)] == plant.road().heights(plant.time_s())[i]);
+    }
+  }
 }
