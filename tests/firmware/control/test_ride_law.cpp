@@ -166,7 +166,8 @@ TEST_CASE("ride law estimates each tyre's load from the wheel's force balance") 
   const int steps = 3000;
   for (int k = 0; k < steps; ++k) {
     Vec4 pressure;
-    for (std::size_t i = 0; i < 4; ++i) pressure[i] = Real(corners[i].pressure_pa);
+    for (std::size_t i = 0; i < 4; ++i)
+      pressure[static_cast<Eigen::Index>(i)] = Real(corners[i].pressure_pa);
     law.step(Vec3::Zero(), Vec3::Zero(), pressure, last_command);
     if (k >= steps / 2) {  // after the deflection integral's leak (1 s) has settled
       for (std::size_t i = 0; i < 4; ++i) {
