@@ -113,12 +113,6 @@ void sample_road(const RunConfig& config, plant::RoadSamples& samples) {
                  std::llround(config.scenario.duration_s / h));
 }
 
-std::shared_ptr<const plant::RoadSamples> sample_road(const RunConfig& config) {
-  auto samples = std::make_shared<plant::RoadSamples>();
-  sample_road(config, *samples);
-  return samples;
-}
-
 InProcessLoop::InProcessLoop(const RunConfig& config)
     : controller_(config.controller),
       control_([this](const plant::Outputs& y, std::uint64_t t_us, ControlSample& out) {

@@ -54,11 +54,9 @@ plant::RoadOptions run_road(const Scenario& scenario, std::uint64_t seed,
 
 RunResult run_in_process(const RunConfig& config);
 
-/// config's road sampled at its plant step for its duration, for RunConfig::road_samples of every
-/// run on the same road: the same scenario, seed and vehicle (a run, its passive and conventional
-/// references, a campaign cell's controllers).
-std::shared_ptr<const plant::RoadSamples> sample_road(const RunConfig& config);
-/// The same into `samples`, in their memory (no plant may be reading them meanwhile).
+/// config's road sampled at its plant step for its duration into `samples`, in their memory (no
+/// plant may be reading them meanwhile), for RunConfig::road_samples of every run on the same
+/// road: the same scenario, seed and vehicle (a campaign cell's runs).
 void sample_road(const RunConfig& config, plant::RoadSamples& samples);
 
 /// What the controller side returns each control period (the trace records it).
