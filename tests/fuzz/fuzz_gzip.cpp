@@ -1,6 +1,6 @@
 // libFuzzer: the gzip path of sil/frame_source.hpp. The input read plain and read after gzip
-// compression must give the same frames and the same error; the input itself read as a gzip
-// stream (it starts with the magic) must not crash and must end in frames or a named error.
+// compression must give the same frames and the same error, unless the input is itself gzip; the
+// input read as a gzip stream (magic prepended) must not crash and must end in frames or an error.
 #include <zlib.h>
 
 #include <cstddef>
@@ -41,11 +41,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::string e1, e2, e3;
   const auto a = read(plain, e1);
   const auto b = read(gz, e2);
+  read(std::string("\x1f\x8b", 2) + plain, e3);  // garbage after the magic: a gzip error, no crash
+  // Input that is itself gzip is unwrapped once in `a` and only down to itself in `b` (one layer,
+  // as zcat does), so the two readings differ by design; both must still end without a crash.
+  if (size >= 2 && data[0] == 0x1FU && data[1] == 0x8BU) return 0;
   sftc::fuzz::require(a.size() == b.size() && e1 == e2);
   for (std::size_t k = 0; k < a.size(); ++k) {
     sftc::fuzz::require(a[k].time_ns == b[k].time_ns && a[k].frame.id == b[k].frame.id &&
                         a[k].frame.len == b[k].frame.len);
   }
-  read(std::string("\x1f\x8b", 2) + plain, e3);  // garbage after the magic: a gzip error, no crash
   return 0;
 }
