@@ -51,7 +51,7 @@ Plant::Plant(const VehicleParams& vehicle, const RoadOptions& road, const PlantO
   init();
 }
 
-Plant::Plant(const VehicleParams& vehicle, std::shared_ptr<const RoadSamples> road,
+Plant::Plant(const VehicleParams& vehicle, std::shared_ptr<RoadSamples> road,
              const PlantOptions& options)
     : vehicle_(vehicle), road_(road->road()), options_(options), samples_(std::move(road)) {
   if (samples_->step_s() != options_.step_s) {
@@ -148,12 +148,10 @@ void Plant::step(const Eigen::Vector4d& u) {
   // The road at this step's start is the last step's end (saves a third of the road sines).
   const Eigen::Vector4d r0 = cached_road_step_ == steps_ ? cached_road_ : road_.heights(t);
   Eigen::Vector4d r_half, r1;
-  if (samples_ && steps_ < samples_->steps()) {
-    r_half = samples_->half(steps_);
-    r1 = samples_->end(steps_);
-  } else {
+  if (!samples_ || !samples_->get(steps_, r_half, r1)) {
     r_half = road_.heights(t + 0.5 * h);
     r1 = road_.heights(t + h);
+    if (samples_) samples_->put(steps_, r_half, r1);
   }
   if (bypass_leaking()) {
     x_ = step_with_open_bypass(u, r0, r_half, r1);

@@ -15,6 +15,7 @@
 #include "experiment/controller_variant.hpp"
 #include "experiment/experiment.hpp"
 #include "experiment/scenario_file.hpp"
+#include "plant/road_samples.hpp"
 #include "report/run_output.hpp"
 
 namespace sftc::sil {
@@ -67,14 +68,21 @@ int run_command(const RunOptions& o) {
   // A road scenario's ride criteria are also given as ratios to the conventional car.
   const bool road = is_road_scenario(e.scenario);
   const bool binary = o.trace_format == "binary";
-  // The run and its references evaluate the road each on its own thread: sampling it first
-  // (RoadSamples, as a campaign cell does) saves CPU but puts the sampling and its fresh pages on
-  // the run's critical path (measured slower in wall time here).
-  const auto streamed = [](RunConfig c) {
+  // In process, the run and its references go on their own threads and share the road: each
+  // step's heights are evaluated by whichever plant gets there first and read by the others
+  // (RoadSamples; 10-12 % less wall time, README "Speed a user feels"). Sampling the road before
+  // the runs (as a campaign cell does) would put it on the critical path. Over a process bus the
+  // run's plant is sftc-plant, the references are off the critical path: no samples, and the
+  // memory stays flat in the run's duration (samples take up to 16 MiB).
+  const bool in_process = !o.bus || *o.bus == "inproc";
+  auto road_samples = std::make_shared<plant::RoadSamples>();
+  const auto streamed = [&](RunConfig c) {
     c.on_row = [](const TraceRow&) {};
+    if (in_process) c.road_samples = road_samples;
     return c;
   };
   try {
+    if (in_process) start_road_samples(run_config(e), *road_samples);
     auto passive_f =
         std::async(std::launch::async, [&] { return run_in_process(streamed(passive_config(e))); });
     auto conventional_f = std::async(road ? std::launch::async : std::launch::deferred, [&] {
@@ -111,6 +119,7 @@ int run_command(const RunOptions& o) {
       std::filesystem::create_directories(out_dir);
       trace_writer.emplace(out_dir + (binary ? "/trace.bin" : "/trace.csv"), binary);
       RunConfig config = run_config(e);
+      config.road_samples = road_samples;
       config.on_row = [&](const TraceRow& row) {
         trace_writer->add(row);
         compare(row);

@@ -1,5 +1,6 @@
 # Plant tests (physics, road, faults, uncertainty, sensors) and the cross-check of the plant against
 # an independent Python reference.
+find_package(Threads REQUIRED)  # the shared road samples are raced on two threads
 add_executable(sftc_plant_tests
   test_plant_physics.cpp
   test_road.cpp
@@ -11,7 +12,7 @@ add_executable(sftc_plant_tests
   test_fault_schedule.cpp
   test_uncertainty.cpp
   test_sensors.cpp)
-target_link_libraries(sftc_plant_tests PRIVATE sftc_plant sftc_catch_main sftc_warnings)
+target_link_libraries(sftc_plant_tests PRIVATE sftc_plant sftc_catch_main sftc_warnings Threads::Threads)
 catch_discover_tests(sftc_plant_tests)
 
 # The C++ plant (sftc-sil plant) against tests/plant/reference/plant_reference.py, written independently

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <memory>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "plant/plant.hpp"
@@ -52,7 +53,7 @@ TEST_CASE("A plant on shared road samples is bit-identical to one evaluating its
   for (const RoadOptions& road : {paper_road(), iso_road_with_bump()}) {
     const PlantOptions options;
     constexpr int kSampled = 3000, kSteps = 4000;  // the last 1000 past the samples
-    auto samples = std::make_shared<const RoadSamples>(road, options.step_s, kSampled);
+    auto samples = std::make_shared<RoadSamples>(road, options.step_s, kSampled);
     REQUIRE(samples->steps() == kSampled);
     Plant own(kNominalVehicle, road, options);
     Plant shared(kNominalVehicle, samples, options);
@@ -63,6 +64,80 @@ TEST_CASE("A plant on shared road samples is bit-identical to one evaluating its
     }
     CHECK(own.state().norm() > 0.0);
   }
+}
+
+// Property: plants filling one started (empty) set of samples as they drive, in uneven turns,
+// each reach the very bits of a plant evaluating its own road.
+TEST_CASE("Plants filling shared road samples in uneven turns stay bit-identical",
+          "[road][samples]") {
+  const RoadOptions road = iso_road_with_bump();
+  const PlantOptions options;
+  constexpr int kSteps = 2500;
+  auto samples = std::make_shared<RoadSamples>();
+  samples->start(road, options.step_s, 2000);  // the last 500 steps past the room
+  Plant own(kNominalVehicle, road, options), a(kNominalVehicle, samples, options),
+      b(kNominalVehicle, samples, options);
+  std::vector<sftc::plant::State> reference;
+  for (int n = 0; n < kSteps; ++n) {
+    own.step(command_m(n));
+    reference.push_back(own.state());
+  }
+  int na = 0, nb = 0;
+  const auto step_to = [&](Plant& p, int& n, int until) {
+    for (; n < until && n < kSteps; ++n) {
+      p.step(command_m(n));
+      for (int i = 0; i < sftc::plant::kStates; ++i) REQUIRE(p.state()[i] == reference[n][i]);
+    }
+  };
+  for (int turn = 1; na < kSteps || nb < kSteps; ++turn) {
+    step_to(a, na, na + 7 * turn);  // a leads, then b overtakes it
+    step_to(b, nb, nb + 11 * turn);
+  }
+  Eigen::Vector4d half, end;
+  CHECK(samples->get(1999, half, end));
+  CHECK_FALSE(samples->get(2000, half, end));
+}
+
+// Property: plants on their own threads filling one set of samples race for its steps and
+// still each reach a plant's bits on its own road.
+TEST_CASE("Plants on two threads sharing road samples stay bit-identical", "[road][samples]") {
+  const RoadOptions road = paper_road();
+  const PlantOptions options;
+  constexpr int kSteps = 20000;
+  auto samples = std::make_shared<RoadSamples>();
+  samples->start(road, options.step_s, kSteps);
+  Plant own(kNominalVehicle, road, options);
+  for (int n = 0; n < kSteps; ++n) own.step(command_m(n));
+  const auto drive = [&](Plant& p) {
+    for (int n = 0; n < kSteps; ++n) p.step(command_m(n));
+  };
+  Plant a(kNominalVehicle, samples, options), b(kNominalVehicle, samples, options);
+  std::thread other([&] { drive(a); });
+  drive(b);
+  other.join();
+  for (int i = 0; i < sftc::plant::kStates; ++i) {
+    CHECK(a.state()[i] == own.state()[i]);
+    CHECK(b.state()[i] == own.state()[i]);
+  }
+}
+
+// Property: a step's samples are written once: a later put of it is ignored, an unfilled step
+// or one past the room reads as absent.
+TEST_CASE("Road samples keep the first put of a step", "[road][samples]") {
+  RoadSamples samples;
+  samples.start(paper_road(), 1e-3, 4);
+  Eigen::Vector4d half, end;
+  CHECK_FALSE(samples.get(0, half, end));
+  samples.put(0, Eigen::Vector4d::Constant(1.0), Eigen::Vector4d::Constant(2.0));
+  samples.put(0, Eigen::Vector4d::Constant(3.0), Eigen::Vector4d::Constant(4.0));
+  samples.put(9, Eigen::Vector4d::Constant(5.0), Eigen::Vector4d::Constant(6.0));
+  REQUIRE(samples.get(0, half, end));
+  CHECK(half == Eigen::Vector4d::Constant(1.0));
+  CHECK(end == Eigen::Vector4d::Constant(2.0));
+  CHECK_FALSE(samples.get(1, half, end));
+  CHECK_FALSE(samples.get(9, half, end));
+  samples.start(paper_road(), 1e-3, 4);  // a new road: nothing sampled
+  CHECK_FALSE(samples.get(0, half, end));
 }
 
 // Property: the samples keep at most kMaxSteps steps, whatever the run's length asks.
@@ -76,7 +151,7 @@ TEST_CASE("Road samples are bounded in memory", "[road][samples]") {
 
 // Property: samples made at another step than the plant's are refused, and a bad step is named.
 TEST_CASE("A plant refuses road samples of another step", "[road][samples]") {
-  auto samples = std::make_shared<const RoadSamples>(paper_road(), 2e-4, 10);
+  auto samples = std::make_shared<RoadSamples>(paper_road(), 2e-4, 10);
   CHECK_THROWS_AS(Plant(kNominalVehicle, samples, PlantOptions{}), std::invalid_argument);
   CHECK_THROWS_AS(RoadSamples(paper_road(), 0.0, 10), std::invalid_argument);
 }

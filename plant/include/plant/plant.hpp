@@ -99,10 +99,10 @@ struct CornerSignals {
 class Plant {
  public:
   Plant(const VehicleParams& vehicle, const RoadOptions& road, const PlantOptions& options = {});
-  /// The same plant on a road sampled once for several (RoadSamples): it reads the road's heights
-  /// instead of evaluating them, bit-identical. std::invalid_argument if the samples' step is not
-  /// options.step_s.
-  Plant(const VehicleParams& vehicle, std::shared_ptr<const RoadSamples> road,
+  /// The same plant on a road sampled once for several (RoadSamples): it reads the heights found
+  /// there instead of evaluating them and puts there those it evaluates, bit-identical either
+  /// way. std::invalid_argument if the samples' step is not options.step_s.
+  Plant(const VehicleParams& vehicle, std::shared_ptr<RoadSamples> road,
         const PlantOptions& options = {});
 
   /// ẋ at (x, t) with applied valve input u (= ρ·u_cmd, held) and road heights z_r.
@@ -152,7 +152,7 @@ class Plant {
   VehicleParams vehicle_;
   Road road_;
   PlantOptions options_;
-  std::shared_ptr<const RoadSamples> samples_;  ///< null: the plant evaluates road_ itself
+  std::shared_ptr<RoadSamples> samples_;  ///< null: the plant evaluates road_ itself
   State x_ = State::Zero();
   Eigen::Vector4d last_u_ = Eigen::Vector4d::Zero();
   BypassState bypass_open_{};

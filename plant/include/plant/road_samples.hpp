@@ -4,8 +4,11 @@
 // the controllers of a campaign cell. Step n evaluates the road at n·h + h/2 and n·h + h (its start
 // is the last step's end); the samples are those calls on the same arguments, so a plant reading
 // them is bit-identical to one evaluating its own road. Why: the road's sines are a third of a
-// paper-road run's CPU.
+// paper-road run's CPU. Filled at once (assign: a campaign cell's runs, one after the other), or
+// by the plants themselves as they drive (start: a run and its references on their own threads):
+// a plant reads a step another has put there, else evaluates it and puts it there.
 #include <Eigen/Core>
+#include <atomic>
 #include <cstdint>
 #include <memory>
 
@@ -19,7 +22,7 @@ class RoadSamples {
   /// memory stays bounded however long the run.
   static constexpr std::int64_t kMaxSteps = std::int64_t{1} << 18;
 
-  /// No steps sampled (a plant on it evaluates its road itself); assign() fills it.
+  /// No room (a plant on it evaluates its road itself); assign() or start() make it.
   RoadSamples();
   /// The road of `options` sampled for min(steps, kMaxSteps) RK4 steps of `step_s`.
   /// std::invalid_argument for a bad road or step.
@@ -27,18 +30,20 @@ class RoadSamples {
   /// The same for another road, in the memory of the last (a campaign worker's cell after cell:
   /// no fresh pages to fault in). No plant may be reading these samples meanwhile.
   void assign(const RoadOptions& options, double step_s, std::int64_t steps);
+  /// Room for min(steps, kMaxSteps) steps of `options`' road, none sampled: the plants driving it
+  /// fill it (put). In the memory of the last; no plant may be on these samples meanwhile.
+  void start(const RoadOptions& options, double step_s, std::int64_t steps);
 
   const Road& road() const { return road_; }
   double step_s() const { return step_s_; }
-  /// Steps sampled: half() and end() take n < steps().
+  /// Steps with room: get() and put() take n < steps().
   std::int64_t steps() const { return steps_; }
-  /// Heights at n·h + h/2 and at n·h + h.
-  Eigen::Map<const Eigen::Vector4d> half(std::int64_t n) const {
-    return Eigen::Map<const Eigen::Vector4d>(heights_.get() + 8 * n);
-  }
-  Eigen::Map<const Eigen::Vector4d> end(std::int64_t n) const {
-    return Eigen::Map<const Eigen::Vector4d>(heights_.get() + 8 * n + 4);
-  }
+  /// Step n's heights at n·h + h/2 and n·h + h, if a plant (or assign) has put them here.
+  /// Safe while plants on other threads put theirs.
+  bool get(std::int64_t n, Eigen::Vector4d& half_m, Eigen::Vector4d& end_m) const;
+  /// Step n's heights as a plant evaluated them: kept unless another plant holds step n already
+  /// (the same values: the same calls on the same arguments).
+  void put(std::int64_t n, const Eigen::Vector4d& half_m, const Eigen::Vector4d& end_m);
 
  private:
   struct Free {
@@ -47,6 +52,8 @@ class RoadSamples {
   Road road_;
   double step_s_ = 0.0;
   std::int64_t steps_ = 0, capacity_ = 0;
+  /// Per step: kEmpty, kWriting (a plant claimed it and writes its heights) or kReady.
+  std::unique_ptr<std::atomic<std::uint8_t>[]> state_;
   /// Per step the 4 heights at n·h + h/2, then the 4 at n·h + h. In huge pages where the kernel
   /// gives them: a fresh 4 KiB page costs a fault each (1 600 for a 10 s run, as much CPU as the
   /// sines they save on this machine), a 2 MiB page one fault per 32 768 steps.

@@ -216,7 +216,7 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
     RunResult passive, conventional;
     Metrics passive_metrics;
     // The cell's runs drive one vehicle over one road: its heights are evaluated once for all.
-    std::shared_ptr<const plant::RoadSamples> road_samples;
+    std::shared_ptr<plant::RoadSamples> road_samples;
     // Without faults (no recovery to compare with the nominal run's trace) and with no trace to
     // keep, the cell's runs stream their rows: none holds its trace.
     const bool stream = !faults && std::none_of(planned.begin(), planned.end(),

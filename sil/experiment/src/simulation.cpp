@@ -113,6 +113,13 @@ void sample_road(const RunConfig& config, plant::RoadSamples& samples) {
                  std::llround(config.scenario.duration_s / h));
 }
 
+void start_road_samples(const RunConfig& config, plant::RoadSamples& samples) {
+  const VehicleParams vehicle = result_for(config).true_vehicle;
+  const double h = config.scenario.plant.step_s;
+  samples.start(run_road(config.scenario, config.seed, vehicle), h,
+                std::llround(config.scenario.duration_s / h));
+}
+
 InProcessLoop::InProcessLoop(const RunConfig& config)
     : controller_(config.controller),
       control_([this](const plant::Outputs& y, std::uint64_t t_us, ControlSample& out) {

@@ -25,10 +25,11 @@ struct RunConfig {
   /// When set, run_loop hands each trace row here as it makes it and keeps none (constant
   /// memory: a writer that streams the trace while the run goes); RunResult::trace stays empty.
   std::function<void(const TraceRow&)> on_row;
-  /// The road sampled once for the runs that drive it (sample_road): the same heights, computed
+  /// The road sampled once for the runs that drive it (sample_road, or start_road_samples and
+  /// filled by the runs themselves as they go, on their own threads): the same heights, computed
   /// once. Used when it is this run's road at its plant step; else (or null) the plant evaluates
   /// its road itself. Either way the same trace, bit for bit.
-  std::shared_ptr<const plant::RoadSamples> road_samples;
+  std::shared_ptr<plant::RoadSamples> road_samples;
 };
 
 struct RunResult {
@@ -58,6 +59,9 @@ RunResult run_in_process(const RunConfig& config);
 /// plant may be reading them meanwhile), for RunConfig::road_samples of every run on the same
 /// road: the same scenario, seed and vehicle (a campaign cell's runs).
 void sample_road(const RunConfig& config, plant::RoadSamples& samples);
+/// `samples` made ready for config's road at its plant step for its duration, none sampled yet:
+/// the runs on them fill them as they go (RoadSamples::start).
+void start_road_samples(const RunConfig& config, plant::RoadSamples& samples);
 
 /// What the controller side returns each control period (the trace records it).
 struct ControlSample {
