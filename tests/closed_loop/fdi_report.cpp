@@ -91,6 +91,43 @@ sil::RunConfig config(const std::string& scenario, const std::string& controller
   // FDI_ORACLE: the controller's model is the drawn vehicle (diagnosis: mismatch or physics?).
   if (std::getenv("FDI_ORACLE") != nullptr && controller != "passive")
     cfg.controller.vehicle = sil::true_vehicle(cfg.scenario, seed, kTau_s);
+  // FDI_ORACLE_LOOP=x: the PID gains scaled by the drawn vehicle's pressure-loop plant gain over
+  // the nominal one, (αA_p²/(γ√P_s))^x (diagnosis: is a uniform loop gain what the misses need?).
+  if (const char* x = std::getenv("FDI_ORACLE_LOOP"); x != nullptr && controller != "passive") {
+    const VehicleParams t = sil::true_vehicle(cfg.scenario, seed, kTau_s);
+    const auto plant_gain = [](const VehicleParams& v) {
+      return v.alpha_n_per_m5 * v.piston_area_m2 * v.piston_area_m2 /
+             (v.gamma_flow * std::sqrt(v.supply_pressure_pa));
+    };
+    const auto r = static_cast<float>(
+        std::pow(plant_gain(t) / plant_gain(kNominalVehicle), std::strtod(x, nullptr)));
+    cfg.controller.apid.kp0_per_s *= r;
+    cfg.controller.apid.ki0_per_s2 *= r;
+    cfg.controller.apid.kd0 *= r;
+  }
+  // FDI_ORACLE_VALVE=x: the same with the valve's gain above its corner, (τ/(γ√P_s))^x.
+  if (const char* x = std::getenv("FDI_ORACLE_VALVE"); x != nullptr && controller != "passive") {
+    const VehicleParams t = sil::true_vehicle(cfg.scenario, seed, kTau_s);
+    VehicleParams n = kNominalVehicle;
+    n.spool_tau_s = kTau_s;
+    // FDI_ORACLE_VALVE_PART=tau|flow: only the spool lag or only the flow gain of it.
+    const char* part = std::getenv("FDI_ORACLE_VALVE_PART");
+    const std::string only = part == nullptr ? "" : part;
+    const auto valve_gain = [&only](const VehicleParams& v) {
+      if (only == "tau") return v.spool_tau_s;
+      if (only == "flow") return 1.0 / (v.gamma_flow * std::sqrt(v.supply_pressure_pa));
+      return v.spool_tau_s / (v.gamma_flow * std::sqrt(v.supply_pressure_pa));
+    };
+    auto r = static_cast<float>(std::pow(valve_gain(t) / valve_gain(n), std::strtod(x, nullptr)));
+    // FDI_ORACLE_VALVE_SIDE=up|down: only raise (slow valves) or only lower (fast valves) the
+    // gains.
+    if (const char* side = std::getenv("FDI_ORACLE_VALVE_SIDE")) {
+      r = std::string(side) == "up" ? std::max(r, 1.0F) : std::min(r, 1.0F);
+    }
+    cfg.controller.apid.kp0_per_s *= r;
+    cfg.controller.apid.ki0_per_s2 *= r;
+    cfg.controller.apid.kd0 *= r;
+  }
   // FDI_ORACLE_ONLY=body|strut|actuator|flow|tau: only that group of parameters is the drawn one.
   if (const char* g = std::getenv("FDI_ORACLE_ONLY"); g != nullptr && controller != "passive") {
     const VehicleParams t = sil::true_vehicle(cfg.scenario, seed, kTau_s);
@@ -283,7 +320,8 @@ int vehicles(const std::string& sc, std::uint64_t first, std::uint64_t last,
   std::printf(
       "seed pass heave pitch roll acc_z acc_theta acc_phi saturated weak_corners | "
       "M Ixx Iyy a b c d mu0..3 ks0..3 cs0..3 "
-      "Ap Ps alpha beta gamma tau (ratio to nominal)\n");
+      "Ap Ps alpha beta gamma tau (ratio to nominal) | roll_rms passive_roll_rms "
+      "acc_roll_rms passive_acc_roll_rms [mrad, rad/s^2]\n");
   for (std::uint64_t s = first; s <= last; ++s) {
     const sil::RunConfig cfg = config(sc, "apid-smc", s, source);
     const sil::RunResult run = sil::run_in_process(cfg);
@@ -335,7 +373,9 @@ int vehicles(const std::string& sc, std::uint64_t first, std::uint64_t last,
           v.alpha_n_per_m5 / n.alpha_n_per_m5, v.beta_per_s / n.beta_per_s,
           v.gamma_flow / n.gamma_flow, v.spool_tau_s / n.spool_tau_s})
       std::printf(" %.3f", x);
-    std::printf("\n");
+    // The absolute RMS behind the roll ratios: a small passive reference shows here.
+    std::printf(" | %.4f %.4f %.4f %.4f\n", 1e3 * m.roll.rms, 1e3 * p.roll.rms, m.acc_roll.rms,
+                p.acc_roll.rms);
     std::fflush(stdout);
   }
   return 0;

@@ -52,6 +52,12 @@ std::map<std::string, Entry> registry() {
   real("apid.fault_gain_ceiling", "x initial", [](auto& p) { return &p.apid.fault_gain_ceiling; });
   real("apid.integral_limit", "MPa*s", [](auto& p) { return &p.apid.integral_limit_mpa_s; });
   real("apid.flow_floor", "x P_s", [](auto& p) { return &p.apid.flow_floor; });
+  real("apid.loop_gain_max", "x", [](auto& p) { return &p.apid.loop_gain_max; });
+  real("apid.loop_gain_rise", "1/s", [](auto& p) { return &p.apid.loop_gain_rise_per_s; });
+  real("apid.ringing_filter", "s", [](auto& p) { return &p.apid.ringing_filter_s; });
+  real("apid.ringing_share", "-", [](auto& p) { return &p.apid.ringing_share; });
+  real("apid.ringing_back_off", "-", [](auto& p) { return &p.apid.ringing_back_off; });
+  real("apid.ringing_refractory", "s", [](auto& p) { return &p.apid.ringing_refractory_s; });
   real("pressure_smc.switching", "MPa/s",
        [](auto& p) { return &p.pressure_smc.switching_mpa_per_s; });
   real("pressure_smc.boundary", "MPa", [](auto& p) { return &p.pressure_smc.boundary_mpa; });

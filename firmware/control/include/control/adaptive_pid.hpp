@@ -18,6 +18,11 @@ class AdaptivePid {
   /// moves the projection box's ceiling from gain_ceiling to fault_gain_ceiling.
   SpoolCommand step(const CornerSignals& in, Real dt_s, bool adapt, Real fault_blend = Real(0));
 
+ private:
+  /// One period of the margin-seeking gain from the command just sent; returns g.
+  Real update_loop_gain(Real spool_m, Real dt_s);
+
+ public:
   /// Current gains θ = [k_p 1/s, k_I 1/s², k_d].
   const Vec3& gains() const { return theta_; }
   Real integral_mpa_s() const { return integral_; }
@@ -29,6 +34,17 @@ class AdaptivePid {
   Vec3 theta0_ = Vec3::Zero();
   Vec3 theta_ = Vec3::Zero();
   Real integral_ = 0;
+  // Margin-seeking loop gain (ApidGains "Issue 11 robustness").
+  Real loop_gain_ = 1;          ///< g, multiplies ū
+  Real loop_gain_ceiling_ = 1;  ///< current ceiling of g
+  Real refractory_s_ = 0;       ///< time left before the next back-off may act [s]
+  Real prev_spool_m_ = 0;
+  Real spool_energy_m2_ = 0;       ///< low-passed u²
+  Real spool_step_energy_m2_ = 0;  ///< low-passed (u_k − u_{k−1})²
+
+ public:
+  /// Current margin-seeking loop gain g (1 when off).
+  Real loop_gain() const { return loop_gain_; }
 };
 
 }  // namespace sftc::fw

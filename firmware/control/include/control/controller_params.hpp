@@ -40,6 +40,20 @@ struct ApidGains {
   Real integral_limit_mpa_s = to_real(0.05);  ///< |∫e| bound [MPa·s]
   /// Flow-function floor: f_f = √max(P_s − sgn(ū)P, floor·P_s) (eq. 42 with a floor).
   Real flow_floor = to_real(0.04);
+  // --- Issue 11 robustness on unseen vehicles (README "Robustness on unseen vehicles"): a
+  // margin-seeking loop gain. The gain a corner loop needs scales with its valve's spool lag τ
+  // and flow gain γ√P_s (drawn ±20 %), which y does not reveal; its stability margin does (a
+  // spool command ringing at the loop's crossover). ū is multiplied by g, which rises from 1 at
+  // `loop_gain_rise_per_s` up to its ceiling (`loop_gain_max`); when the command rings (its
+  // first-difference energy over `ringing_filter_s` exceeds `ringing_share` of its energy), the
+  // ceiling drops to `ringing_back_off`·g and g with it, at most once per `ringing_refractory_s`.
+  // g is blended back to 1 by fault_blend (the fault sets were tuned without it).
+  Real loop_gain_max = to_real(1.0);  ///< 1: off (g ≡ 1)
+  Real loop_gain_rise_per_s = to_real(0.5);
+  Real ringing_filter_s = to_real(0.05);
+  Real ringing_share = to_real(0.1);
+  Real ringing_back_off = to_real(0.8);
+  Real ringing_refractory_s = to_real(0.2);
 };
 
 /// Baseline pressure loop of the "SMC of [18]" comparison: first-order sliding mode on the
