@@ -38,7 +38,7 @@ Real AdaptivePid::update_loop_gain(Real spool_m, Real dt_s) {
   refractory_s_ = std::max(refractory_s_ - dt_s, Real(0));
   if (refractory_s_ <= Real(0) && spool_step_energy_m2_ > gains_.ringing_share * spool_energy_m2_ &&
       spool_energy_m2_ > Real(0)) {
-    loop_gain_ceiling_ = gains_.ringing_back_off * loop_gain_;
+    loop_gain_ceiling_ = std::max(gains_.ringing_back_off * loop_gain_, gains_.loop_gain_min);
     loop_gain_ = loop_gain_ceiling_;
     refractory_s_ = gains_.ringing_refractory_s;
   } else {

@@ -58,6 +58,7 @@ std::map<std::string, Entry> registry() {
   real("apid.ringing_share", "-", [](auto& p) { return &p.apid.ringing_share; });
   real("apid.ringing_back_off", "-", [](auto& p) { return &p.apid.ringing_back_off; });
   real("apid.ringing_refractory", "s", [](auto& p) { return &p.apid.ringing_refractory_s; });
+  real("apid.loop_gain_min", "x", [](auto& p) { return &p.apid.loop_gain_min; });
   real("pressure_smc.switching", "MPa/s",
        [](auto& p) { return &p.pressure_smc.switching_mpa_per_s; });
   real("pressure_smc.boundary", "MPa", [](auto& p) { return &p.pressure_smc.boundary_mpa; });

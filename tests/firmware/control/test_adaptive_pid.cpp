@@ -1,5 +1,6 @@
 // Adaptive PID per corner (paper (26)-(43), adaptation (40); control/adaptive_pid.hpp), in the
 // positive-gain form e = P_d − P, θ̇ = +Γ S φ, with the anti-windup and projection guards.
+#include <algorithm>
 #include <catch2/catch.hpp>
 
 #include "control/adaptive_pid.hpp"
@@ -52,6 +53,20 @@ ApidGains b2_gains() {
   g.gain_ceiling = Real(2.08);
   g.integral_limit_mpa_s = Real(0.05);
   g.flow_floor = Real(0.04);
+  g.loop_gain_max = Real(1.0);  // the margin-seeking gain off: the paper's loop
+  return g;
+}
+
+/// B2 with the margin-seeking loop gain on (the product's settings of it).
+ApidGains loop_gain_gains() {
+  ApidGains g = b2_gains();
+  g.loop_gain_max = Real(1.8);
+  g.loop_gain_rise_per_s = Real(1.0);
+  g.ringing_filter_s = Real(0.1);
+  g.ringing_share = Real(0.9);
+  g.ringing_back_off = Real(0.8);
+  g.ringing_refractory_s = Real(0.2);
+  g.loop_gain_min = Real(0.5);
   return g;
 }
 
@@ -175,4 +190,58 @@ TEST_CASE("Adaptive PID reset restores the initial gains and a zero integral", "
   pid.reset();
   CHECK(pid.gains() == Vec3(g.kp0_per_s, g.ki0_per_s2, g.kd0));
   CHECK(pid.integral_mpa_s() == Real(0));
+}
+
+// Property: on a smooth command the loop gain g rises from 1 at its rate up to its ceiling, and
+// the spool command is g times the plain loop's (the valve inversion is linear in ū here).
+TEST_CASE("Adaptive PID loop gain rises at its rate to its ceiling on a smooth command",
+          "[apid][loop-gain]") {
+  const ApidGains g = loop_gain_gains();
+  AdaptivePid plain(b2_gains(), Guards{}, nominal_valve(0));
+  AdaptivePid seeking(g, Guards{}, nominal_valve(0));
+  const CornerSignals s = constant_error(Real(0.1));
+  Real g_before = Real(1);
+  for (int k = 1; k <= 3000; ++k) {
+    const Real plain_m = plain.step(s, kPeriod_s, false).spool_m;
+    const Real seeking_m = seeking.step(s, kPeriod_s, false).spool_m;
+    REQUIRE(seeking_m == Approx(g_before * plain_m).epsilon(1e-5));  // g of the last period
+    g_before = seeking.loop_gain();
+    if (k == 500) CHECK(seeking.loop_gain() == Approx(1.5).epsilon(1e-4));
+  }
+  CHECK(seeking.loop_gain() == g.loop_gain_max);
+}
+
+// Property: a command that rings (alternating sign each period, as a loop past its margin does)
+// backs g off below 1 but not below its floor, and its ceiling stays backed off once the command
+// is smooth again.
+TEST_CASE("Adaptive PID loop gain backs off on a ringing command and keeps the lower ceiling",
+          "[apid][loop-gain]") {
+  AdaptivePid pid(loop_gain_gains(), Guards{}, nominal_valve(kSpoolLimit_m));
+  Real g_peak = Real(1);
+  for (int k = 0; k < 2000; ++k) {
+    pid.step(constant_error(k % 2 == 0 ? kModerateError_mpa : -kModerateError_mpa), kPeriod_s,
+             false);
+    g_peak = std::max(g_peak, pid.loop_gain());
+  }
+  CHECK(g_peak > Real(1.2));  // it rose before the energies had filled (4 filter constants)
+  const Real g_rung = pid.loop_gain();
+  CHECK(g_rung < Real(1));
+  CHECK(g_rung == Real(0.5));  // 2 s of ringing: 1.12·0.8^8 would be 0.19 without the floor
+  for (int k = 0; k < 3000; ++k) pid.step(constant_error(Real(0.1)), kPeriod_s, false);
+  CHECK(pid.loop_gain() <= g_rung);
+  pid.reset();
+  CHECK(pid.loop_gain() == Real(1));
+}
+
+// Property: with the fault blend at 1 (a corner declared dead) the loop gain does not act: the
+// commands are the plain loop's, bit for bit.
+TEST_CASE("Adaptive PID loop gain is inert at full fault blend", "[apid][loop-gain]") {
+  AdaptivePid plain(b2_gains(), Guards{}, nominal_valve(0));
+  AdaptivePid seeking(loop_gain_gains(), Guards{}, nominal_valve(0));
+  for (int k = 0; k < 2000; ++k) {
+    const CornerSignals s = constant_error(Real(0.1) * static_cast<Real>(k % 7));
+    REQUIRE(seeking.step(s, kPeriod_s, true, Real(1)).spool_m ==
+            plain.step(s, kPeriod_s, true, Real(1)).spool_m);
+  }
+  CHECK(seeking.loop_gain() > Real(1));  // it did rise; the blend kept it out of ū
 }

@@ -18,16 +18,16 @@ class AdaptivePid {
   /// moves the projection box's ceiling from gain_ceiling to fault_gain_ceiling.
   SpoolCommand step(const CornerSignals& in, Real dt_s, bool adapt, Real fault_blend = Real(0));
 
+  /// Current gains θ = [k_p 1/s, k_I 1/s², k_d].
+  const Vec3& gains() const { return theta_; }
+  Real integral_mpa_s() const { return integral_; }
+  /// Current margin-seeking loop gain g (1 when off).
+  Real loop_gain() const { return loop_gain_; }
+
  private:
   /// One period of the margin-seeking gain from the command just sent; returns g.
   Real update_loop_gain(Real spool_m, Real dt_s);
 
- public:
-  /// Current gains θ = [k_p 1/s, k_I 1/s², k_d].
-  const Vec3& gains() const { return theta_; }
-  Real integral_mpa_s() const { return integral_; }
-
- private:
   ApidGains gains_{};
   Guards guards_{};
   ValveModel valve_{};
@@ -41,10 +41,6 @@ class AdaptivePid {
   Real prev_spool_m_ = 0;
   Real spool_energy_m2_ = 0;       ///< low-passed u²
   Real spool_step_energy_m2_ = 0;  ///< low-passed (u_k − u_{k−1})²
-
- public:
-  /// Current margin-seeking loop gain g (1 when off).
-  Real loop_gain() const { return loop_gain_; }
 };
 
 }  // namespace sftc::fw

@@ -47,13 +47,17 @@ struct ApidGains {
   // `loop_gain_rise_per_s` up to its ceiling (`loop_gain_max`); when the command rings (its
   // first-difference energy over `ringing_filter_s` exceeds `ringing_share` of its energy), the
   // ceiling drops to `ringing_back_off`·g and g with it, at most once per `ringing_refractory_s`.
-  // g is blended back to 1 by fault_blend (the fault sets were tuned without it).
-  Real loop_gain_max = to_real(1.0);  ///< 1: off (g ≡ 1)
-  Real loop_gain_rise_per_s = to_real(0.5);
-  Real ringing_filter_s = to_real(0.05);
-  Real ringing_share = to_real(0.1);
+  // g is blended back to 1 by fault_blend (the fault sets were tuned without it), and never backs
+  // off below `loop_gain_min`: a command that keeps ringing at a low g is not the loop's margin
+  // (a noisy or failing sensor), and the ECU's guards, not a vanishing loop, handle that.
+  // Tuned on vehicles 1–100 only (README "Robustness on unseen vehicles").
+  Real loop_gain_max = to_real(1.8);  ///< 1: off (g ≡ 1)
+  Real loop_gain_rise_per_s = to_real(1.0);
+  Real ringing_filter_s = to_real(0.1);
+  Real ringing_share = to_real(0.9);
   Real ringing_back_off = to_real(0.8);
   Real ringing_refractory_s = to_real(0.2);
+  Real loop_gain_min = to_real(0.5);  ///< the projection box's floor of the adaptive gains
 };
 
 /// Baseline pressure loop of the "SMC of [18]" comparison: first-order sliding mode on the
