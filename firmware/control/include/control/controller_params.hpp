@@ -50,8 +50,10 @@ struct ApidGains {
   // g is blended back to 1 by fault_blend (the fault sets were tuned without it), and never backs
   // off below `loop_gain_min`: a command that keeps ringing at a low g is not the loop's margin
   // (a noisy or failing sensor), and the ECU's guards, not a vanishing loop, handle that.
-  // Tuned on vehicles 1–100 only (README "Robustness on unseen vehicles").
-  Real loop_gain_max = to_real(1.8);  ///< 1: off (g ≡ 1)
+  // Off by default: it runs each loop at its margin, where the DBC's quantization moves a run's
+  // peaks by up to 10 % (README "Robustness on unseen vehicles"); 1.8 with the settings below
+  // (tuned on vehicles 1–100 only) is the measured opt-in.
+  Real loop_gain_max = to_real(1.0);  ///< 1: off (g ≡ 1)
   Real loop_gain_rise_per_s = to_real(1.0);
   Real ringing_filter_s = to_real(0.1);
   Real ringing_share = to_real(0.9);

@@ -18,7 +18,6 @@ inline ControllerParams fast_spool_params(ControllerParams p) {
   p.apid.ki0_per_s2 = to_real(4.911e4);
   p.apid.kd0 = to_real(1.269);
   p.apid.adapt_rate = Vec3::Zero();
-  p.apid.loop_gain_max = to_real(1.0);  // fixed gains: the margin-seeking gain is τ = 1/30 s's
   p.smc.lambda_per_s = Vec3(to_real(10.3), to_real(3.249), to_real(23.68));
   p.smc.eta = Vec3(to_real(5.771), to_real(5.002), to_real(6.369));
   p.smc.epsilon = Vec3(to_real(0.3138), to_real(0.2129), to_real(0.07614));
