@@ -70,7 +70,7 @@ int run_command(const RunOptions& o) {
   const bool binary = o.trace_format == "binary";
   // In process, the run and its references go on their own threads and share the road: each
   // step's heights are evaluated by whichever plant gets there first and read by the others
-  // (RoadSamples; 10-12 % less wall time, README "Speed a user feels"). Sampling the road before
+  // (RoadSamples; 10-14 % less wall time, README "Speed a user feels"). Sampling the road before
   // the runs (as a campaign cell does) would put it on the critical path. Over a process bus the
   // run's plant is sftc-plant, the references are off the critical path: no samples, and the
   // memory stays flat in the run's duration (samples take up to 16 MiB).
