@@ -1,6 +1,7 @@
 #include "experiment/simulation.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 #include "control/controller.hpp"
@@ -106,18 +107,28 @@ plant::Plant make_plant(const RunConfig& config, const VehicleParams& vehicle) {
 
 }  // namespace
 
-void sample_road(const RunConfig& config, plant::RoadSamples& samples) {
-  const VehicleParams vehicle = result_for(config).true_vehicle;
+namespace {
+/// The road a run drives, its plant step and its steps: what both ways of sampling it need.
+struct RunRoad {
+  plant::RoadOptions road;
+  double step_s = 0.0;
+  std::int64_t steps = 0;
+};
+RunRoad run_road_of(const RunConfig& config) {
   const double h = config.scenario.plant.step_s;
-  samples.assign(run_road(config.scenario, config.seed, vehicle), h,
-                 std::llround(config.scenario.duration_s / h));
+  return {run_road(config.scenario, config.seed, result_for(config).true_vehicle), h,
+          std::llround(config.scenario.duration_s / h)};
+}
+}  // namespace
+
+void sample_road(const RunConfig& config, plant::RoadSamples& samples) {
+  const RunRoad r = run_road_of(config);
+  samples.assign(r.road, r.step_s, r.steps);
 }
 
 void start_road_samples(const RunConfig& config, plant::RoadSamples& samples) {
-  const VehicleParams vehicle = result_for(config).true_vehicle;
-  const double h = config.scenario.plant.step_s;
-  samples.start(run_road(config.scenario, config.seed, vehicle), h,
-                std::llround(config.scenario.duration_s / h));
+  const RunRoad r = run_road_of(config);
+  samples.start(r.road, r.step_s, r.steps);
 }
 
 InProcessLoop::InProcessLoop(const RunConfig& config)
