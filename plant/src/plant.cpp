@@ -7,10 +7,18 @@
 
 namespace sftc::plant {
 namespace {
-double sgn(double v) {
-  return static_cast<double>((v > 0.0) - (v < 0.0));
+/// The valve's pressure-drop root per corner, √max(P_s − sgn(x_v)·P, 0) (model.md §3), or with
+/// reverse flow sgn(drop)·√|drop|.
+[[gnu::always_inline]] inline Eigen::Array4d valve_flow_term(double supply_pa, bool reverse_flow,
+                                                             const Eigen::Array4d& pressure_pa,
+                                                             const Eigen::Array4d& spool_m) {
+  const auto sign = [](const Eigen::Array4d& v) {
+    return Eigen::Array4d((v > 0.0).cast<double>() - (v < 0.0).cast<double>());
+  };
+  const Eigen::Array4d drop = supply_pa - sign(spool_m) * pressure_pa;
+  if (reverse_flow) return sign(drop) * drop.abs().sqrt();
+  return (drop < 0.0).select(Eigen::Array4d::Zero(), drop).sqrt();
 }
-
 /// The ETDRK4 weights of a linear part z = λh (λ ≤ 0) over a step h, by the mean of their
 /// closed forms on a circle of radius 1 around z (Kassam & Trefethen 2005): the closed forms
 /// cancel catastrophically near z = 0, the contour mean does not.
@@ -66,7 +74,17 @@ void Plant::init() {
   alpha_area_ = p.alpha_n_per_m5 * p.piston_area_m2;
   alpha_bypass_ = p.alpha_n_per_m5 * options_.bypass.conductance_m3_per_s_pa;
   // model.md's states are deviations from the static equilibrium.
-  for (int i = 0; i < 4; ++i) static_load_n_[i] = p.static_tyre_load_n(static_cast<std::size_t>(i));
+  for (int i = 0; i < 4; ++i) {
+    const auto c = static_cast<std::size_t>(i);
+    static_load_n_[i] = p.static_tyre_load_n(c);
+    corner_.lever_x[i] = p.lever_x_m(c);
+    corner_.lever_y[i] = p.lever_y_m(c);
+    corner_.spring[i] = p.spring_n_per_m[c];
+    corner_.damper[i] = p.damper_ns_per_m[c];
+    corner_.tyre[i] = p.tyre_n_per_m[c];
+    corner_.unsprung_mass[i] = p.unsprung_mass_kg[c];
+    corner_.static_load[i] = static_load_n_[i];
+  }
   if (options_.bypass.enabled) {
     const double z = -p.alpha_n_per_m5 * options_.bypass.conductance_m3_per_s_pa * options_.step_s;
     bypass_weights_ = exponential_weights<ExponentialWeights>(z, options_.step_s);
@@ -80,58 +98,64 @@ double Plant::strut_deflection_m(const State& x, int corner) const {
   return zs - x[ix::wheel_height(corner)];
 }
 
-double Plant::valve_flow_term(double pressure, double xv) const {
-  const double drop = vehicle_.supply_pressure_pa - sgn(xv) * pressure;
-  return options_.reverse_flow ? sgn(drop) * std::sqrt(std::abs(drop))
-                               : std::sqrt(std::max(drop, 0.0));
-}
-
 State Plant::derivative(const State& x, const Eigen::Vector4d& u, const Eigen::Vector4d& zr) const {
+  // The four corners side by side (Eigen arrays: SSE2 lanes): each lane does the scalar
+  // operations in the scalar order, IEEE-exact in lanes (no fused multiply-add), and the body's
+  // sums run over the corners in order, so ẋ is the same bits as one corner at a time.
+  using A4 = Eigen::Array4d;
+  using Strided = Eigen::Map<const A4, 0, Eigen::InnerStride<4>>;
   const VehicleParams& p = vehicle_;
   const double sin_pitch = std::sin(x[ix::kPitch]);
   const double cos_pitch = std::cos(x[ix::kPitch]);
   const double sin_roll = std::sin(x[ix::kRoll]);
   const double cos_roll = std::cos(x[ix::kRoll]);
+  const A4 zu = Strided(x.data() + ix::wheel_height(0));
+  const A4 vu = Strided(x.data() + ix::wheel_velocity(0));
+  const A4 pressure = Strided(x.data() + ix::pressure(0));
+  const A4 xv = Strided(x.data() + ix::spool(0));
+  const A4 zs = x[ix::kHeave] + corner_.lever_x * sin_pitch + corner_.lever_y * sin_roll;
+  const A4 vs = x[ix::kHeaveRate] + corner_.lever_x * cos_pitch * x[ix::kPitchRate] +
+                corner_.lever_y * cos_roll * x[ix::kRollRate];
+  A4 suspension = corner_.spring * (zs - zu) + corner_.damper * (vs - vu);
+  if (options_.bump_stop.enabled) {
+    for (int i = 0; i < 4; ++i)
+      suspension[i] += bump_stop_force_n(options_.bump_stop, zs[i] - zu[i]);
+  }
+  // Dynamic tyre force, k_u·(z_u − z_r); with lift-off it cannot exceed the static load.
+  A4 tyre = corner_.tyre * (zu - zr.array());
+  if (options_.tyre_lift_off) tyre = (corner_.static_load < tyre).select(corner_.static_load, tyre);
+  A4 wheel_acc, pressure_rate, spool_rate, body_force;
+  if (options_.actuators_removed) {
+    wheel_acc = (suspension - tyre) / corner_.unsprung_mass;
+    pressure_rate.setZero();
+    spool_rate.setZero();
+    body_force = -suspension;
+  } else {
+    const A4 actuator = p.piston_area_m2 * pressure;
+    wheel_acc = (suspension - actuator - tyre) / corner_.unsprung_mass;
+    pressure_rate = -p.beta_per_s * pressure - alpha_area_ * (vs - vu) +
+                    p.gamma_flow *
+                        valve_flow_term(p.supply_pressure_pa, options_.reverse_flow, pressure, xv) *
+                        xv;
+    if (options_.bypass.enabled) {
+      for (int i = 0; i < 4; ++i) {
+        if (bypass_open_[static_cast<std::size_t>(i)])
+          pressure_rate[i] -= alpha_bypass_ * pressure[i];
+      }
+    }
+    spool_rate = (u.array() - xv) / p.spool_tau_s;
+    body_force = actuator - suspension;
+  }
   State dx;
   double force_sum = 0.0, pitch_moment = 0.0, roll_moment = 0.0;
   for (int i = 0; i < 4; ++i) {
-    const auto c = static_cast<std::size_t>(i);
-    const double lx = p.lever_x_m(c);
-    const double ly = p.lever_y_m(c);
-    const double zu = x[ix::wheel_height(i)];
-    const double vu = x[ix::wheel_velocity(i)];
-    const double pressure = x[ix::pressure(i)];
-    const double xv = x[ix::spool(i)];
-    const double zs = x[ix::kHeave] + lx * sin_pitch + ly * sin_roll;
-    const double vs =
-        x[ix::kHeaveRate] + lx * cos_pitch * x[ix::kPitchRate] + ly * cos_roll * x[ix::kRollRate];
-    double suspension = p.spring_n_per_m[c] * (zs - zu) + p.damper_ns_per_m[c] * (vs - vu);
-    if (options_.bump_stop.enabled) suspension += bump_stop_force_n(options_.bump_stop, zs - zu);
-    // Dynamic tyre force, k_u·(z_u − z_r); with lift-off it cannot exceed the static load.
-    double tyre = p.tyre_n_per_m[c] * (zu - zr[i]);
-    if (options_.tyre_lift_off) tyre = std::min(tyre, static_load_n_[i]);
-    dx[ix::wheel_height(i)] = vu;
-    if (options_.actuators_removed) {
-      dx[ix::wheel_velocity(i)] = (suspension - tyre) / p.unsprung_mass_kg[c];
-      dx[ix::pressure(i)] = 0.0;
-      dx[ix::spool(i)] = 0.0;
-      force_sum -= suspension;
-      pitch_moment -= lx * suspension;
-      roll_moment -= ly * suspension;
-      continue;
-    }
-    const double actuator = p.piston_area_m2 * pressure;
-    dx[ix::wheel_velocity(i)] = (suspension - actuator - tyre) / p.unsprung_mass_kg[c];
-    dx[ix::pressure(i)] = -p.beta_per_s * pressure - alpha_area_ * (vs - vu) +
-                          p.gamma_flow * valve_flow_term(pressure, xv) * xv;
-    if (options_.bypass.enabled && bypass_open_[c]) {
-      dx[ix::pressure(i)] -= alpha_bypass_ * pressure;
-    }
-    dx[ix::spool(i)] = (u[i] - xv) / p.spool_tau_s;
-    const double body_force = actuator - suspension;
-    force_sum += body_force;
-    pitch_moment += lx * body_force;
-    roll_moment += ly * body_force;
+    dx[ix::wheel_height(i)] = vu[i];
+    dx[ix::wheel_velocity(i)] = wheel_acc[i];
+    dx[ix::pressure(i)] = pressure_rate[i];
+    dx[ix::spool(i)] = spool_rate[i];
+    force_sum += body_force[i];
+    pitch_moment += corner_.lever_x[i] * body_force[i];
+    roll_moment += corner_.lever_y[i] * body_force[i];
   }
   dx[ix::kHeave] = x[ix::kHeaveRate];
   dx[ix::kHeaveRate] = force_sum / p.body_mass_kg;
@@ -221,7 +245,12 @@ void Plant::count_bump_stop_contacts() {
 }
 
 CornerSignals Plant::corner_signals(const Eigen::Vector4d& zr) const {
+  using Strided = Eigen::Map<const Eigen::Array4d, 0, Eigen::InnerStride<4>>;
   const VehicleParams& p = vehicle_;
+  const Eigen::Array4d pressure = Strided(x_.data() + ix::pressure(0));
+  const Eigen::Array4d xv = Strided(x_.data() + ix::spool(0));
+  const Eigen::Array4d flow =
+      valve_flow_term(p.supply_pressure_pa, options_.reverse_flow, pressure, xv);
   CornerSignals s;
   for (int i = 0; i < 4; ++i) {
     const auto c = static_cast<std::size_t>(i);
@@ -230,12 +259,9 @@ CornerSignals Plant::corner_signals(const Eigen::Vector4d& zr) const {
     if (options_.tyre_lift_off) tyre = std::max(tyre, 0.0);
     s.tyre_force_n[i] = tyre;
     s.deflection_m[i] = strut_deflection_m(x_, i);
-    const double pressure = x_[ix::pressure(i)];
-    const double xv = x_[ix::spool(i)];
     const bool removed = options_.actuators_removed;
-    s.actuator_force_n[i] = removed ? 0.0 : p.piston_area_m2 * pressure;
-    s.valve_flow_m3ps[i] =
-        removed ? 0.0 : p.gamma_flow / p.alpha_n_per_m5 * valve_flow_term(pressure, xv) * xv;
+    s.actuator_force_n[i] = removed ? 0.0 : p.piston_area_m2 * pressure[i];
+    s.valve_flow_m3ps[i] = removed ? 0.0 : p.gamma_flow / p.alpha_n_per_m5 * flow[i] * xv[i];
   }
   s.static_tyre_load_n = static_load_n_;
   return s;

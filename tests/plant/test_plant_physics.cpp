@@ -1,7 +1,10 @@
 // The 22-state plant (model.md §3; plant/plant.hpp): equilibrium, locked struts, symmetry, spool
 // lag, force signs and the no-reverse-flow option.
+#include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstring>
+#include <random>
 
 #include "plant/plant.hpp"
 
@@ -248,4 +251,120 @@ TEST_CASE("Plant outputs are the four pressures and the body pose and rates", "[
   sftc::plant::Outputs expected;
   expected << 3, 7, 11, 15, 17, 18, 19, 20, 21, 22;
   CHECK(plant.outputs() == expected);
+}
+
+namespace {
+
+double sgn(double v) {
+  return static_cast<double>((v > 0.0) - (v < 0.0));
+}
+
+/// model.md §3's ẋ one corner at a time, in the order of operations the plant has always used:
+/// the reference derivative()'s corners side by side must reproduce to the bit.
+State derivative_by_corner(const VehicleParams& p, const PlantOptions& o,
+                           const std::array<bool, 4>& bypass_open, const State& x,
+                           const Eigen::Vector4d& u, const Eigen::Vector4d& zr) {
+  const double sin_pitch = std::sin(x[ix::kPitch]), cos_pitch = std::cos(x[ix::kPitch]);
+  const double sin_roll = std::sin(x[ix::kRoll]), cos_roll = std::cos(x[ix::kRoll]);
+  const double alpha_area = p.alpha_n_per_m5 * p.piston_area_m2;
+  const double alpha_bypass = p.alpha_n_per_m5 * o.bypass.conductance_m3_per_s_pa;
+  State dx;
+  double force_sum = 0.0, pitch_moment = 0.0, roll_moment = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    const auto c = static_cast<std::size_t>(i);
+    const double lx = p.lever_x_m(c), ly = p.lever_y_m(c);
+    const double zu = x[ix::wheel_height(i)], vu = x[ix::wheel_velocity(i)];
+    const double pressure = x[ix::pressure(i)], xv = x[ix::spool(i)];
+    const double zs = x[ix::kHeave] + lx * sin_pitch + ly * sin_roll;
+    const double vs =
+        x[ix::kHeaveRate] + lx * cos_pitch * x[ix::kPitchRate] + ly * cos_roll * x[ix::kRollRate];
+    double suspension = p.spring_n_per_m[c] * (zs - zu) + p.damper_ns_per_m[c] * (vs - vu);
+    if (o.bump_stop.enabled) {
+      const double excess = std::abs(zs - zu) - o.bump_stop.travel_limit_m;
+      suspension +=
+          excess > 0.0 ? std::copysign(o.bump_stop.stiffness_n_per_m * excess, zs - zu) : 0.0;
+    }
+    double tyre = p.tyre_n_per_m[c] * (zu - zr[i]);
+    if (o.tyre_lift_off) tyre = std::min(tyre, p.static_tyre_load_n(c));
+    dx[ix::wheel_height(i)] = vu;
+    if (o.actuators_removed) {
+      dx[ix::wheel_velocity(i)] = (suspension - tyre) / p.unsprung_mass_kg[c];
+      dx[ix::pressure(i)] = 0.0;
+      dx[ix::spool(i)] = 0.0;
+      force_sum -= suspension;
+      pitch_moment -= lx * suspension;
+      roll_moment -= ly * suspension;
+      continue;
+    }
+    const double drop = p.supply_pressure_pa - sgn(xv) * pressure;
+    const double root =
+        o.reverse_flow ? sgn(drop) * std::sqrt(std::abs(drop)) : std::sqrt(std::max(drop, 0.0));
+    const double actuator = p.piston_area_m2 * pressure;
+    dx[ix::wheel_velocity(i)] = (suspension - actuator - tyre) / p.unsprung_mass_kg[c];
+    dx[ix::pressure(i)] =
+        -p.beta_per_s * pressure - alpha_area * (vs - vu) + p.gamma_flow * root * xv;
+    if (o.bypass.enabled && bypass_open[c]) dx[ix::pressure(i)] -= alpha_bypass * pressure;
+    dx[ix::spool(i)] = (u[i] - xv) / p.spool_tau_s;
+    const double body_force = actuator - suspension;
+    force_sum += body_force;
+    pitch_moment += lx * body_force;
+    roll_moment += ly * body_force;
+  }
+  dx[ix::kHeave] = x[ix::kHeaveRate];
+  dx[ix::kHeaveRate] = force_sum / p.body_mass_kg;
+  dx[ix::kPitch] = x[ix::kPitchRate];
+  dx[ix::kPitchRate] = cos_pitch * pitch_moment / p.pitch_inertia_kgm2;
+  dx[ix::kRoll] = x[ix::kRollRate];
+  dx[ix::kRollRate] = cos_roll * roll_moment / p.roll_inertia_kgm2;
+  return dx;
+}
+
+bool same_bits(const State& a, const State& b) {
+  return std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+}
+
+}  // namespace
+
+// Property: derivative() with its corners in SIMD lanes is, bit for bit, the per-corner scalar
+// equations, under every plant option, on random states past the bump stops, lift-off and
+// both flow directions (what keeps every trace unchanged by the vectorization).
+TEST_CASE("Plant derivative with corners side by side gives the bits of one corner at a time",
+          "[plant]") {
+  std::mt19937_64 rng(20261217);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const VehicleParams v = kNominalVehicle;
+  int compared = 0;
+  for (int variant = 0; variant < 32; ++variant) {
+    PlantOptions o = literal_plant();
+    o.reverse_flow = (variant & 1) != 0;
+    o.bump_stop.enabled = (variant & 2) != 0;
+    o.tyre_lift_off = (variant & 4) != 0;
+    o.actuators_removed = (variant & 8) != 0;
+    o.bypass.enabled = (variant & 16) != 0;
+    Plant plant(v, no_road(), o);
+    for (int trial = 0; trial < 200; ++trial) {
+      State x;
+      for (int i = 0; i < 4; ++i) {
+        x[ix::wheel_height(i)] = 0.12 * unit(rng);  // beyond the 0.08 m stroke at times
+        x[ix::wheel_velocity(i)] = 2.0 * unit(rng);
+        x[ix::pressure(i)] = 1.5 * kSupply_pa * unit(rng);  // P_s − sgn(x_v)·P of both signs
+        x[ix::spool(i)] = trial % 7 == 0 ? 0.0 : 2e-3 * unit(rng);
+      }
+      x[ix::kHeave] = 0.1 * unit(rng);
+      x[ix::kHeaveRate] = unit(rng);
+      x[ix::kPitch] = 0.1 * unit(rng);
+      x[ix::kPitchRate] = unit(rng);
+      x[ix::kRoll] = 0.1 * unit(rng);
+      x[ix::kRollRate] = unit(rng);
+      const Eigen::Vector4d u(2e-3 * unit(rng), 2e-3 * unit(rng), 0.0, 2e-3 * unit(rng));
+      const Eigen::Vector4d zr(0.1 * unit(rng), 0.1 * unit(rng), 0.1 * unit(rng), 0.0);
+      const std::array<bool, 4> open{trial % 2 == 0, trial % 3 == 0, false, trial % 5 == 0};
+      plant.set_bypass_open(open);
+      const State lanes = plant.derivative(x, u, zr);
+      const State scalar = derivative_by_corner(v, o, open, x, u, zr);
+      CHECK(same_bits(lanes, scalar));
+      ++compared;
+    }
+  }
+  CHECK(compared == 32 * 200);
 }

@@ -140,7 +140,6 @@ class Plant {
  private:
   void init();  ///< the constructors' common part: static loads, per-run products
   double strut_deflection_m(const State& x, int corner) const;
-  double valve_flow_term(double pressure_pa, double spool_m) const;
   void count_bump_stop_contacts();
   bool bypass_leaking() const;
   /// One step while a bypass is open: ETDRK4 (Cox & Matthews 2002) with the linear part the
@@ -162,6 +161,10 @@ class Plant {
   Eigen::Vector4d static_load_n_ = Eigen::Vector4d::Zero();
   double alpha_area_ = 0.0;    ///< α·A_p, per run
   double alpha_bypass_ = 0.0;  ///< α·G_b, per run
+  /// The vehicle's per-corner constants as lanes, for derivative()'s corners side by side.
+  struct CornerArrays {
+    Eigen::Array4d lever_x, lever_y, spring, damper, tyre, unsprung_mass, static_load;
+  } corner_{};
   std::array<std::int64_t, 4> contacts_{};
   std::array<bool, 4> in_contact_{};
   /// ETDRK4 coefficients of the bypass pole z = −α·G_b·h (constant per plant): e^z, e^{z/2},
