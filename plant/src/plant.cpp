@@ -9,9 +9,9 @@ namespace sftc::plant {
 namespace {
 /// The valve's pressure-drop root per corner, √max(P_s − sgn(x_v)·P, 0) (model.md §3), or with
 /// reverse flow sgn(drop)·√|drop|.
-[[gnu::always_inline]] inline Eigen::Array4d valve_flow_term(double supply_pa, bool reverse_flow,
-                                                             const Eigen::Array4d& pressure_pa,
-                                                             const Eigen::Array4d& spool_m) {
+inline Eigen::Array4d valve_flow_term(double supply_pa, bool reverse_flow,
+                                      const Eigen::Array4d& pressure_pa,
+                                      const Eigen::Array4d& spool_m) {
   const auto sign = [](const Eigen::Array4d& v) {
     return Eigen::Array4d((v > 0.0).cast<double>() - (v < 0.0).cast<double>());
   };
@@ -19,6 +19,7 @@ namespace {
   if (reverse_flow) return sign(drop) * drop.abs().sqrt();
   return (drop < 0.0).select(Eigen::Array4d::Zero(), drop).sqrt();
 }
+
 /// The ETDRK4 weights of a linear part z = λh (λ ≤ 0) over a step h, by the mean of their
 /// closed forms on a circle of radius 1 around z (Kassam & Trefethen 2005): the closed forms
 /// cancel catastrophically near z = 0, the contour mean does not.
