@@ -32,6 +32,13 @@ constexpr double kWeak = 0.5;            // ρ̂ below this declares a corner we
 constexpr double kSettledHealthy = 0.9;  // a corner is healthy with ρ ≥ this ...
 constexpr double kHealthyFor_s = 0.5;    // ... for this long before (excludes recovery lag)
 
+/// The oracle modes' uniform loop gain: the APID's initial P, I and D gains times r.
+void scale_pid_gains(fw::ApidGains& apid, float r) {
+  apid.kp0_per_s *= r;
+  apid.ki0_per_s2 *= r;
+  apid.kd0 *= r;
+}
+
 fw::EffectivenessSource parse_source(const char* s) {
   const std::string v = s == nullptr ? "both" : s;
   if (v == "model") return fw::EffectivenessSource::kActuatorModel;
@@ -101,9 +108,7 @@ sil::RunConfig config(const std::string& scenario, const std::string& controller
     };
     const auto r = static_cast<float>(
         std::pow(plant_gain(t) / plant_gain(kNominalVehicle), std::strtod(x, nullptr)));
-    cfg.controller.apid.kp0_per_s *= r;
-    cfg.controller.apid.ki0_per_s2 *= r;
-    cfg.controller.apid.kd0 *= r;
+    scale_pid_gains(cfg.controller.apid, r);
   }
   // FDI_ORACLE_VALVE=x: the same with the valve's gain above its corner, (τ/(γ√P_s))^x.
   if (const char* x = std::getenv("FDI_ORACLE_VALVE"); x != nullptr && controller != "passive") {
@@ -124,9 +129,7 @@ sil::RunConfig config(const std::string& scenario, const std::string& controller
     if (const char* side = std::getenv("FDI_ORACLE_VALVE_SIDE")) {
       r = std::string(side) == "up" ? std::max(r, 1.0F) : std::min(r, 1.0F);
     }
-    cfg.controller.apid.kp0_per_s *= r;
-    cfg.controller.apid.ki0_per_s2 *= r;
-    cfg.controller.apid.kd0 *= r;
+    scale_pid_gains(cfg.controller.apid, r);
   }
   // FDI_ORACLE_ONLY=body|strut|actuator|flow|tau: only that group of parameters is the drawn one.
   if (const char* g = std::getenv("FDI_ORACLE_ONLY"); g != nullptr && controller != "passive") {
