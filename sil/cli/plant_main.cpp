@@ -222,8 +222,9 @@ int run(int argc, char** argv) {
         }
         const std::uint64_t until = std::min<std::uint64_t>(
             deadline_ns, last_heard_ns + static_cast<std::uint64_t>(peer_timeout_ms) * 1000000ULL);
-        return hal::rt::wait_readable_spin_until_ns(fd, until, &g_stop) || g_stop != 0 ||
-               hal::rt::monotonic_ns() < deadline_ns;
+        // Frames the port took after the last command are there already: no wait for them.
+        return port->holds_received() || hal::rt::wait_readable_spin_until_ns(fd, until, &g_stop) ||
+               g_stop != 0 || hal::rt::monotonic_ns() < deadline_ns;
       },
       sil::PlantLink::kDefaultHoldCycles, e.scenario.plant.bypass.open_on_timeout);
   link_ptr = &link;

@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <poll.h>
+
 #include <array>
 
 #include "frame_fixtures.hpp"
@@ -258,4 +260,31 @@ TEST_CASE("udp CAN bus sends only to bound ports and a late joiner hears it with
     REQUIRE(receive_within(early, received, kDeliveryTimeoutMs) == ErrorCode::kOk);
     CHECK(received.id == id);
   }
+}
+
+TEST_CASE("udp CAN port says when it holds received frames that its descriptor no longer shows") {
+  // Property: frames one recvmmsg took and receive() has not handed out are holds_received()
+  // (a waiter that stopped early must not poll for them), and none is lost or repeated.
+  const std::uint16_t base = free_udp_base_port();
+  REQUIRE(base != 0);
+  UdpCanPort sender, receiver;
+  open_or_fail(sender, bus_config(base));
+  open_or_fail(receiver, bus_config(base));
+  CHECK_FALSE(receiver.holds_received());
+  std::array<CanFrame, 3> frames{};
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    frames[i] = classic_frame(static_cast<std::uint32_t>(0x300 + i));
+  REQUIRE(sender.send_all(frames.data(), frames.size()) == ErrorCode::kOk);
+  CanFrame got;
+  REQUIRE(receive_within(receiver, got, kDeliveryTimeoutMs) == ErrorCode::kOk);
+  CHECK(same_frame(got, frames[0]));
+  CHECK(receiver.holds_received());  // the other two came in the same batch
+  pollfd waiting{receiver.read_fd(), POLLIN, 0};
+  CHECK(poll(&waiting, 1, 0) == 0);  // ... and the descriptor no longer announces them
+  for (std::size_t i = 1; i < frames.size(); ++i) {
+    REQUIRE(receiver.receive(got) == ErrorCode::kOk);
+    CHECK(same_frame(got, frames[i]));
+  }
+  CHECK_FALSE(receiver.holds_received());
+  CHECK(receiver.receive(got) == ErrorCode::kEmpty);
 }

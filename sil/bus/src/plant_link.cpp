@@ -73,11 +73,16 @@ void PlantLink::operator()(const plant::Outputs& y, std::uint64_t /*t_us*/, Cont
 
   // Wait first, then drain: the answer cannot be there before the ECU ran, and a drain right
   // after the send would only find the queue empty (one system call a period on a socket).
-  // Nothing is left from the period before: its drain ran to kEmpty.
+  // The drain ends at the command, the ECU's last frame of a cycle (status before command,
+  // ecu_app.cpp), not at kEmpty: on a socket that kEmpty is one more system call on the loop's
+  // critical path. Whatever came after the command is taken next period (the wait returns at
+  // once while the port holds frames: PollableCanPort::holds_received).
   bool got_command = false;
   while (wait_()) {
     hal::CanFrame frame;
-    while (port_.receive(frame) == hal::ErrorCode::kOk) on_frame(frame, alive, got_command);
+    while (!got_command && port_.receive(frame) == hal::ErrorCode::kOk) {
+      on_frame(frame, alive, got_command);
+    }
     if (got_command) break;
   }
   if (got_command) {

@@ -27,7 +27,8 @@ class PlantLink {
  public:
   /// `wait` is called before each drain of the port while no command has arrived; it returns
   /// false when the wait is over (in process: the ECU is driven right there; across processes:
-  /// poll with a timeout).
+  /// poll with a timeout, returning at once while the port holds frames it has taken, since a
+  /// drain ends at the command).
   static constexpr std::uint32_t kDefaultHoldCycles = 3;
   PlantLink(hal::CanPort& port, std::function<bool()> wait,
             std::uint32_t hold_cycles = kDefaultHoldCycles, bool open_bypass_on_timeout = true);

@@ -10,6 +10,10 @@ class PollableCanPort : public CanPort {
  public:
   /// For poll(); -1 when the port has no descriptor (an in-memory endpoint).
   virtual int read_fd() const = 0;
+  /// Frames already taken from the descriptor (a batch) and not yet handed out by receive():
+  /// read_fd() does not announce them, so a caller that stops receiving before kEmpty asks this
+  /// before it waits.
+  virtual bool holds_received() const { return false; }
 };
 
 }  // namespace sftc::hal

@@ -65,12 +65,14 @@ class UdpCanPort final : public PollableCanPort {
   ErrorCode send(const CanFrame& frame) override;
   ErrorCode send_all(const CanFrame* frames, std::size_t count) override;
   /// Takes up to kReceiveBatch datagrams per system call and hands them out one by one: a
-  /// caller that waits on read_fd() must first receive() until kEmpty (as every loop here does),
-  /// or it waits for frames already taken from the socket.
+  /// caller that waits on read_fd() must first receive() until kEmpty or until holds_received()
+  /// is false (the lockstep plant, which stops at the command), or it waits for frames already
+  /// taken from the socket.
   ErrorCode receive(CanFrame& frame) override;
   BusState state() const override { return BusState::kErrorActive; }  // no bus errors on UDP
   const CanCounters& counters() const override { return counters_; }
   int read_fd() const override { return fd_; }
+  bool holds_received() const override { return received_next_ < received_count_; }
 
  private:
   static constexpr std::size_t kMaxBatchFrames = 4;
