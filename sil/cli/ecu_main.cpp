@@ -137,7 +137,7 @@ int run(int argc, char** argv) {
   while (g_stop == 0) {
     // Idle: nobody drives us any more. A signal ends the wait (and the loop) at once.
     const std::uint64_t until = hal::rt::monotonic_ns() + kIdleTimeout_ms * 1000000ULL;
-    if (!hal::rt::wait_readable_spin_until_ns(port->read_fd(), until, &g_stop)) break;
+    if (!hal::rt::wait_receivable_spin_until_ns(*port, until, &g_stop)) break;
     lockstep.service(*port);
   }
   print_counters(ecu, *port);

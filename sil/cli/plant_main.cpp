@@ -197,7 +197,6 @@ int run(int argc, char** argv) {
               << "/trace.csv.partial: " << std::strerror(errno) << "\n";
     return 1;
   }
-  const int fd = port->read_fd();
   // Each period's wait ends at one absolute deadline: datagrams that are not the answer (a flood,
   // another run's) cannot keep extending it. No frame at all from the ECU for the peer timeout:
   // it is gone, give up rather than wait out every remaining period.
@@ -223,8 +222,8 @@ int run(int argc, char** argv) {
         const std::uint64_t until = std::min<std::uint64_t>(
             deadline_ns, last_heard_ns + static_cast<std::uint64_t>(peer_timeout_ms) * 1000000ULL);
         // Frames the port took after the last command are there already: no wait for them.
-        return port->holds_received() || hal::rt::wait_readable_spin_until_ns(fd, until, &g_stop) ||
-               g_stop != 0 || hal::rt::monotonic_ns() < deadline_ns;
+        return hal::rt::wait_receivable_spin_until_ns(*port, until, &g_stop) || g_stop != 0 ||
+               hal::rt::monotonic_ns() < deadline_ns;
       },
       sil::PlantLink::kDefaultHoldCycles, e.scenario.plant.bypass.open_on_timeout);
   link_ptr = &link;

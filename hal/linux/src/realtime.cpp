@@ -75,20 +75,19 @@ bool wait_readable_until_ns(int fd, std::uint64_t until_ns,
   }
 }
 
-bool wait_readable_spin_until_ns(int fd, std::uint64_t until_ns,
-                                 const volatile std::sig_atomic_t* stop) {
+bool wait_receivable_spin_until_ns(PollableCanPort& port, std::uint64_t until_ns,
+                                   const volatile std::sig_atomic_t* stop) {
   constexpr std::uint64_t kSpin_ns = 500000;
-  pollfd pfd{fd, POLLIN, 0};
   const std::uint64_t spin_end = std::min(until_ns, monotonic_ns() + kSpin_ns);
   do {
-    if (poll(&pfd, 1, 0) > 0) return true;
+    if (port.receive_ready()) return true;
     if (stop != nullptr && *stop != 0) return false;
     // Hand the core to whoever is runnable on it: with fewer free cores than spinning peers
     // (the lockstep pair, the recorder, a loaded machine) the answer we spin for comes from a
     // process this spin would otherwise keep off the core; alone on it, yield returns at once.
     sched_yield();
   } while (monotonic_ns() < spin_end);
-  return wait_readable_until_ns(fd, until_ns, stop);
+  return port.receive_ready() || wait_readable_until_ns(port.read_fd(), until_ns, stop);
 }
 
 TimingStats::TimingStats(double resolution_us, double range_us)

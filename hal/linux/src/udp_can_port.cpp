@@ -264,10 +264,18 @@ ErrorCode UdpCanPort::send_batch(const CanFrame* frames, std::size_t count) {
 }
 
 bool UdpCanPort::next_datagram(std::size_t& index) {
-  if (received_next_ < received_count_) {
-    index = received_next_++;
-    return true;
-  }
+  if (received_next_ >= received_count_ && !take_batch()) return false;
+  index = received_next_++;
+  return true;
+}
+
+bool UdpCanPort::receive_ready() {
+  if (holds_received()) return true;
+  if (fd_ < 0) return false;
+  return take_batch();
+}
+
+bool UdpCanPort::take_batch() {
   std::array<detail::ReceiveSlot, kReceiveBatch> slots{};
   for (std::size_t i = 0; i < kReceiveBatch; ++i)
     slots[i] = detail::ReceiveSlot{received_[i].data.data(), received_[i].data.size(), 0, {}};
@@ -283,8 +291,7 @@ bool UdpCanPort::next_datagram(std::size_t& index) {
     r.truncated = slots[i].meta.truncated;
   }
   received_count_ = static_cast<std::size_t>(n);
-  received_next_ = 1;
-  index = 0;
+  received_next_ = 0;
   return true;
 }
 

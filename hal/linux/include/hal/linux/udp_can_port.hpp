@@ -73,6 +73,7 @@ class UdpCanPort final : public PollableCanPort {
   const CanCounters& counters() const override { return counters_; }
   int read_fd() const override { return fd_; }
   bool holds_received() const override { return received_next_ < received_count_; }
+  bool receive_ready() override;
 
  private:
   static constexpr std::size_t kMaxBatchFrames = 4;
@@ -81,6 +82,8 @@ class UdpCanPort final : public PollableCanPort {
   ErrorCode send_batch(const CanFrame* frames, std::size_t count);
   /// The next received datagram, from the batch or from one recvmmsg; false with errno.
   bool next_datagram(std::size_t& index);
+  /// One recvmmsg into the (handed-out) batch; false with errno when it took nothing.
+  bool take_batch();
   struct Received {
     std::array<std::uint8_t, kUdpCanMaxDatagramBytes + 1> data{};  ///< + 1: oversize shows
     std::size_t size = 0;
