@@ -288,3 +288,28 @@ TEST_CASE("udp CAN port says when it holds received frames that its descriptor n
   CHECK_FALSE(receiver.holds_received());
   CHECK(receiver.receive(got) == ErrorCode::kEmpty);
 }
+
+TEST_CASE("udp CAN port's receive_ready takes the waiting frames, which receive then hands out") {
+  // Property: the spin's look is the receive: false on an empty socket, true once frames wait
+  // (the descriptor then announces nothing: they were taken), and receive() hands out each once.
+  const std::uint16_t base = free_udp_base_port();
+  REQUIRE(base != 0);
+  UdpCanPort sender, receiver;
+  open_or_fail(sender, bus_config(base));
+  open_or_fail(receiver, bus_config(base));
+  CHECK_FALSE(receiver.receive_ready());
+  const std::array<CanFrame, 2> frames{classic_frame(0x310), classic_frame(0x311)};
+  REQUIRE(sender.send_all(frames.data(), frames.size()) == ErrorCode::kOk);
+  pollfd waiting{receiver.read_fd(), POLLIN, 0};
+  REQUIRE(poll(&waiting, 1, kDeliveryTimeoutMs) == 1);
+  CHECK(receiver.receive_ready());
+  CHECK(poll(&waiting, 1, 0) == 0);
+  CHECK(receiver.receive_ready());  // still true: held, not yet handed out
+  CanFrame got;
+  for (const CanFrame& f : frames) {
+    REQUIRE(receiver.receive(got) == ErrorCode::kOk);
+    CHECK(same_frame(got, f));
+  }
+  CHECK_FALSE(receiver.receive_ready());
+  CHECK(receiver.receive(got) == ErrorCode::kEmpty);
+}
