@@ -13,3 +13,6 @@ add_library(sftc_plant
   src/sensors.cpp)
 target_include_directories(sftc_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sftc_plant PUBLIC Eigen3::Eigen sftc_vehicle PRIVATE sftc_warnings)
+# Plant::derivative's corner lanes are the scalar equations' bits only without fused
+# multiply-adds (GCC's ISO mode has this by default, clang does not).
+target_compile_options(sftc_plant PRIVATE -ffp-contract=off)

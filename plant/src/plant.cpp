@@ -7,11 +7,13 @@
 
 namespace sftc::plant {
 namespace {
+/// One kind of state (z_u, ż_u, P or x_v) of the four corners: x's layout is corner-major.
+using Strided = Eigen::Map<const Eigen::Array4d, 0, Eigen::InnerStride<4>>;
+
 /// The valve's pressure-drop root per corner, √max(P_s − sgn(x_v)·P, 0) (model.md §3), or with
 /// reverse flow sgn(drop)·√|drop|.
-inline Eigen::Array4d valve_flow_term(double supply_pa, bool reverse_flow,
-                                      const Eigen::Array4d& pressure_pa,
-                                      const Eigen::Array4d& spool_m) {
+Eigen::Array4d valve_flow_term(double supply_pa, bool reverse_flow,
+                               const Eigen::Array4d& pressure_pa, const Eigen::Array4d& spool_m) {
   const auto sign = [](const Eigen::Array4d& v) {
     return Eigen::Array4d((v > 0.0).cast<double>() - (v < 0.0).cast<double>());
   };
@@ -78,13 +80,12 @@ void Plant::init() {
   for (int i = 0; i < 4; ++i) {
     const auto c = static_cast<std::size_t>(i);
     static_load_n_[i] = p.static_tyre_load_n(c);
-    corner_.lever_x[i] = p.lever_x_m(c);
-    corner_.lever_y[i] = p.lever_y_m(c);
-    corner_.spring[i] = p.spring_n_per_m[c];
-    corner_.damper[i] = p.damper_ns_per_m[c];
-    corner_.tyre[i] = p.tyre_n_per_m[c];
-    corner_.unsprung_mass[i] = p.unsprung_mass_kg[c];
-    corner_.static_load[i] = static_load_n_[i];
+    corner_.lever_x_m[i] = p.lever_x_m(c);
+    corner_.lever_y_m[i] = p.lever_y_m(c);
+    corner_.spring_n_per_m[i] = p.spring_n_per_m[c];
+    corner_.damper_ns_per_m[i] = p.damper_ns_per_m[c];
+    corner_.tyre_n_per_m[i] = p.tyre_n_per_m[c];
+    corner_.unsprung_mass_kg[i] = p.unsprung_mass_kg[c];
   }
   if (options_.bypass.enabled) {
     const double z = -p.alpha_n_per_m5 * options_.bypass.conductance_m3_per_s_pa * options_.step_s;
@@ -100,11 +101,11 @@ double Plant::strut_deflection_m(const State& x, int corner) const {
 }
 
 State Plant::derivative(const State& x, const Eigen::Vector4d& u, const Eigen::Vector4d& zr) const {
-  // The four corners side by side (Eigen arrays: SSE2 lanes): each lane does the scalar
-  // operations in the scalar order, IEEE-exact in lanes (no fused multiply-add), and the body's
-  // sums run over the corners in order, so ẋ is the same bits as one corner at a time.
+  // The four corners side by side (Eigen arrays: two SSE2 registers of two corners each): each
+  // lane does the scalar operations in the scalar order, correctly rounded as the scalar ones
+  // (the target builds with -ffp-contract=off: no fused multiply-add), and the body's sums run
+  // over the corners in order, so ẋ is the same bits as one corner at a time.
   using A4 = Eigen::Array4d;
-  using Strided = Eigen::Map<const A4, 0, Eigen::InnerStride<4>>;
   const VehicleParams& p = vehicle_;
   const double sin_pitch = std::sin(x[ix::kPitch]);
   const double cos_pitch = std::cos(x[ix::kPitch]);
@@ -114,26 +115,29 @@ State Plant::derivative(const State& x, const Eigen::Vector4d& u, const Eigen::V
   const A4 vu = Strided(x.data() + ix::wheel_velocity(0));
   const A4 pressure = Strided(x.data() + ix::pressure(0));
   const A4 xv = Strided(x.data() + ix::spool(0));
-  const A4 zs = x[ix::kHeave] + corner_.lever_x * sin_pitch + corner_.lever_y * sin_roll;
-  const A4 vs = x[ix::kHeaveRate] + corner_.lever_x * cos_pitch * x[ix::kPitchRate] +
-                corner_.lever_y * cos_roll * x[ix::kRollRate];
-  A4 suspension = corner_.spring * (zs - zu) + corner_.damper * (vs - vu);
+  const A4 zs = x[ix::kHeave] + corner_.lever_x_m * sin_pitch + corner_.lever_y_m * sin_roll;
+  const A4 vs = x[ix::kHeaveRate] + corner_.lever_x_m * cos_pitch * x[ix::kPitchRate] +
+                corner_.lever_y_m * cos_roll * x[ix::kRollRate];
+  A4 suspension = corner_.spring_n_per_m * (zs - zu) + corner_.damper_ns_per_m * (vs - vu);
   if (options_.bump_stop.enabled) {
     for (int i = 0; i < 4; ++i)
       suspension[i] += bump_stop_force_n(options_.bump_stop, zs[i] - zu[i]);
   }
   // Dynamic tyre force, k_u·(z_u − z_r); with lift-off it cannot exceed the static load.
-  A4 tyre = corner_.tyre * (zu - zr.array());
-  if (options_.tyre_lift_off) tyre = (corner_.static_load < tyre).select(corner_.static_load, tyre);
+  A4 tyre = corner_.tyre_n_per_m * (zu - zr.array());
+  if (options_.tyre_lift_off) {
+    const A4 static_load = static_load_n_.array();
+    tyre = (static_load < tyre).select(static_load, tyre);
+  }
   A4 wheel_acc, pressure_rate, spool_rate, body_force;
   if (options_.actuators_removed) {
-    wheel_acc = (suspension - tyre) / corner_.unsprung_mass;
+    wheel_acc = (suspension - tyre) / corner_.unsprung_mass_kg;
     pressure_rate.setZero();
     spool_rate.setZero();
     body_force = -suspension;
   } else {
     const A4 actuator = p.piston_area_m2 * pressure;
-    wheel_acc = (suspension - actuator - tyre) / corner_.unsprung_mass;
+    wheel_acc = (suspension - actuator - tyre) / corner_.unsprung_mass_kg;
     pressure_rate = -p.beta_per_s * pressure - alpha_area_ * (vs - vu) +
                     p.gamma_flow *
                         valve_flow_term(p.supply_pressure_pa, options_.reverse_flow, pressure, xv) *
@@ -155,8 +159,8 @@ State Plant::derivative(const State& x, const Eigen::Vector4d& u, const Eigen::V
     dx[ix::pressure(i)] = pressure_rate[i];
     dx[ix::spool(i)] = spool_rate[i];
     force_sum += body_force[i];
-    pitch_moment += corner_.lever_x[i] * body_force[i];
-    roll_moment += corner_.lever_y[i] * body_force[i];
+    pitch_moment += corner_.lever_x_m[i] * body_force[i];
+    roll_moment += corner_.lever_y_m[i] * body_force[i];
   }
   dx[ix::kHeave] = x[ix::kHeaveRate];
   dx[ix::kHeaveRate] = force_sum / p.body_mass_kg;
@@ -246,7 +250,6 @@ void Plant::count_bump_stop_contacts() {
 }
 
 CornerSignals Plant::corner_signals(const Eigen::Vector4d& zr) const {
-  using Strided = Eigen::Map<const Eigen::Array4d, 0, Eigen::InnerStride<4>>;
   const VehicleParams& p = vehicle_;
   const Eigen::Array4d pressure = Strided(x_.data() + ix::pressure(0));
   const Eigen::Array4d xv = Strided(x_.data() + ix::spool(0));

@@ -1,5 +1,6 @@
 // The 22-state plant (model.md §3; plant/plant.hpp): equilibrium, locked struts, symmetry, spool
-// lag, force signs and the no-reverse-flow option.
+// lag, force signs, the no-reverse-flow option, and the corner lanes' bits.
+#include <algorithm>
 #include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -260,7 +261,7 @@ double sgn(double v) {
 }
 
 /// model.md §3's ẋ one corner at a time, in the order of operations the plant has always used:
-/// the reference derivative()'s corners side by side must reproduce to the bit.
+/// the reference that derivative(), with its corners side by side, must reproduce to the bit.
 State derivative_by_corner(const VehicleParams& p, const PlantOptions& o,
                            const std::array<bool, 4>& bypass_open, const State& x,
                            const Eigen::Vector4d& u, const Eigen::Vector4d& zr) {
@@ -332,7 +333,17 @@ TEST_CASE("Plant derivative with corners side by side gives the bits of one corn
           "[plant]") {
   std::mt19937_64 rng(20261217);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  const VehicleParams v = kNominalVehicle;
+  // Every per-corner value distinct, so a corner mapped to the wrong lane shows.
+  VehicleParams v = kNominalVehicle;
+  for (std::size_t c = 0; c < 4; ++c) {
+    const double k = 1.0 + 0.07 * static_cast<double>(c + 1);
+    v.spring_n_per_m[c] *= k;
+    v.damper_ns_per_m[c] *= 2.0 - k;
+    v.tyre_n_per_m[c] *= k * k;
+    v.unsprung_mass_kg[c] *= 1.0 / k;
+  }
+  v.cg_to_left_m *= 1.13;
+  v.cg_to_rear_m *= 0.91;
   int compared = 0;
   for (int variant = 0; variant < 32; ++variant) {
     PlantOptions o = literal_plant();
@@ -356,8 +367,10 @@ TEST_CASE("Plant derivative with corners side by side gives the bits of one corn
       x[ix::kPitchRate] = unit(rng);
       x[ix::kRoll] = 0.1 * unit(rng);
       x[ix::kRollRate] = unit(rng);
-      const Eigen::Vector4d u(2e-3 * unit(rng), 2e-3 * unit(rng), 0.0, 2e-3 * unit(rng));
-      const Eigen::Vector4d zr(0.1 * unit(rng), 0.1 * unit(rng), 0.1 * unit(rng), 0.0);
+      const Eigen::Vector4d u(2e-3 * unit(rng), 2e-3 * unit(rng), 2e-3 * unit(rng),
+                              trial % 3 == 0 ? 0.0 : 2e-3 * unit(rng));
+      const Eigen::Vector4d zr(0.1 * unit(rng), 0.1 * unit(rng), 0.1 * unit(rng),
+                               trial % 4 == 0 ? 0.0 : 0.1 * unit(rng));
       const std::array<bool, 4> open{trial % 2 == 0, trial % 3 == 0, false, trial % 5 == 0};
       plant.set_bypass_open(open);
       const State lanes = plant.derivative(x, u, zr);

@@ -163,7 +163,8 @@ class Plant {
   double alpha_bypass_ = 0.0;  ///< α·G_b, per run
   /// The vehicle's per-corner constants as lanes, for derivative()'s corners side by side.
   struct CornerArrays {
-    Eigen::Array4d lever_x, lever_y, spring, damper, tyre, unsprung_mass, static_load;
+    Eigen::Array4d lever_x_m, lever_y_m, spring_n_per_m, damper_ns_per_m, tyre_n_per_m,
+        unsprung_mass_kg;
   } corner_{};
   std::array<std::int64_t, 4> contacts_{};
   std::array<bool, 4> in_contact_{};
