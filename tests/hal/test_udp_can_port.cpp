@@ -3,6 +3,8 @@
 #include <poll.h>
 
 #include <array>
+#include <chrono>
+#include <thread>
 
 #include "frame_fixtures.hpp"
 #include "hal/linux/udp_can_datagram.hpp"
@@ -22,6 +24,12 @@ namespace {
 constexpr int kDeliveryTimeoutMs = 1000;
 // When a frame must NOT arrive: the positive deliveries were already awaited, so a short wait.
 constexpr int kAbsenceTimeoutMs = 20;
+
+/// Loopback delivers a sendmmsg's datagrams within the call, unless a loaded kernel defers the
+/// work to ksoftirqd: a test that counts a batch gives that time to finish first.
+void settle_loopback() {
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+}
 
 UdpCanPort::Config bus_config(std::uint16_t base_port, bool receive_own = false) {
   UdpCanPort::Config config;
@@ -275,6 +283,7 @@ TEST_CASE("udp CAN port says when it holds received frames that its descriptor n
   for (std::size_t i = 0; i < frames.size(); ++i)
     frames[i] = classic_frame(static_cast<std::uint32_t>(0x300 + i));
   REQUIRE(sender.send_all(frames.data(), frames.size()) == ErrorCode::kOk);
+  settle_loopback();
   CanFrame got;
   REQUIRE(receive_within(receiver, got, kDeliveryTimeoutMs) == ErrorCode::kOk);
   CHECK(same_frame(got, frames[0]));
@@ -290,16 +299,21 @@ TEST_CASE("udp CAN port says when it holds received frames that its descriptor n
 }
 
 TEST_CASE("udp CAN port's receive_ready takes the waiting frames, which receive then hands out") {
-  // Property: the spin's look is the receive: false on an empty socket, true once frames wait
-  // (the descriptor then announces nothing: they were taken), and receive() hands out each once.
+  // Property: the spin's look is the receive: false on an empty socket, true once datagrams
+  // wait (the descriptor then announces nothing: they were taken), receive() hands out each
+  // frame once, and a foreign datagram the look took is rejected and counted, as a poll's
+  // readable descriptor would have led to.
   const std::uint16_t base = free_udp_base_port();
   REQUIRE(base != 0);
+  auto config = bus_config(base);
+  config.session = 1;
   UdpCanPort sender, receiver;
-  open_or_fail(sender, bus_config(base));
-  open_or_fail(receiver, bus_config(base));
+  open_or_fail(sender, config);
+  open_or_fail(receiver, config);
   CHECK_FALSE(receiver.receive_ready());
   const std::array<CanFrame, 2> frames{classic_frame(0x310), classic_frame(0x311)};
   REQUIRE(sender.send_all(frames.data(), frames.size()) == ErrorCode::kOk);
+  settle_loopback();
   pollfd waiting{receiver.read_fd(), POLLIN, 0};
   REQUIRE(poll(&waiting, 1, kDeliveryTimeoutMs) == 1);
   CHECK(receiver.receive_ready());
@@ -312,4 +326,14 @@ TEST_CASE("udp CAN port's receive_ready takes the waiting frames, which receive 
   }
   CHECK_FALSE(receiver.receive_ready());
   CHECK(receiver.receive(got) == ErrorCode::kEmpty);
+
+  config.session = 2;
+  UdpCanPort stranger;
+  open_or_fail(stranger, config);
+  REQUIRE(stranger.send(classic_frame(0x312)) == ErrorCode::kOk);
+  REQUIRE(poll(&waiting, 1, kDeliveryTimeoutMs) == 1);
+  CHECK(receiver.receive_ready());
+  CHECK(receiver.receive(got) == ErrorCode::kEmpty);
+  CHECK(receiver.rejects().foreign_session == 1);
+  CHECK_FALSE(receiver.receive_ready());
 }

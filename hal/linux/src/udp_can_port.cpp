@@ -272,7 +272,11 @@ bool UdpCanPort::next_datagram(std::size_t& index) {
 bool UdpCanPort::receive_ready() {
   if (holds_received()) return true;
   if (fd_ < 0) return false;
-  return take_batch();
+  if (take_batch()) return true;
+  // Counted here as receive() would: the error was reported once and is gone from the socket.
+  if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR && errno != ECONNREFUSED)
+    ++counters_.errors;
+  return false;
 }
 
 bool UdpCanPort::take_batch() {

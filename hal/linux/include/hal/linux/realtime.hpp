@@ -36,12 +36,12 @@ bool enter_realtime(const char* who, int priority);
 /// false at the deadline, or early when `stop` is given and becomes non-zero.
 bool wait_readable_until_ns(int fd, std::uint64_t until_ns,
                             const volatile std::sig_atomic_t* stop = nullptr);
-/// Until `port` has a frame for receive(), spinning the first 500 us on its non-blocking
+/// Until `port` has input for receive(), spinning the first 500 us on its non-blocking
 /// receive_ready() (a lockstep peer's answer usually comes within microseconds and a blocking
-/// poll costs a scheduler round trip; the look that finds it has taken it), then blocking on its
-/// descriptor. The spin yields the core between looks, so a peer waiting for it on the same core
-/// runs at once. The deadline is absolute, so datagrams that are not the answer cannot keep
-/// extending the wait.
+/// poll costs a scheduler round trip; on the udp port the look that finds it has taken it), then
+/// blocking on its descriptor. The spin yields the core between looks, so a peer waiting for it
+/// on the same core runs at once. The deadline is absolute, so datagrams that are not the answer
+/// cannot keep extending the wait.
 bool wait_receivable_spin_until_ns(PollableCanPort& port, std::uint64_t until_ns,
                                    const volatile std::sig_atomic_t* stop = nullptr);
 
