@@ -16,3 +16,7 @@ target_link_libraries(sftc_plant PUBLIC Eigen3::Eigen sftc_vehicle PRIVATE sftc_
 # Plant::derivative's corner lanes are the scalar equations' bits only without fused
 # multiply-adds (GCC's ISO mode has this by default, clang does not).
 target_compile_options(sftc_plant PRIVATE -ffp-contract=off)
+# Unoptimized, the Eigen expressions of the corner lanes run 2.5x slower than real time, and the
+# sanitizer build's real-time test needs the plant on the wall clock: the plant is optimized
+# there too (the sanitizers still check it).
+target_compile_options(sftc_plant PRIVATE $<$<CONFIG:Debug>:-O2>)
