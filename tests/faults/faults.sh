@@ -60,7 +60,7 @@ wait_for() {
 
 case $case in
   ecu_killed)  # a peer's death ends the run within 1 s, non-zero, naming who died
-    start_run --duration 30 --bus "udp:$port" --out "$work/d"
+    start_run --duration 300 --bus "udp:$port" --out "$work/d"
     ecu=$(wait_child sftc-ecu); [[ -n "$ecu" ]] || fail "no sftc-ecu"
     sleep 0.7; kill -9 "$ecu"; t0=$(ms)
     wait_for "$hp" 3000; dt=$(($(ms) - t0))
@@ -70,7 +70,7 @@ case $case in
     grep -q "sftc-ecu" "$work/err.txt" || fail "the message does not name sftc-ecu: $(cat "$work/err.txt")"
     no_orphans; log_whole "$work/d/bus.log" ;;
   plant_killed)
-    start_run --duration 30 --bus "udp:$port" --out "$work/d"
+    start_run --duration 300 --bus "udp:$port" --out "$work/d"
     p=$(wait_child sftc-plant); [[ -n "$p" ]] || fail "no sftc-plant"
     sleep 0.7; kill -9 "$p"; t0=$(ms)
     wait_for "$hp" 3000; dt=$(($(ms) - t0))
@@ -80,7 +80,7 @@ case $case in
     grep -q "sftc-plant" "$work/err.txt" || fail "the message does not name sftc-plant"
     no_orphans; log_whole "$work/d/bus.log" ;;
   sigint_group)  # Ctrl-C: every process stops within 1 s, outputs whole
-    start_run --duration 30 --bus "udp:$port" --out "$work/d"
+    start_run --duration 300 --bus "udp:$port" --out "$work/d"
     sleep 1.2; kill -INT -"$hp"; t0=$(ms)
     wait_for "$hp" 3000; dt=$(($(ms) - t0))
     [[ "$rc" == timeout ]] && { kill -9 -"$hp"; fail "hung after SIGINT to the group"; }
@@ -88,7 +88,7 @@ case $case in
     [[ "$rc" != 0 ]] || fail "exit 0 when interrupted"
     no_orphans; log_whole "$work/d/bus.log" ;;
   sigterm_harness)  # SIGTERM to the harness alone
-    start_run --duration 30 --bus "udp:$port" --out "$work/d"
+    start_run --duration 300 --bus "udp:$port" --out "$work/d"
     sleep 1.2; kill -TERM "$hp"; t0=$(ms)
     wait_for "$hp" 3000; dt=$(($(ms) - t0))
     [[ "$rc" == timeout ]] && { kill -9 -"$hp"; fail "hung after SIGTERM"; }
@@ -96,7 +96,7 @@ case $case in
     [[ "$rc" != 0 ]] || fail "exit 0 when terminated"
     no_orphans; log_whole "$work/d/bus.log" ;;
   harness_sigkill)  # children die with the harness
-    start_run --duration 30 --bus "udp:$port" --out "$work/d"
+    start_run --duration 300 --bus "udp:$port" --out "$work/d"
     sleep 1.0; kill -9 "$hp"; wait "$hp" 2>/dev/null
     sleep 0.7
     left=$(orphans); [[ -z "$left" ]] || { kill -9 $left; fail "children outlived the harness by 0.7 s"; } ;;
@@ -230,7 +230,7 @@ PY
   stale_outputs)  # a failed run into an existing DIR leaves nothing of the previous run
     "$sil" "${run_args[@]}" --duration 0.5 --bus "udp:$port" --out "$work/d" >/dev/null 2>&1 || fail "first run"
     [[ -f "$work/d/trace.csv" ]] || fail "first run wrote no trace"
-    start_run --duration 30 --bus "udp:$port" --out "$work/d"
+    start_run --duration 300 --bus "udp:$port" --out "$work/d"
     ecu=$(wait_child sftc-ecu); sleep 0.5; kill -9 "$ecu"
     wait_for "$hp" 5000
     [[ "$rc" != 0 ]] || fail "exit 0"
