@@ -193,6 +193,7 @@ void Plant::step(const Eigen::Vector4d& u) {
   }
   cached_road_ = r1;
   cached_road_step_ = steps_ + 1;
+  cached_road_t_s_ = t + h;
   last_u_ = u;
   ++steps_;
   if (options_.bump_stop.enabled) count_bump_stop_contacts();

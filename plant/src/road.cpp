@@ -31,6 +31,12 @@ bool same_road(const RoadOptions& a, const RoadOptions& b) {
          std::equal(a.events.begin(), a.events.end(), b.events.begin(), b.events.end(), same_event);
 }
 
+bool same_front_axle(const RoadOptions& a, const RoadOptions& b) {
+  RoadOptions b_with_a_delay = b;
+  b_with_a_delay.rear_delay_s = a.rear_delay_s;
+  return same_road(a, b_with_a_delay);
+}
+
 Road::Road(const RoadOptions& options) : options_(options) {
   const bool by_distance = options_.type != RoadType::kPaper || !options_.events.empty();
   if (by_distance && !(options_.speed_mps > 0.0 && std::isfinite(options_.speed_mps))) {
@@ -77,23 +83,20 @@ double Road::track_m(bool left, double x_m) const {
   return h;
 }
 
+Eigen::Vector2d Road::axle_m(double axle_t_s) const {
+  if (!options_.enabled) return Eigen::Vector2d::Zero();
+  Eigen::Vector2d h;
+  const double x_m = options_.speed_mps * axle_t_s;
+  if (options_.type != RoadType::kPaper) return {track_m(false, x_m), track_m(true, x_m)};
+  paper_front(axle_t_s, h[0], h[1]);
+  if (options_.events.empty()) return h;
+  return h + Eigen::Vector2d{track_m(false, x_m), track_m(true, x_m)};
+}
+
 Eigen::Vector4d Road::heights(double t_s) const {
-  if (!options_.enabled) return Eigen::Vector4d::Zero();
-  const double t_rear = t_s - options_.rear_delay_s;
-  if (options_.type == RoadType::kPaper) {
-    Eigen::Vector4d h;
-    paper_front(t_s, h[0], h[1]);
-    paper_front(t_rear, h[2], h[3]);
-    if (options_.events.empty()) return h;
-    const double x_front = options_.speed_mps * t_s;
-    const double x_rear = options_.speed_mps * t_rear;
-    return h + Eigen::Vector4d{track_m(false, x_front), track_m(true, x_front),
-                               track_m(false, x_rear), track_m(true, x_rear)};
-  }
-  const double x_front = options_.speed_mps * t_s;
-  const double x_rear = options_.speed_mps * t_rear;
-  return {track_m(false, x_front), track_m(true, x_front), track_m(false, x_rear),
-          track_m(true, x_rear)};
+  Eigen::Vector4d h;
+  h << axle_m(t_s), axle_m(t_s - options_.rear_delay_s);
+  return h;
 }
 
 }  // namespace sftc::plant

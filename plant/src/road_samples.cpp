@@ -49,18 +49,38 @@ void RoadSamples::start(const RoadOptions& options, double step_s, std::int64_t 
     capacity_ = n_max;
   }
   road_ = std::move(road);
+  assigned_ = false;
   step_s_ = step_s;
   steps_ = n_max;
   for (std::int64_t n = 0; n < n_max; ++n) state_[n].store(kEmpty, std::memory_order_relaxed);
 }
 
-void RoadSamples::assign(const RoadOptions& options, double step_s, std::int64_t steps) {
+bool RoadSamples::assign(const RoadOptions& options, double step_s, std::int64_t steps) {
+  const bool same_steps =
+      assigned_ && step_s == step_s_ && std::clamp<std::int64_t>(steps, 0, kMaxSteps) == steps_;
+  if (same_steps && same_road(road_.options(), options)) {
+    return false;  // the same calls on the same arguments would give the same heights
+  }
+  if (same_steps && same_front_axle(road_.options(), options)) {
+    road_ = Road(options);  // another wheelbase: only the rear axle's heights change
+    for (std::int64_t n = 0; n < steps_; ++n) {
+      // heights()'s rear at the times below: the same doubles.
+      const double t = static_cast<double>(n) * step_s_;
+      const double delay_s = road_.options().rear_delay_s;
+      double* at = heights_.get() + static_cast<std::size_t>(n) * kDoublesPerStep;
+      Eigen::Map<Eigen::Vector2d>(at + 2) = road_.axle_m((t + 0.5 * step_s_) - delay_s);
+      Eigen::Map<Eigen::Vector2d>(at + 6) = road_.axle_m((t + step_s_) - delay_s);
+    }
+    return true;
+  }
   start(options, step_s, steps);
   for (std::int64_t n = 0; n < steps_; ++n) {
     // Plant::step's expressions, t = n·h then t + 0.5·h and t + h: the same doubles.
     const double t = static_cast<double>(n) * step_s_;
     put(n, road_.heights(t + 0.5 * step_s_), road_.heights(t + step_s_));
   }
+  assigned_ = true;
+  return true;
 }
 
 bool RoadSamples::get(std::int64_t n, Eigen::Vector4d& half_m, Eigen::Vector4d& end_m) const {

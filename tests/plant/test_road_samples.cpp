@@ -170,4 +170,66 @@ TEST_CASE("same_road tells roads apart by every option that changes a height", "
   others[6].fade_in_m = 2.0;
   others[7].iso8608.gd_n0_m3 *= 4.0;
   for (const RoadOptions& other : others) CHECK_FALSE(same_road(base, other));
+  // The front axle: the same for another rear delay only.
+  CHECK(same_front_axle(base, others[0]));
+  for (std::size_t i = 1; i < others.size(); ++i) CHECK_FALSE(same_front_axle(base, others[i]));
+}
+
+// Property: assigning the road the samples already hold (same road, step and length) evaluates
+// nothing; one that differs only in the rear delay (another wheelbase) keeps the front axle; after
+// either, and after any other road, step or length, every step holds the very bits of samples
+// made for that road alone. Samples a plant started are evaluated anew.
+TEST_CASE("Road samples assigned their own road again keep it; another wheelbase keeps the front",
+          "[road][samples]") {
+  const double h = 2e-4;
+  constexpr int kSteps = 3000;
+  const auto holds_the_bits_of = [&](const RoadSamples& samples, const RoadOptions& road) {
+    const RoadSamples alone(road, h, kSteps);
+    Eigen::Vector4d half, end, half_alone, end_alone;
+    for (int n = 0; n < kSteps; ++n) {
+      REQUIRE(samples.get(n, half, end));
+      REQUIRE(alone.get(n, half_alone, end_alone));
+      for (int i = 0; i < 4; ++i) {
+        REQUIRE(half[i] == half_alone[i]);
+        REQUIRE(end[i] == end_alone[i]);
+      }
+    }
+  };
+  RoadOptions off = paper_road();
+  off.enabled = false;
+  for (const RoadOptions& road : {paper_road(), iso_road_with_bump(), off}) {
+    RoadOptions longer_wheelbase = road;
+    longer_wheelbase.set_kinematics(road.speed_mps, kNominalVehicle.wheelbase_m() * 1.1);
+    RoadSamples samples;
+    CHECK(samples.assign(road, 1e-4, kSteps));
+    CHECK(samples.assign(road, h, kSteps));
+    CHECK_FALSE(samples.assign(road, h, kSteps));
+    holds_the_bits_of(samples, road);
+    CHECK(samples.assign(longer_wheelbase, h, kSteps));
+    holds_the_bits_of(samples, longer_wheelbase);
+    CHECK(samples.assign(road, h, kSteps));
+    holds_the_bits_of(samples, road);
+    CHECK(samples.assign(road, h, kSteps - 1));
+    samples.start(road, h, kSteps);  // plants fill it from here: not every step is there
+    CHECK(samples.assign(road, h, kSteps));
+    holds_the_bits_of(samples, road);
+  }
+}
+
+// Property: a plant's road now is, bit for bit, its road's heights at its own time, also on the
+// steps whose t_n + h is not (n+1)·h (the last step's end heights are then not used).
+TEST_CASE("A plant's road now is its road's heights at its time, bit for bit", "[road][samples]") {
+  const PlantOptions options;
+  const RoadOptions road = paper_road();
+  Plant plant(kNominalVehicle, road, options);
+  const sftc::plant::Road reference(road);
+  int inexact = 0;
+  for (int n = 0; n < 3000; ++n) {
+    plant.step(command_m(n));
+    const double t = static_cast<double>(n) * options.step_s;
+    inexact += t + options.step_s != plant.time_s() ? 1 : 0;
+    const Eigen::Vector4d now = plant.road_now_m(), expected = reference.heights(plant.time_s());
+    for (int i = 0; i < 4; ++i) REQUIRE(now[i] == expected[i]);
+  }
+  CHECK(inexact > 100);  // the case the check is about happens
 }

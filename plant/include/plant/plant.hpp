@@ -123,8 +123,12 @@ class Plant {
   Eigen::Vector3d body_acceleration() const;
   /// The same with the road heights now given (road_now_m(): evaluated once for several).
   Eigen::Vector3d body_acceleration(const Eigen::Vector4d& road_now_m) const;
-  /// The road heights under the tyres at the current time.
-  Eigen::Vector4d road_now_m() const { return road_.heights(time_s()); }
+  /// The road heights under the tyres at the current time: the last step's end heights when they
+  /// were evaluated at this very double (t_n + h equals (n+1)·h for about 3 steps in 4).
+  Eigen::Vector4d road_now_m() const {
+    const double t = time_s();
+    return cached_road_step_ == steps_ && cached_road_t_s_ == t ? cached_road_ : road_.heights(t);
+  }
   /// Tyre forces, strut deflections, flows at the current state and time.
   CornerSignals corner_signals() const { return corner_signals(road_now_m()); }
   CornerSignals corner_signals(const Eigen::Vector4d& road_now_m) const;
@@ -158,6 +162,7 @@ class Plant {
   std::int64_t steps_ = 0;
   Eigen::Vector4d cached_road_ = Eigen::Vector4d::Zero();
   std::int64_t cached_road_step_ = -1;  ///< step index whose start time cached_road_ belongs to
+  double cached_road_t_s_ = 0.0;        ///< the time cached_road_ was evaluated at (t_n + h)
   Eigen::Vector4d static_load_n_ = Eigen::Vector4d::Zero();
   double alpha_area_ = 0.0;    ///< α·A_p, per run
   double alpha_bypass_ = 0.0;  ///< α·G_b, per run

@@ -45,6 +45,9 @@ struct RoadOptions {
 /// Whether two roads give the same heights at every time: every option equal, a profile the same
 /// loaded table (by identity). Keep it in step with RoadOptions and its members.
 bool same_road(const RoadOptions& a, const RoadOptions& b);
+/// Whether the front axle's tracks are the same at every time: same_road but for the rear delay
+/// (vehicles that differ in wheelbase share their front track).
+bool same_front_axle(const RoadOptions& a, const RoadOptions& b);
 
 class Road {
  public:
@@ -52,6 +55,9 @@ class Road {
   explicit Road(const RoadOptions& options);
   /// Heights [m] at (fr, fl, rr, rl); zero before t = 0 (and before τ_c at the rear).
   Eigen::Vector4d heights(double t_s) const;
+  /// One axle's (right, left) heights at its own time: heights(t) is axle_m(t) at the front and
+  /// axle_m(t − τ_c) at the rear, bit for bit.
+  Eigen::Vector2d axle_m(double axle_t_s) const;
   /// Heights of the distance-based part (table, fade-in, events) of one track at distance x_m.
   double left_m(double x_m) const { return track_m(true, x_m); }
   double right_m(double x_m) const { return track_m(false, x_m); }

@@ -28,8 +28,11 @@ class RoadSamples {
   /// std::invalid_argument for a bad road or step.
   RoadSamples(const RoadOptions& options, double step_s, std::int64_t steps);
   /// The same for another road, in the memory of the last (a campaign worker's cell after cell:
-  /// no fresh pages to fault in). No plant may be reading these samples meanwhile.
-  void assign(const RoadOptions& options, double step_s, std::int64_t steps);
+  /// no fresh pages to fault in). No plant may be reading these samples meanwhile. When the last
+  /// assign was this road, step and length, its heights are kept, and when it differed only in
+  /// the rear delay, its front axle's: a campaign's cells differ by vehicle, mostly not by road.
+  /// Returns whether it evaluated any height.
+  bool assign(const RoadOptions& options, double step_s, std::int64_t steps);
   /// Room for min(steps, kMaxSteps) steps of `options`' road, none sampled: the plants driving it
   /// fill it (put). In the memory of the last; no plant may be on these samples meanwhile.
   void start(const RoadOptions& options, double step_s, std::int64_t steps);
@@ -52,6 +55,8 @@ class RoadSamples {
   Road road_;
   double step_s_ = 0.0;
   std::int64_t steps_ = 0, capacity_ = 0;
+  /// Every step is kReady, put there by assign (start() clears it: plants fill those later).
+  bool assigned_ = false;
   /// Per step: kEmpty, kWriting (a plant claimed it and writes its heights) or kReady.
   std::unique_ptr<std::atomic<std::uint8_t>[]> state_;
   /// Per step the 4 heights at n·h + h/2, then the 4 at n·h + h. In huge pages where the kernel
