@@ -137,6 +137,18 @@ std::string set_controller_param(fw::ControllerParams& params, const std::string
     }
     return {};
   }
+  if (key == "faults.source") {  // where ρ̂ comes from (README "Fault detection")
+    if (value == "residual") {
+      params.faults.source = fw::EffectivenessSource::kResidual;
+    } else if (value == "actuator-model") {
+      params.faults.source = fw::EffectivenessSource::kActuatorModel;
+    } else if (value == "both") {
+      params.faults.source = fw::EffectivenessSource::kBoth;
+    } else {
+      return "'faults.source' expects residual, actuator-model or both, got '" + value + "'";
+    }
+    return {};
+  }
   const auto it = entries().find(key);
   if (it == entries().end()) return "unknown controller parameter '" + key + "'";
   if (it->second.flag) {
@@ -161,6 +173,7 @@ std::string set_controller_param(fw::ControllerParams& params, const std::string
 std::vector<std::string> controller_param_keys() {
   std::vector<std::string> keys;
   keys.emplace_back("derivative_source [levant|backward-difference]");
+  keys.emplace_back("faults.source [residual|actuator-model|both]");
   for (const auto& [k, e] : entries()) keys.push_back(k + " [" + e.unit + "]");
   return keys;
 }

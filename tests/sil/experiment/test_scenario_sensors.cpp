@@ -1,5 +1,6 @@
 // The [sensors] table of scenario files: presets, per-channel overrides, and exact errors.
 #include <catch2/catch.hpp>
+#include <utility>
 
 #include "experiment/experiment.hpp"
 #include "experiment/scenario_file.hpp"
@@ -50,4 +51,22 @@ TEST_CASE("The passive-term observer refuses a bandwidth its discretization cann
   REQUIRE_THROWS_WITH(
       sil::make_controller_params("apid-smc", 1.0 / 30.0, period_s, {{"passive_observer", "-1"}}),
       Catch::EndsWith("got -1"));
+}
+
+TEST_CASE("The fault estimate's source is chosen by name and a wrong one is named", "[scenario]") {
+  // Property: --set faults.source takes residual, actuator-model or both; another value is an
+  // input error that lists the three.
+  double period_s = 1e-3;  // make_controller_params may round it to the controller's
+  using sftc::fw::EffectivenessSource;
+  const std::pair<const char*, EffectivenessSource> names[] = {
+      {"residual", EffectivenessSource::kResidual},
+      {"actuator-model", EffectivenessSource::kActuatorModel},
+      {"both", EffectivenessSource::kBoth}};
+  for (const auto& [name, source] : names) {
+    CHECK(sil::make_controller_params("apid-smc", 1.0 / 30.0, period_s, {{"faults.source", name}})
+              .faults.source == source);
+  }
+  REQUIRE_THROWS_WITH(
+      sil::make_controller_params("apid-smc", 1.0 / 30.0, period_s, {{"faults.source", "model"}}),
+      Catch::Contains("'faults.source' expects residual, actuator-model or both, got 'model'"));
 }
