@@ -98,3 +98,87 @@ TEST_CASE("CAN datagram with a session id is valid only for that session") {
   bytes[kUdpCanHeaderBytes] ^= 0x01U;
   CHECK(decode_udp_can_datagram(bytes.data(), size, received, 4) == DatagramVerdict::kBadCrc);
 }
+
+TEST_CASE("CAN datagram with a length past 64 is refused without reading past the frame") {
+  // Property: a CRC-correct datagram whose len byte exceeds 64 (and whose size matches it, as a
+  // hostile sender can make it) is kBadLength, not copied into the frame.
+  std::array<std::uint8_t, kUdpCanHeaderBytes + 69> bytes{};
+  bytes[0] = 0x34;
+  bytes[1] = 0x29;
+  bytes[10] = 69;
+  const std::uint16_t crc = crc16_ccitt(&bytes[4], bytes.size() - 4);
+  bytes[2] = static_cast<std::uint8_t>(crc & 0xFFU);
+  bytes[3] = static_cast<std::uint8_t>(crc >> 8);
+  CanFrame frame;
+  CHECK(decode_udp_can_datagram(bytes.data(), bytes.size(), frame) == DatagramVerdict::kBadLength);
+}
+
+TEST_CASE("CAN burst datagram carries up to four frames of its session, in order") {
+  // Property: decode_burst(encode_burst(f1..fn)) == f1..fn for n = 1..4 (classic, FD 64,
+  // extended), with magic 0x2936 and the layout magic|crc|session|count|(flags|id|len|data)*.
+  const std::array<CanFrame, 4> sent{classic_frame(0x101), fd64_frame(0x1FFFFFFF),
+                                     classic_frame(0x7FF), fd64_frame(0x123)};
+  for (std::size_t n = 1; n <= sent.size(); ++n) {
+    std::array<std::uint8_t, kUdpCanMaxBurstBytes> bytes{};
+    const std::size_t size = encode_udp_can_burst(sent.data(), n, bytes, 0xA5A5A5A5U);
+    CHECK(bytes[0] == 0x36);
+    CHECK(bytes[1] == 0x29);
+    CHECK(bytes[4] == 0xA5);
+    CHECK(bytes[8] == n);
+    std::array<CanFrame, kUdpCanMaxBurstFrames> got{};
+    std::size_t count = 0;
+    REQUIRE(decode_udp_can_burst(bytes.data(), size, got, count, 0xA5A5A5A5U) ==
+            DatagramVerdict::kValid);
+    REQUIRE(count == n);
+    for (std::size_t i = 0; i < n; ++i) CHECK(same_frame(got[i], sent[i]));
+  }
+  std::size_t expected = kUdpCanBurstHeaderBytes;
+  for (const CanFrame& f : sent) expected += kUdpCanBurstFrameHeaderBytes + f.len;
+  std::array<std::uint8_t, kUdpCanMaxBurstBytes> bytes{};
+  CHECK(encode_udp_can_burst(sent.data(), 4, bytes, 1) == expected);
+}
+
+TEST_CASE("CAN burst decoder names what is wrong with a damaged or foreign burst") {
+  // Property: a flipped bit is kBadCrc, another session kForeignSession, a count of 0 or 5, a
+  // missing or extra byte or a frame length past 64 kBadLength, a single-frame datagram
+  // kBadMagic, and a CRC-correct impossible frame kInvalidFrame; none fills the frames.
+  const std::array<CanFrame, 2> sent{classic_frame(0x101), classic_frame(0x102)};
+  std::array<std::uint8_t, kUdpCanMaxBurstBytes> good{};
+  const std::size_t size = encode_udp_can_burst(sent.data(), sent.size(), good, 7);
+  std::array<CanFrame, kUdpCanMaxBurstFrames> got{};
+  std::size_t count = 0;
+  const auto verdict = [&](const std::uint8_t* bytes, std::size_t n, std::uint32_t session = 7) {
+    return decode_udp_can_burst(bytes, n, got, count, session);
+  };
+  const auto with_crc = [&](std::array<std::uint8_t, kUdpCanMaxBurstBytes> b, std::size_t n) {
+    const std::uint16_t crc = crc16_ccitt(&b[4], n - 4);
+    b[2] = static_cast<std::uint8_t>(crc & 0xFFU);
+    b[3] = static_cast<std::uint8_t>(crc >> 8);
+    return b;
+  };
+  auto flipped = good;
+  flipped[12] ^= 0x10U;
+  CHECK(verdict(flipped.data(), size) == DatagramVerdict::kBadCrc);
+  CHECK(verdict(good.data(), size, 8) == DatagramVerdict::kForeignSession);
+  CHECK(verdict(good.data(), size - 1) == DatagramVerdict::kBadLength);
+  CHECK(verdict(good.data(), size + 1) == DatagramVerdict::kBadLength);
+  CHECK(verdict(good.data(), 5) == DatagramVerdict::kBadLength);
+  for (const int n : {0, 5}) {
+    auto b = good;
+    b[8] = static_cast<std::uint8_t>(n);
+    CHECK(verdict(b.data(), size) == DatagramVerdict::kBadLength);
+  }
+  auto long_frame = good;
+  long_frame[9 + 6] = 65;
+  CHECK(verdict(with_crc(long_frame, size).data(), size) == DatagramVerdict::kBadLength);
+  auto bad_id = good;
+  bad_id[9 + 2] = 0x00;
+  bad_id[9 + 3] = 0x08;  // id 0x800 in an 11-bit frame
+  CHECK(verdict(with_crc(bad_id, size).data(), size) == DatagramVerdict::kInvalidFrame);
+  CHECK(count == 0);
+  std::array<std::uint8_t, kUdpCanMaxDatagramBytes> single{};
+  const std::size_t single_size = encode_udp_can_datagram(sent[0], single, 7);
+  CHECK(verdict(single.data(), single_size) == DatagramVerdict::kBadMagic);
+  CHECK(verdict(good.data(), size) == DatagramVerdict::kValid);
+  CHECK(count == 2);
+}

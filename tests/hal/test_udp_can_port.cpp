@@ -1,10 +1,15 @@
 #include <catch2/catch.hpp>
 
+#include <netinet/in.h>
 #include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <array>
 #include <chrono>
+#include <cstring>
 #include <thread>
+#include <vector>
 
 #include "frame_fixtures.hpp"
 #include "hal/linux/udp_can_datagram.hpp"
@@ -42,6 +47,67 @@ void open_or_fail(UdpCanPort& port, const UdpCanPort::Config& config) {
   std::string error;
   REQUIRE(port.open(config, error) == ErrorCode::kOk);
 }
+
+/// A plain UDP socket on 127.0.0.1:port that sees the raw datagrams, each with the kernel's
+/// nanosecond receive time: how many datagrams came, in which format, and in which order a
+/// sender's datagrams reached two sockets.
+class RawPeer {
+ public:
+  explicit RawPeer(std::uint16_t port) : fd_(socket(AF_INET, SOCK_DGRAM, 0)) {
+    const int on = 1;
+    REQUIRE(setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof(on)) == 0);
+    const sockaddr_in local = endpoint(port);
+    REQUIRE(bind(fd_, reinterpret_cast<const sockaddr*>(&local), sizeof(local)) == 0);
+  }
+  ~RawPeer() { close(fd_); }
+  RawPeer(const RawPeer&) = delete;
+  RawPeer& operator=(const RawPeer&) = delete;
+
+  void send_to(std::uint16_t port, const CanFrame& frame, std::uint32_t session) const {
+    std::array<std::uint8_t, kUdpCanMaxDatagramBytes> bytes{};
+    const std::size_t size = encode_udp_can_datagram(frame, bytes, session);
+    const sockaddr_in to = endpoint(port);
+    REQUIRE(sendto(fd_, bytes.data(), size, 0, reinterpret_cast<const sockaddr*>(&to),
+                   sizeof(to)) == static_cast<ssize_t>(size));
+  }
+  struct Datagram {
+    std::vector<std::uint8_t> bytes;
+    std::int64_t stamp_ns = 0;
+  };
+  /// The next datagram, waiting up to timeout_ms; false when none came.
+  bool receive(Datagram& d, int timeout_ms) const {
+    pollfd p{fd_, POLLIN, 0};
+    if (poll(&p, 1, timeout_ms) != 1) return false;
+    std::array<std::uint8_t, 512> bytes{};
+    alignas(cmsghdr) std::array<char, CMSG_SPACE(sizeof(timespec))> control{};
+    iovec iov{bytes.data(), bytes.size()};
+    msghdr msg{};
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    msg.msg_control = control.data();
+    msg.msg_controllen = control.size();
+    const ssize_t size = recvmsg(fd_, &msg, 0);
+    REQUIRE(size > 0);
+    d.bytes.assign(bytes.begin(), bytes.begin() + size);
+    const cmsghdr* c = CMSG_FIRSTHDR(&msg);
+    REQUIRE(c != nullptr);
+    REQUIRE(c->cmsg_type == SO_TIMESTAMPNS);
+    timespec t{};
+    std::memcpy(&t, CMSG_DATA(c), sizeof(t));
+    d.stamp_ns = static_cast<std::int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
+    return true;
+  }
+
+ private:
+  static sockaddr_in endpoint(std::uint16_t port) {
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_port = htons(port);
+    return a;
+  }
+  int fd_;
+};
 
 }  // namespace
 
@@ -336,4 +402,99 @@ TEST_CASE("udp CAN port's receive_ready takes the waiting frames, which receive 
   CHECK(receiver.receive(got) == ErrorCode::kEmpty);
   CHECK(receiver.rejects().foreign_session == 1);
   CHECK_FALSE(receiver.receive_ready());
+}
+
+TEST_CASE("udp CAN port on a session bus gives a listener one burst, before the peers that talk") {
+  // Property: once a peer has sent the port a frame, a send_all of 4 frames reaches a peer that
+  // never sent (a recorder) as one burst datagram holding the 4 in order, and reaches it before
+  // the talker gets the first of its 4 single-frame datagrams (so a recorder sees every frame
+  // before an answer to it), though the listener has the lower port.
+  constexpr std::uint32_t kSession = 7;
+  const std::uint16_t base = free_udp_base_port();
+  REQUIRE(base != 0);
+  const RawPeer listener(base);
+  UdpCanPort port;
+  auto config = bus_config(base);
+  config.session = kSession;
+  open_or_fail(port, config);
+  REQUIRE(port.bound_port() == base + 1);
+  const RawPeer talker(static_cast<std::uint16_t>(base + 2));
+  talker.send_to(port.bound_port(), classic_frame(0x050), kSession);
+  CanFrame heard;
+  REQUIRE(receive_within(port, heard, kDeliveryTimeoutMs) == ErrorCode::kOk);
+  std::array<CanFrame, 4> frames{};
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    frames[i] = classic_frame(static_cast<std::uint32_t>(0x100 + i));
+  REQUIRE(port.send_all(frames.data(), frames.size()) == ErrorCode::kOk);
+  CHECK(port.counters().tx == frames.size());
+  RawPeer::Datagram burst;
+  REQUIRE(listener.receive(burst, kDeliveryTimeoutMs));
+  std::array<CanFrame, kUdpCanMaxBurstFrames> got{};
+  std::size_t count = 0;
+  REQUIRE(decode_udp_can_burst(burst.bytes.data(), burst.bytes.size(), got, count, kSession) ==
+          DatagramVerdict::kValid);
+  REQUIRE(count == frames.size());
+  for (std::size_t i = 0; i < count; ++i) CHECK(same_frame(got[i], frames[i]));
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    RawPeer::Datagram d;
+    REQUIRE(talker.receive(d, kDeliveryTimeoutMs));
+    CanFrame f;
+    REQUIRE(decode_udp_can_datagram(d.bytes.data(), d.bytes.size(), f, kSession) ==
+            DatagramVerdict::kValid);
+    CHECK(same_frame(f, frames[i]));
+    if (i == 0) CHECK(burst.stamp_ns <= d.stamp_ns);
+  }
+  settle_loopback();
+  RawPeer::Datagram extra;
+  CHECK_FALSE(listener.receive(extra, kAbsenceTimeoutMs));
+}
+
+TEST_CASE("udp CAN port on a plain bus sends one datagram per frame to every peer") {
+  // Property: without a session (the ArduPilot SITL format) a listener still gets each frame as
+  // its own 0x2934 datagram, in order: no bursts.
+  const std::uint16_t base = free_udp_base_port();
+  REQUIRE(base != 0);
+  const RawPeer listener(base);
+  UdpCanPort port;
+  open_or_fail(port, bus_config(base));
+  std::array<CanFrame, 3> frames{classic_frame(0x101), fd64_frame(0x102), classic_frame(0x103)};
+  REQUIRE(port.send_all(frames.data(), frames.size()) == ErrorCode::kOk);
+  for (const CanFrame& sent : frames) {
+    RawPeer::Datagram d;
+    REQUIRE(listener.receive(d, kDeliveryTimeoutMs));
+    CanFrame f;
+    REQUIRE(decode_udp_can_datagram(d.bytes.data(), d.bytes.size(), f) == DatagramVerdict::kValid);
+    CHECK(same_frame(f, sent));
+  }
+}
+
+TEST_CASE("udp CAN port hands out a received burst's frames one by one, in order") {
+  // Property: a port that receives a burst (it never sent, so the sender treats it as a
+  // listener) hands out its frames in order with one timestamp, says it holds the rest while
+  // it does, and counts each frame once.
+  const std::uint16_t base = free_udp_base_port();
+  REQUIRE(base != 0);
+  auto config = bus_config(base);
+  config.session = 9;
+  UdpCanPort sender, listener;
+  open_or_fail(sender, config);
+  open_or_fail(listener, config);
+  std::array<CanFrame, 4> frames{classic_frame(0x201), fd64_frame(0x202), classic_frame(0x203),
+                                 classic_frame(0x204)};
+  REQUIRE(sender.send_all(frames.data(), frames.size()) == ErrorCode::kOk);
+  CanFrame first;
+  REQUIRE(receive_within(listener, first, kDeliveryTimeoutMs) == ErrorCode::kOk);
+  CHECK(same_frame(first, frames[0]));
+  for (std::size_t i = 1; i < frames.size(); ++i) {
+    CHECK(listener.holds_received());
+    CanFrame f;
+    REQUIRE(listener.receive(f) == ErrorCode::kOk);
+    CHECK(same_frame(f, frames[i]));
+    CHECK(f.timestamp_us == first.timestamp_us);
+  }
+  CHECK_FALSE(listener.holds_received());
+  CanFrame none;
+  CHECK(listener.receive(none) == ErrorCode::kEmpty);
+  CHECK(listener.counters().rx == frames.size());
+  CHECK(listener.counters().errors == 0);
 }

@@ -82,6 +82,8 @@ int receive_batch_with_metadata(int fd, ReceiveSlot* slots, std::size_t count) {
     msgs[i].msg_hdr.msg_iovlen = 1;
     msgs[i].msg_hdr.msg_control = control[i];
     msgs[i].msg_hdr.msg_controllen = sizeof(control[i]);
+    msgs[i].msg_hdr.msg_name = slots[i].source;
+    msgs[i].msg_hdr.msg_namelen = slots[i].source != nullptr ? sizeof(sockaddr_in) : 0;
   }
   const int n = recvmmsg(fd, msgs.data(), static_cast<unsigned>(count), MSG_DONTWAIT, nullptr);
   for (int i = 0; i < n; ++i) {

@@ -1,6 +1,7 @@
 #pragma once
 // Private: recvmsg() (one datagram) or recvmmsg() (a batch) with the kernel's receive timestamp
 // (SO_TIMESTAMP) and socket drop counter (SO_RXQ_OVFL), shared by the SocketCAN and UDP ports.
+#include <netinet/in.h>
 #include <sys/types.h>
 
 #include <cstddef>
@@ -27,6 +28,7 @@ struct ReceiveSlot {
   std::size_t capacity = 0;
   std::size_t size = 0;  ///< bytes received
   ReceiveMetadata meta;
+  sockaddr_in* source = nullptr;  ///< where the sender's address goes (IPv4); null: not asked
 };
 inline constexpr std::size_t kMaxReceiveBatch = 64;
 

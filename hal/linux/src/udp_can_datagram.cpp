@@ -27,6 +27,14 @@ std::uint32_t get_u32(const std::uint8_t* in) {
   return value;
 }
 
+std::uint16_t flags_of(const CanFrame& frame) {
+  std::uint16_t flags = 0;
+  if (frame.fd) flags |= kFlagFd;
+  if (frame.brs) flags |= kFlagBrs;
+  if (frame.extended) flags |= kFlagExtended;
+  return flags;
+}
+
 }  // namespace
 
 std::uint16_t crc16_ccitt(const std::uint8_t* bytes, std::size_t count) {
@@ -44,10 +52,7 @@ std::uint16_t crc16_ccitt(const std::uint8_t* bytes, std::size_t count) {
 std::size_t encode_udp_can_datagram(const CanFrame& frame,
                                     std::array<std::uint8_t, kUdpCanMaxDatagramBytes>& out,
                                     std::uint32_t session) {
-  std::uint16_t flags = 0;
-  if (frame.fd) flags |= kFlagFd;
-  if (frame.brs) flags |= kFlagBrs;
-  if (frame.extended) flags |= kFlagExtended;
+  const std::uint16_t flags = flags_of(frame);
   const std::size_t header = kUdpCanHeaderBytes + (session != 0 ? kUdpCanSessionBytes : 0);
   put_u16(&out[0], session != 0 ? kUdpCanSessionMagic : kUdpCanMagic);
   put_u16(&out[kFlagsOffset], flags);
@@ -68,7 +73,9 @@ DatagramVerdict decode_udp_can_datagram(const std::uint8_t* bytes, std::size_t s
   const bool tagged = magic == kUdpCanSessionMagic;
   const std::size_t header = kUdpCanHeaderBytes + (tagged ? kUdpCanSessionBytes : 0);
   const std::uint8_t len = bytes[10];
-  if (size != header + len) return DatagramVerdict::kBadLength;
+  // A length past 64 would copy past the frame's data (its bytes can be there: the port's buffer
+  // holds one byte more than the largest datagram, so that an oversize one shows).
+  if (len > kMaxFdLen || size != header + len) return DatagramVerdict::kBadLength;
   if (get_u16(bytes + kCrcOffset) != crc16_ccitt(bytes + kFlagsOffset, size - kFlagsOffset)) {
     return DatagramVerdict::kBadCrc;
   }
@@ -88,6 +95,67 @@ DatagramVerdict decode_udp_can_datagram(const std::uint8_t* bytes, std::size_t s
   if (!frame_is_valid(decoded)) return DatagramVerdict::kInvalidFrame;
   decoded.timestamp_us = frame.timestamp_us;
   frame = decoded;
+  return DatagramVerdict::kValid;
+}
+
+std::size_t encode_udp_can_burst(const CanFrame* frames, std::size_t count,
+                                 std::array<std::uint8_t, kUdpCanMaxBurstBytes>& out,
+                                 std::uint32_t session) {
+  put_u16(&out[0], kUdpCanBurstMagic);
+  put_u32(&out[4], session);
+  out[8] = static_cast<std::uint8_t>(count);
+  std::size_t at = kUdpCanBurstHeaderBytes;
+  for (std::size_t f = 0; f < count; ++f) {
+    put_u16(&out[at], flags_of(frames[f]));
+    put_u32(&out[at + 2], frames[f].id);
+    out[at + 6] = frames[f].len;
+    at += kUdpCanBurstFrameHeaderBytes;
+    std::copy_n(frames[f].data.begin(), frames[f].len,
+                out.begin() + static_cast<std::ptrdiff_t>(at));
+    at += frames[f].len;
+  }
+  put_u16(&out[kCrcOffset], crc16_ccitt(&out[4], at - 4));
+  return at;
+}
+
+DatagramVerdict decode_udp_can_burst(const std::uint8_t* bytes, std::size_t size,
+                                     std::array<CanFrame, kUdpCanMaxBurstFrames>& frames,
+                                     std::size_t& count, std::uint32_t session) {
+  if (size < kUdpCanBurstHeaderBytes) return DatagramVerdict::kBadLength;
+  if (get_u16(bytes) != kUdpCanBurstMagic) return DatagramVerdict::kBadMagic;
+  const std::size_t n = bytes[8];
+  if (n == 0 || n > kUdpCanMaxBurstFrames) return DatagramVerdict::kBadLength;
+  // The frames' lengths must add up to the datagram's exactly.
+  std::size_t at = kUdpCanBurstHeaderBytes;
+  for (std::size_t f = 0; f < n; ++f) {
+    if (size < at + kUdpCanBurstFrameHeaderBytes || bytes[at + 6] > kMaxFdLen) {
+      return DatagramVerdict::kBadLength;
+    }
+    at += kUdpCanBurstFrameHeaderBytes + bytes[at + 6];
+  }
+  if (at != size) return DatagramVerdict::kBadLength;
+  if (get_u16(bytes + kCrcOffset) != crc16_ccitt(bytes + 4, size - 4)) {
+    return DatagramVerdict::kBadCrc;
+  }
+  if (get_u32(bytes + 4) != session) return DatagramVerdict::kForeignSession;
+  std::array<CanFrame, kUdpCanMaxBurstFrames> decoded{};
+  at = kUdpCanBurstHeaderBytes;
+  for (std::size_t f = 0; f < n; ++f) {
+    CanFrame& d = decoded[f];
+    const std::uint16_t flags = get_u16(bytes + at);
+    d.fd = (flags & kFlagFd) != 0;
+    d.brs = (flags & kFlagBrs) != 0;
+    d.extended = (flags & kFlagExtended) != 0;
+    d.id = get_u32(bytes + at + 2);
+    d.len = bytes[at + 6];
+    at += kUdpCanBurstFrameHeaderBytes;
+    std::copy_n(bytes + at, d.len, d.data.begin());
+    at += d.len;
+    if (!frame_is_valid(d)) return DatagramVerdict::kInvalidFrame;
+    d.timestamp_us = frames[f].timestamp_us;
+  }
+  frames = decoded;
+  count = n;
   return DatagramVerdict::kValid;
 }
 

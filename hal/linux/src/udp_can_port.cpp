@@ -215,22 +215,43 @@ ErrorCode UdpCanPort::send_batch(const CanFrame* frames, std::size_t count) {
     if ((bound_mask_ & (1U << i)) == 0U) continue;
     peers[peer_count++] = loopback_endpoint(address_, port);
   }
-  unsigned count_msgs = 0;
   bool invalid = false;
+  std::array<CanFrame, kMaxBatchFrames> sendable{};
+  std::array<std::size_t, kMaxBatchFrames> sizes{};
+  std::size_t n_sendable = 0;
   for (std::size_t f = 0; f < count; ++f) {
     valid[f] = frame_is_valid(frames[f]);
     if (!valid[f]) {
       invalid = true;
       continue;
     }
-    const std::size_t size = encode_udp_can_datagram(frames[f], datagrams[f], session_);
+    sizes[n_sendable] = encode_udp_can_datagram(frames[f], datagrams[n_sendable], session_);
+    sendable[n_sendable++] = frames[f];
+  }
+  unsigned count_msgs = 0;
+  const auto add = [&](sockaddr_in& peer, std::uint8_t* bytes, std::size_t size) {
+    iov[count_msgs] = iovec{bytes, size};
+    msgs[count_msgs].msg_hdr.msg_name = &peer;
+    msgs[count_msgs].msg_hdr.msg_namelen = sizeof(sockaddr_in);
+    msgs[count_msgs].msg_hdr.msg_iov = &iov[count_msgs];
+    msgs[count_msgs].msg_hdr.msg_iovlen = 1;
+    ++count_msgs;
+  };
+  // On a session bus, the listeners' bursts first: each has every frame before a talker can
+  // answer one (bus.log stays causal). Then, or on a plain bus for everyone, frame by frame.
+  std::array<std::uint8_t, kUdpCanMaxBurstBytes> burst{};
+  std::array<bool, kMaxEndpointCount> framewise{};
+  const bool bursts = session_ != 0 && n_sendable > 0;
+  const std::size_t burst_size =
+      bursts ? encode_udp_can_burst(sendable.data(), n_sendable, burst, session_) : 0;
+  for (unsigned p = 0; p < peer_count; ++p) {
+    const unsigned slot = ntohs(peers[p].sin_port) - base_port_;
+    framewise[p] = !bursts || (talker_mask_ & (1U << slot)) != 0U;
+    if (!framewise[p]) add(peers[p], burst.data(), burst_size);
+  }
+  for (std::size_t f = 0; f < n_sendable; ++f) {
     for (unsigned p = 0; p < peer_count; ++p) {
-      iov[count_msgs] = iovec{datagrams[f].data(), size};
-      msgs[count_msgs].msg_hdr.msg_name = &peers[p];
-      msgs[count_msgs].msg_hdr.msg_namelen = sizeof(sockaddr_in);
-      msgs[count_msgs].msg_hdr.msg_iov = &iov[count_msgs];
-      msgs[count_msgs].msg_hdr.msg_iovlen = 1;
-      ++count_msgs;
+      if (framewise[p]) add(peers[p], datagrams[f].data(), sizes[f]);
     }
   }
   bool would_block = false;
@@ -282,7 +303,8 @@ bool UdpCanPort::receive_ready() {
 bool UdpCanPort::take_batch() {
   std::array<detail::ReceiveSlot, kReceiveBatch> slots{};
   for (std::size_t i = 0; i < kReceiveBatch; ++i)
-    slots[i] = detail::ReceiveSlot{received_[i].data.data(), received_[i].data.size(), 0, {}};
+    slots[i] = detail::ReceiveSlot{
+        received_[i].data.data(), received_[i].data.size(), 0, {}, &received_[i].source};
   const int n = detail::receive_batch_with_metadata(fd_, slots.data(), kReceiveBatch);
   if (n == 0) errno = EAGAIN;  // not seen with MSG_DONTWAIT; never a stale errno
   if (n <= 0) return false;
@@ -301,6 +323,11 @@ bool UdpCanPort::take_batch() {
 
 ErrorCode UdpCanPort::receive(CanFrame& frame) {
   if (fd_ < 0) return ErrorCode::kNotOpen;
+  if (burst_next_ < burst_count_) {  // the rest of a burst, in its order
+    frame = burst_[burst_next_++];
+    ++counters_.rx;
+    return ErrorCode::kOk;
+  }
   // Datagrams come a batch per recvmmsg: a lockstep cycle's frames in one system call instead of
   // one each (the recorder's thousand a second in a few dozen).
   for (;;) {
@@ -320,32 +347,61 @@ ErrorCode UdpCanPort::receive(CanFrame& frame) {
     const std::uint8_t* buffer = r.data.data();
     const std::size_t size = r.size;
     detail::accumulate_drops(meta, kernel_drops_seen_, counters_.rx_dropped);
-    const DatagramVerdict verdict = meta.truncated
-                                        ? DatagramVerdict::kBadLength
-                                        : decode_udp_can_datagram(buffer, size, frame, session_);
-    switch (verdict) {
-      case DatagramVerdict::kValid:
-        frame.timestamp_us = meta.timestamp_us;
-        ++counters_.rx;
-        return ErrorCode::kOk;
-      case DatagramVerdict::kBadMagic:
-        ++rejects_.bad_magic;
-        break;
-      case DatagramVerdict::kBadCrc:
-        ++rejects_.bad_crc;
-        break;
-      case DatagramVerdict::kBadLength:
-        ++rejects_.bad_length;
-        break;
-      case DatagramVerdict::kInvalidFrame:
-        ++rejects_.invalid_frame;
-        break;
-      case DatagramVerdict::kForeignSession:
-        ++rejects_.foreign_session;
-        break;
+    const bool is_burst = size >= 2 && buffer[0] == (kUdpCanBurstMagic & 0xFFU) &&
+                          buffer[1] == (kUdpCanBurstMagic >> 8);
+    DatagramVerdict verdict = DatagramVerdict::kBadLength;  // a truncated one stays that
+    if (!meta.truncated && is_burst) {
+      std::size_t count = 0;
+      verdict = decode_udp_can_burst(buffer, size, burst_, count, session_);
+      if (verdict == DatagramVerdict::kValid) {
+        for (std::size_t i = 0; i < count; ++i) burst_[i].timestamp_us = meta.timestamp_us;
+        frame = burst_[0];
+        burst_count_ = count;
+        burst_next_ = 1;
+      }
+    } else if (!meta.truncated) {
+      verdict = decode_udp_can_datagram(buffer, size, frame, session_);
+      if (verdict == DatagramVerdict::kValid) frame.timestamp_us = meta.timestamp_us;
     }
-    ++counters_.errors;
+    if (verdict == DatagramVerdict::kValid) {
+      ++counters_.rx;
+      note_talker(r.source);
+      return ErrorCode::kOk;
+    }
+    count_reject(verdict);
   }
+}
+
+void UdpCanPort::count_reject(DatagramVerdict verdict) {
+  switch (verdict) {
+    case DatagramVerdict::kValid:
+      return;
+    case DatagramVerdict::kBadMagic:
+      ++rejects_.bad_magic;
+      break;
+    case DatagramVerdict::kBadCrc:
+      ++rejects_.bad_crc;
+      break;
+    case DatagramVerdict::kBadLength:
+      ++rejects_.bad_length;
+      break;
+    case DatagramVerdict::kInvalidFrame:
+      ++rejects_.invalid_frame;
+      break;
+    case DatagramVerdict::kForeignSession:
+      ++rejects_.foreign_session;
+      break;
+  }
+  ++counters_.errors;
+}
+
+void UdpCanPort::note_talker(const sockaddr_in& source) {
+  const std::uint16_t port = ntohs(source.sin_port);
+  if (source.sin_family != AF_INET || source.sin_addr.s_addr != address_ || port < base_port_ ||
+      port - base_port_ >= endpoint_count_) {
+    return;  // not a port of this bus's range (e.g. a test's own socket elsewhere)
+  }
+  talker_mask_ |= 1U << static_cast<unsigned>(port - base_port_);
 }
 
 }  // namespace sftc::hal

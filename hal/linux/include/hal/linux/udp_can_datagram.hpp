@@ -4,8 +4,13 @@
 //   uint16 magic 0x2934 | uint16 crc16-ccitt(flags..data) | uint16 flags | uint32 id | uint8 len
 // followed by len data bytes. flags: bit0 FD, bit1 BRS, bit2 extended id. A bus with a session id
 // (a run's own bus, issue 12) uses magic 0x2935 and a uint32 session after len, inside the CRC, so
-// a datagram of another run (or of a process without the id) is told apart and dropped. Pure
-// functions, so the format is testable without sockets.
+// a datagram of another run (or of a process without the id) is told apart and dropped.
+// On a session bus a sender gives each peer that never sent it a frame (a recorder) a burst
+// instead: one datagram of up to kUdpCanMaxBurstFrames frames, packed little-endian
+//   uint16 magic 0x2936 | uint16 crc16-ccitt(session..end) | uint32 session | uint8 count
+// then count × (uint16 flags | uint32 id | uint8 len | len data bytes), so a listener costs the
+// sender one datagram per burst, not one per frame. Pure functions, so the format is testable
+// without sockets.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -20,6 +25,12 @@ constexpr std::uint16_t kUdpCanSessionMagic = 0x2935U;
 constexpr std::size_t kUdpCanSessionBytes = 4;
 constexpr std::size_t kUdpCanMaxDatagramBytes =
     kUdpCanHeaderBytes + kUdpCanSessionBytes + kMaxFdLen;
+constexpr std::uint16_t kUdpCanBurstMagic = 0x2936U;
+constexpr std::size_t kUdpCanMaxBurstFrames = 4;
+constexpr std::size_t kUdpCanBurstHeaderBytes = 9;       ///< magic, crc, session, count
+constexpr std::size_t kUdpCanBurstFrameHeaderBytes = 7;  ///< flags, id, len
+constexpr std::size_t kUdpCanMaxBurstBytes =
+    kUdpCanBurstHeaderBytes + kUdpCanMaxBurstFrames * (kUdpCanBurstFrameHeaderBytes + kMaxFdLen);
 
 /// kInvalidFrame: header and CRC fine but the frame itself breaks CAN rules (e.g. id > 0x7FF).
 /// kForeignSession: a well-formed datagram of another session (or of none when one is expected).
@@ -45,5 +56,17 @@ std::size_t encode_udp_can_datagram(const CanFrame& frame,
 /// datagram is valid only in the format and with the session the receiver expects (0: plain).
 DatagramVerdict decode_udp_can_datagram(const std::uint8_t* bytes, std::size_t size,
                                         CanFrame& frame, std::uint32_t session = 0);
+
+/// Writes the burst of frames[0..count) (1..kUdpCanMaxBurstFrames valid frames, session != 0)
+/// into out; returns its size in bytes.
+std::size_t encode_udp_can_burst(const CanFrame* frames, std::size_t count,
+                                 std::array<std::uint8_t, kUdpCanMaxBurstBytes>& out,
+                                 std::uint32_t session);
+
+/// Parses a burst of `session`; fills frames[0..count) (timestamps untouched) only when the
+/// verdict is kValid. kBadMagic for any other format (a single-frame datagram included).
+DatagramVerdict decode_udp_can_burst(const std::uint8_t* bytes, std::size_t size,
+                                     std::array<CanFrame, kUdpCanMaxBurstFrames>& frames,
+                                     std::size_t& count, std::uint32_t session);
 
 }  // namespace sftc::hal

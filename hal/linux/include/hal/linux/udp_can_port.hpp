@@ -10,6 +10,8 @@
 // CAN_RAW_RECV_OWN_MSGS off.
 // `--bus udp:PORT` gives the base port. Only 127.0.0.0/8 addresses are accepted: this transport
 // must never put frames on a real network.
+#include <netinet/in.h>
+
 #include <array>
 #include <cstdint>
 #include <string>
@@ -72,7 +74,9 @@ class UdpCanPort final : public PollableCanPort {
   BusState state() const override { return BusState::kErrorActive; }  // no bus errors on UDP
   const CanCounters& counters() const override { return counters_; }
   int read_fd() const override { return fd_; }
-  bool holds_received() const override { return received_next_ < received_count_; }
+  bool holds_received() const override {
+    return burst_next_ < burst_count_ || received_next_ < received_count_;
+  }
   bool receive_ready() override;
 
  private:
@@ -84,15 +88,31 @@ class UdpCanPort final : public PollableCanPort {
   bool next_datagram(std::size_t& index);
   /// One recvmmsg into the (handed-out) batch; false with errno when it took nothing.
   bool take_batch();
+  static constexpr std::size_t kMaxReceivedBytes = kUdpCanMaxBurstBytes > kUdpCanMaxDatagramBytes
+                                                       ? kUdpCanMaxBurstBytes
+                                                       : kUdpCanMaxDatagramBytes;
   struct Received {
-    std::array<std::uint8_t, kUdpCanMaxDatagramBytes + 1> data{};  ///< + 1: oversize shows
+    std::array<std::uint8_t, kMaxReceivedBytes + 1> data{};  ///< + 1: oversize shows
     std::size_t size = 0;
     std::uint64_t timestamp_us = 0;
     bool has_drop_count = false, truncated = false;
     std::uint32_t drop_count = 0;
+    sockaddr_in source{};  ///< the sender
   };
   std::array<Received, kReceiveBatch> received_{};
   std::size_t received_count_ = 0, received_next_ = 0;
+  /// A received burst's frames not yet handed out: burst_[burst_next_ .. burst_count_).
+  std::array<CanFrame, kUdpCanMaxBurstFrames> burst_{};
+  std::size_t burst_count_ = 0, burst_next_ = 0;
+  /// Which ports of the range valid frames came from (bit i: base_port + i): the peers on a loop
+  /// with this one. On a session bus the others (a recorder, which never sends) get each send's
+  /// frames as one burst datagram, before the talkers get theirs one by one: the listener costs
+  /// one datagram, and still has every frame before a talker can answer it.
+  std::uint32_t talker_mask_ = 0;
+  /// A valid frame came from `source`: its port of the range is a talker from now on.
+  void note_talker(const sockaddr_in& source);
+  /// receive()'s verdict counting, for one datagram.
+  void count_reject(DatagramVerdict verdict);
   /// Which ports of the range were bound at the last look (bit i: base_port + i).
   static constexpr std::uint64_t kPeerRescan_ns = 20000000;  ///< 20 ms
   std::uint32_t bound_mask_ = ~0U;
