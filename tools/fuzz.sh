@@ -16,7 +16,8 @@ shift || true
 [[ $seconds =~ ^[1-9][0-9]*$ ]] || { echo "tools/fuzz.sh: SECONDS must be a positive integer, not '$seconds'" >&2; exit 2; }
 min_runs=${SFTC_FUZZ_MIN_RUNS:-1000000}
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(fuzz_candump_line fuzz_asc_line fuzz_dbc fuzz_frame_decoders fuzz_blf fuzz_gzip fuzz_trc)
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_candump_line fuzz_asc_line fuzz_dbc fuzz_frame_decoders fuzz_blf fuzz_gzip fuzz_trc
+  fuzz_udp_datagram)
 command -v clang++-14 >/dev/null || { echo "tools/fuzz.sh: clang++-14 is missing (tools/ensure-deps.sh installs it)" >&2; exit 1; }
 echo "== configure + build: fuzz" >&2
 cmake --preset fuzz >/dev/null

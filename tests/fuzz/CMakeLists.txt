@@ -1,4 +1,5 @@
-# libFuzzer targets (clang only): the log parsers, the DBC reader and the firmware frame decoders.
+# libFuzzer targets (clang only): the log parsers, the DBC reader, the firmware frame decoders and
+# the udp transport's datagram decoders.
 # Built by the `fuzz` preset (CMakePresets.json: clang++-14, ASan + UBSan, every library compiled
 # with -fsanitize=fuzzer-no-link) and run for a bounded time by tools/fuzz.sh.
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
@@ -24,7 +25,8 @@ target_include_directories(sftc_fuzz_can_log PUBLIC ${PROJECT_SOURCE_DIR}/sil/ca
 target_link_libraries(sftc_fuzz_can_log PUBLIC sftc_hal ZLIB::ZLIB PkgConfig::LIBDEFLATE
   PRIVATE sftc_warnings)
 
-foreach(target IN ITEMS fuzz_candump_line fuzz_asc_line fuzz_dbc fuzz_frame_decoders fuzz_blf fuzz_gzip fuzz_trc)
+foreach(target IN ITEMS fuzz_candump_line fuzz_asc_line fuzz_dbc fuzz_frame_decoders fuzz_blf fuzz_gzip fuzz_trc
+                       fuzz_udp_datagram)
   add_executable(${target} ${target}.cpp)
   target_compile_options(${target} PRIVATE ${sftc_fuzz_flags})
   target_link_options(${target} PRIVATE ${sftc_fuzz_flags})
@@ -37,5 +39,9 @@ target_link_libraries(fuzz_blf PRIVATE sftc_fuzz_can_log)
 target_link_libraries(fuzz_gzip PRIVATE sftc_fuzz_can_log)
 target_link_libraries(fuzz_trc PRIVATE sftc_fuzz_can_log)
 target_link_libraries(fuzz_frame_decoders PRIVATE sftc_protocol)
+# The transport's codec alone (the Linux port itself is not needed).
+target_sources(fuzz_udp_datagram PRIVATE ${PROJECT_SOURCE_DIR}/hal/linux/src/udp_can_datagram.cpp)
+target_include_directories(fuzz_udp_datagram PRIVATE ${PROJECT_SOURCE_DIR}/hal/linux/include)
+target_link_libraries(fuzz_udp_datagram PRIVATE sftc_hal)
 add_custom_target(sftc_fuzz_targets DEPENDS fuzz_candump_line fuzz_asc_line fuzz_dbc fuzz_frame_decoders fuzz_blf
-                  fuzz_gzip fuzz_trc)
+                  fuzz_gzip fuzz_trc fuzz_udp_datagram)
