@@ -43,13 +43,13 @@ void RoadSamples::start(const RoadOptions& options, double step_s, std::int64_t 
   }
   Road road(options);  // these two may throw: then the samples stay as they were
   const std::int64_t n_max = std::clamp<std::int64_t>(steps, 0, kMaxSteps);
+  assigned_ = false;  // from here on the memory may change, even if an allocation throws
   if (n_max > capacity_) {
     heights_.reset(allocate_heights(static_cast<std::size_t>(n_max) * kDoublesPerStep));
     state_ = std::make_unique<std::atomic<std::uint8_t>[]>(static_cast<std::size_t>(n_max));
     capacity_ = n_max;
   }
   road_ = std::move(road);
-  assigned_ = false;
   step_s_ = step_s;
   steps_ = n_max;
   for (std::int64_t n = 0; n < n_max; ++n) state_[n].store(kEmpty, std::memory_order_relaxed);

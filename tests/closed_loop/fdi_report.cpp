@@ -41,8 +41,15 @@ void scale_pid_gains(fw::ApidGains& apid, float r) {
 
 fw::EffectivenessSource parse_source(const char* s) {
   const std::string v = s == nullptr ? "both" : s;
-  if (v == "model") return fw::EffectivenessSource::kActuatorModel;
+  if (v == "model" || v == "actuator-model") return fw::EffectivenessSource::kActuatorModel;
   if (v == "residual") return fw::EffectivenessSource::kResidual;
+  if (v != "both") {
+    std::fprintf(stderr,
+                 "sftc_fdi_report: SOURCE must be residual, model (actuator-model) or "
+                 "both, not '%s'\n",
+                 v.c_str());
+    std::exit(2);
+  }
   return fw::EffectivenessSource::kBoth;
 }
 

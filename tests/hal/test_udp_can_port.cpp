@@ -65,10 +65,12 @@ class RawPeer {
 
   void send_to(std::uint16_t port, const CanFrame& frame, std::uint32_t session) const {
     std::array<std::uint8_t, kUdpCanMaxDatagramBytes> bytes{};
-    const std::size_t size = encode_udp_can_datagram(frame, bytes, session);
+    send_bytes(port, bytes.data(), encode_udp_can_datagram(frame, bytes, session));
+  }
+  void send_bytes(std::uint16_t port, const std::uint8_t* bytes, std::size_t size) const {
     const sockaddr_in to = endpoint(port);
-    REQUIRE(sendto(fd_, bytes.data(), size, 0, reinterpret_cast<const sockaddr*>(&to),
-                   sizeof(to)) == static_cast<ssize_t>(size));
+    REQUIRE(sendto(fd_, bytes, size, 0, reinterpret_cast<const sockaddr*>(&to), sizeof(to)) ==
+            static_cast<ssize_t>(size));
   }
   struct Datagram {
     std::vector<std::uint8_t> bytes;
@@ -449,9 +451,9 @@ TEST_CASE("udp CAN port on a session bus gives a listener one burst, before the 
   CHECK_FALSE(listener.receive(extra, kAbsenceTimeoutMs));
 }
 
-TEST_CASE("udp CAN port on a plain bus sends one datagram per frame to every peer") {
+TEST_CASE("udp CAN port on a plain bus sends one datagram per frame and takes no burst") {
   // Property: without a session (the ArduPilot SITL format) a listener still gets each frame as
-  // its own 0x2934 datagram, in order: no bursts.
+  // its own 0x2934 datagram, in order: no bursts; a burst sent to a plain port is a bad magic.
   const std::uint16_t base = free_udp_base_port();
   REQUIRE(base != 0);
   const RawPeer listener(base);
@@ -466,6 +468,13 @@ TEST_CASE("udp CAN port on a plain bus sends one datagram per frame to every pee
     REQUIRE(decode_udp_can_datagram(d.bytes.data(), d.bytes.size(), f) == DatagramVerdict::kValid);
     CHECK(same_frame(f, sent));
   }
+  std::array<std::uint8_t, kUdpCanMaxBurstBytes> burst{};
+  listener.send_bytes(port.bound_port(), burst.data(),
+                      encode_udp_can_burst(frames.data(), frames.size(), burst, 1));
+  settle_loopback();
+  CanFrame none;
+  CHECK(port.receive(none) == ErrorCode::kEmpty);
+  CHECK(port.rejects().bad_magic == 1);
 }
 
 TEST_CASE("udp CAN port hands out a received burst's frames one by one, in order") {

@@ -101,6 +101,7 @@ DatagramVerdict decode_udp_can_datagram(const std::uint8_t* bytes, std::size_t s
 std::size_t encode_udp_can_burst(const CanFrame* frames, std::size_t count,
                                  std::array<std::uint8_t, kUdpCanMaxBurstBytes>& out,
                                  std::uint32_t session) {
+  count = std::min(count, kUdpCanMaxBurstFrames);  // the contract's bound; out holds no more
   put_u16(&out[0], kUdpCanBurstMagic);
   put_u32(&out[4], session);
   out[8] = static_cast<std::uint8_t>(count);

@@ -195,7 +195,6 @@ ErrorCode UdpCanPort::send_batch(const CanFrame* frames, std::size_t count) {
   std::array<sockaddr_in, kMaxEndpointCount> peers{};
   std::array<iovec, kMaxBatchFrames * kMaxEndpointCount> iov{};
   std::array<mmsghdr, kMaxBatchFrames * kMaxEndpointCount> msgs{};
-  std::array<bool, kMaxBatchFrames> valid{};
   // Only to the ports bound now (a datagram to an empty one costs the kernel a lookup and an
   // ICMP reply on loopback); looked up again every kPeerRescan_ns so that a late joiner hears
   // the bus within that time. Without /proc/net/udp: every port, as before.
@@ -220,8 +219,7 @@ ErrorCode UdpCanPort::send_batch(const CanFrame* frames, std::size_t count) {
   std::array<std::size_t, kMaxBatchFrames> sizes{};
   std::size_t n_sendable = 0;
   for (std::size_t f = 0; f < count; ++f) {
-    valid[f] = frame_is_valid(frames[f]);
-    if (!valid[f]) {
+    if (!frame_is_valid(frames[f])) {
       invalid = true;
       continue;
     }
@@ -347,7 +345,8 @@ ErrorCode UdpCanPort::receive(CanFrame& frame) {
     const std::uint8_t* buffer = r.data.data();
     const std::size_t size = r.size;
     detail::accumulate_drops(meta, kernel_drops_seen_, counters_.rx_dropped);
-    const bool is_burst = size >= 2 && buffer[0] == (kUdpCanBurstMagic & 0xFFU) &&
+    // Bursts exist only on a session bus; on a plain one 0x2936 is a bad magic like any other.
+    const bool is_burst = session_ != 0 && size >= 2 && buffer[0] == (kUdpCanBurstMagic & 0xFFU) &&
                           buffer[1] == (kUdpCanBurstMagic >> 8);
     DatagramVerdict verdict = DatagramVerdict::kBadLength;  // a truncated one stays that
     if (!meta.truncated && is_burst) {

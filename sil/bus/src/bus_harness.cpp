@@ -488,7 +488,8 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
   }
   if (recorder->counters().rx_dropped > 0) {
     std::cerr << "error: " << recorder->counters().rx_dropped
-              << " frames were lost before reaching bus.log (receive buffer overflow)\n";
+              << " datagrams (a frame each, or a burst of up to 4) were lost before reaching "
+                 "bus.log (receive buffer overflow)\n";
     return 1;
   }
   if (request.realtime) {

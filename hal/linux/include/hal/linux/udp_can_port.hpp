@@ -5,7 +5,8 @@
 // [base_port, base_port + endpoint_count). Each endpoint binds the first free port of the range
 // and sends every frame as one datagram to each other port of the range (unbound ports simply
 // discard it; with bound_ports_only, to the bound ones only), and to its own port only when
-// receive_own_messages is set. So
+// receive_own_messages is set; on a session bus a peer that never sent it a frame gets a send's
+// frames as one burst datagram instead, ahead of the others (udp_can_datagram.hpp). So
 // every other endpoint sees each frame and the sender does not, as on a vcan with
 // CAN_RAW_RECV_OWN_MSGS off.
 // `--bus udp:PORT` gives the base port. Only 127.0.0.0/8 addresses are accepted: this transport
@@ -81,6 +82,7 @@ class UdpCanPort final : public PollableCanPort {
 
  private:
   static constexpr std::size_t kMaxBatchFrames = 4;
+  static_assert(kMaxBatchFrames <= kUdpCanMaxBurstFrames, "a send batch is one burst");
   /// Datagrams one recvmmsg takes: a lockstep cycle's frames, or a recorder's millisecond.
   static constexpr std::size_t kReceiveBatch = 32;
   ErrorCode send_batch(const CanFrame* frames, std::size_t count);
