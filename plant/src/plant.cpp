@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "plant/small_angle.hpp"
+
 namespace sftc::plant {
 namespace {
 /// One kind of state (z_u, ż_u, P or x_v) of the four corners: x's layout is corner-major.
@@ -95,8 +97,8 @@ void Plant::init() {
 
 double Plant::strut_deflection_m(const State& x, int corner) const {
   const auto c = static_cast<std::size_t>(corner);
-  const double zs = x[ix::kHeave] + vehicle_.lever_x_m(c) * std::sin(x[ix::kPitch]) +
-                    vehicle_.lever_y_m(c) * std::sin(x[ix::kRoll]);
+  const double zs = x[ix::kHeave] + vehicle_.lever_x_m(c) * small_angle_sin(x[ix::kPitch]) +
+                    vehicle_.lever_y_m(c) * small_angle_sin(x[ix::kRoll]);
   return zs - x[ix::wheel_height(corner)];
 }
 
@@ -107,10 +109,10 @@ State Plant::derivative(const State& x, const Eigen::Vector4d& u, const Eigen::V
   // over the corners in order, so ẋ is the same bits as one corner at a time.
   using A4 = Eigen::Array4d;
   const VehicleParams& p = vehicle_;
-  const double sin_pitch = std::sin(x[ix::kPitch]);
-  const double cos_pitch = std::cos(x[ix::kPitch]);
-  const double sin_roll = std::sin(x[ix::kRoll]);
-  const double cos_roll = std::cos(x[ix::kRoll]);
+  const double sin_pitch = small_angle_sin(x[ix::kPitch]);
+  const double cos_pitch = small_angle_cos(x[ix::kPitch]);
+  const double sin_roll = small_angle_sin(x[ix::kRoll]);
+  const double cos_roll = small_angle_cos(x[ix::kRoll]);
   const A4 zu = Strided(x.data() + ix::wheel_height(0));
   const A4 vu = Strided(x.data() + ix::wheel_velocity(0));
   const A4 pressure = Strided(x.data() + ix::pressure(0));

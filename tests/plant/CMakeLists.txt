@@ -3,6 +3,7 @@
 find_package(Threads REQUIRED)  # the shared road samples are raced on two threads
 add_executable(sftc_plant_tests
   test_plant_physics.cpp
+  test_small_angle.cpp
   test_road.cpp
   test_road_samples.cpp
   test_road_iso8608.cpp

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "plant/plant.hpp"
+#include "plant/small_angle.hpp"
 
 namespace {
 
@@ -16,6 +17,8 @@ using sftc::VehicleParams;
 using sftc::plant::Plant;
 using sftc::plant::PlantOptions;
 using sftc::plant::RoadOptions;
+using sftc::plant::small_angle_cos;
+using sftc::plant::small_angle_sin;
 using sftc::plant::State;
 namespace ix = sftc::plant::ix;
 
@@ -47,8 +50,8 @@ PlantOptions literal_plant() {
 /// (z_s − z_u) at corner i: the strut deflection (model.md §3).
 double strut_deflection(const VehicleParams& v, const State& x, int i) {
   const auto c = static_cast<std::size_t>(i);
-  const double zs = x[ix::kHeave] + v.lever_x_m(c) * std::sin(x[ix::kPitch]) +
-                    v.lever_y_m(c) * std::sin(x[ix::kRoll]);
+  const double zs = x[ix::kHeave] + v.lever_x_m(c) * small_angle_sin(x[ix::kPitch]) +
+                    v.lever_y_m(c) * small_angle_sin(x[ix::kRoll]);
   return zs - x[ix::wheel_height(i)];
 }
 
@@ -265,8 +268,9 @@ double sgn(double v) {
 State derivative_by_corner(const VehicleParams& p, const PlantOptions& o,
                            const std::array<bool, 4>& bypass_open, const State& x,
                            const Eigen::Vector4d& u, const Eigen::Vector4d& zr) {
-  const double sin_pitch = std::sin(x[ix::kPitch]), cos_pitch = std::cos(x[ix::kPitch]);
-  const double sin_roll = std::sin(x[ix::kRoll]), cos_roll = std::cos(x[ix::kRoll]);
+  const double sin_pitch = small_angle_sin(x[ix::kPitch]),
+               cos_pitch = small_angle_cos(x[ix::kPitch]);
+  const double sin_roll = small_angle_sin(x[ix::kRoll]), cos_roll = small_angle_cos(x[ix::kRoll]);
   const double alpha_area = p.alpha_n_per_m5 * p.piston_area_m2;
   const double alpha_bypass = p.alpha_n_per_m5 * o.bypass.conductance_m3_per_s_pa;
   State dx;
