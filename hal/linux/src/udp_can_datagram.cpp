@@ -27,13 +27,27 @@ std::uint32_t get_u32(const std::uint8_t* in) {
   return value;
 }
 
-std::uint16_t flags_of(const CanFrame& frame) {
+// A frame's flags, id and len: the same 7 bytes after a single datagram's CRC and before each
+// frame of a burst.
+void put_frame_header(std::uint8_t* out, const CanFrame& frame) {
   std::uint16_t flags = 0;
   if (frame.fd) flags |= kFlagFd;
   if (frame.brs) flags |= kFlagBrs;
   if (frame.extended) flags |= kFlagExtended;
-  return flags;
+  put_u16(out, flags);
+  put_u32(out + 2, frame.id);
+  out[6] = frame.len;
 }
+void get_frame_header(const std::uint8_t* in, CanFrame& frame) {
+  const std::uint16_t flags = get_u16(in);
+  frame.fd = (flags & kFlagFd) != 0;
+  frame.brs = (flags & kFlagBrs) != 0;
+  frame.extended = (flags & kFlagExtended) != 0;
+  frame.id = get_u32(in + 2);
+  frame.len = in[6];
+}
+static_assert(kUdpCanBurstFrameHeaderBytes == 7 && kUdpCanHeaderBytes == kFlagsOffset + 7,
+              "a frame header is flags (2), id (4) and len (1) in both forms");
 
 }  // namespace
 
@@ -52,12 +66,9 @@ std::uint16_t crc16_ccitt(const std::uint8_t* bytes, std::size_t count) {
 std::size_t encode_udp_can_datagram(const CanFrame& frame,
                                     std::array<std::uint8_t, kUdpCanMaxDatagramBytes>& out,
                                     std::uint32_t session) {
-  const std::uint16_t flags = flags_of(frame);
   const std::size_t header = kUdpCanHeaderBytes + (session != 0 ? kUdpCanSessionBytes : 0);
   put_u16(&out[0], session != 0 ? kUdpCanSessionMagic : kUdpCanMagic);
-  put_u16(&out[kFlagsOffset], flags);
-  put_u32(&out[6], frame.id);
-  out[10] = frame.len;
+  put_frame_header(&out[kFlagsOffset], frame);
   if (session != 0) put_u32(&out[kUdpCanHeaderBytes], session);
   std::copy_n(frame.data.begin(), frame.len, out.begin() + static_cast<std::ptrdiff_t>(header));
   const std::size_t size = header + frame.len;
@@ -84,12 +95,7 @@ DatagramVerdict decode_udp_can_datagram(const std::uint8_t* bytes, std::size_t s
     return DatagramVerdict::kForeignSession;
   }
   CanFrame decoded;
-  const std::uint16_t flags = get_u16(bytes + kFlagsOffset);
-  decoded.fd = (flags & kFlagFd) != 0;
-  decoded.brs = (flags & kFlagBrs) != 0;
-  decoded.extended = (flags & kFlagExtended) != 0;
-  decoded.id = get_u32(bytes + 6);
-  decoded.len = len;
+  get_frame_header(bytes + kFlagsOffset, decoded);
   std::copy_n(bytes + header, len, decoded.data.begin());
   // A CRC-correct datagram can still carry an impossible frame (a buggy or hostile sender).
   if (!frame_is_valid(decoded)) return DatagramVerdict::kInvalidFrame;
@@ -107,9 +113,7 @@ std::size_t encode_udp_can_burst(const CanFrame* frames, std::size_t count,
   out[8] = static_cast<std::uint8_t>(count);
   std::size_t at = kUdpCanBurstHeaderBytes;
   for (std::size_t f = 0; f < count; ++f) {
-    put_u16(&out[at], flags_of(frames[f]));
-    put_u32(&out[at + 2], frames[f].id);
-    out[at + 6] = frames[f].len;
+    put_frame_header(&out[at], frames[f]);
     at += kUdpCanBurstFrameHeaderBytes;
     std::copy_n(frames[f].data.begin(), frames[f].len,
                 out.begin() + static_cast<std::ptrdiff_t>(at));
@@ -143,12 +147,7 @@ DatagramVerdict decode_udp_can_burst(const std::uint8_t* bytes, std::size_t size
   at = kUdpCanBurstHeaderBytes;
   for (std::size_t f = 0; f < n; ++f) {
     CanFrame& d = decoded[f];
-    const std::uint16_t flags = get_u16(bytes + at);
-    d.fd = (flags & kFlagFd) != 0;
-    d.brs = (flags & kFlagBrs) != 0;
-    d.extended = (flags & kFlagExtended) != 0;
-    d.id = get_u32(bytes + at + 2);
-    d.len = bytes[at + 6];
+    get_frame_header(bytes + at, d);
     at += kUdpCanBurstFrameHeaderBytes;
     std::copy_n(bytes + at, d.len, d.data.begin());
     at += d.len;

@@ -207,25 +207,40 @@ ErrorCode UdpCanPort::send_batch(const CanFrame* frames, std::size_t count) {
       peers_scanned_ns_ = now_ns;
     }
   }
+  bool invalid = false;
+  std::array<CanFrame, kMaxBatchFrames> sendable{};
+  std::size_t n_sendable = 0;
+  for (std::size_t f = 0; f < count; ++f) {
+    if (frame_is_valid(frames[f])) {
+      sendable[n_sendable++] = frames[f];
+    } else {
+      invalid = true;
+    }
+  }
+  // On a session bus a listener (a peer that never sent us a valid frame) gets all the frames
+  // as one burst; the talkers, and everyone on a plain bus, get them frame by frame.
+  const bool bursts = session_ != 0 && n_sendable > 0;
+  std::array<bool, kMaxEndpointCount> framewise{};
+  bool any_framewise = false, any_burst = false;
   unsigned peer_count = 0;
   for (std::uint32_t i = 0; i < endpoint_count_ && peer_count < kMaxEndpointCount; ++i) {
     const auto port = static_cast<std::uint16_t>(base_port_ + i);
     if (port == bound_port_ && !receive_own_) continue;
     if ((bound_mask_ & (1U << i)) == 0U) continue;
+    framewise[peer_count] = !bursts || (talker_mask_ & (1U << i)) != 0U;
+    any_framewise = any_framewise || framewise[peer_count];
+    any_burst = any_burst || !framewise[peer_count];
     peers[peer_count++] = loopback_endpoint(address_, port);
   }
-  bool invalid = false;
-  std::array<CanFrame, kMaxBatchFrames> sendable{};
   std::array<std::size_t, kMaxBatchFrames> sizes{};
-  std::size_t n_sendable = 0;
-  for (std::size_t f = 0; f < count; ++f) {
-    if (!frame_is_valid(frames[f])) {
-      invalid = true;
-      continue;
+  if (any_framewise) {
+    for (std::size_t f = 0; f < n_sendable; ++f) {
+      sizes[f] = encode_udp_can_datagram(sendable[f], datagrams[f], session_);
     }
-    sizes[n_sendable] = encode_udp_can_datagram(frames[f], datagrams[n_sendable], session_);
-    sendable[n_sendable++] = frames[f];
   }
+  std::array<std::uint8_t, kUdpCanMaxBurstBytes> burst{};
+  const std::size_t burst_size =
+      any_burst ? encode_udp_can_burst(sendable.data(), n_sendable, burst, session_) : 0;
   unsigned count_msgs = 0;
   const auto add = [&](sockaddr_in& peer, std::uint8_t* bytes, std::size_t size) {
     iov[count_msgs] = iovec{bytes, size};
@@ -235,16 +250,9 @@ ErrorCode UdpCanPort::send_batch(const CanFrame* frames, std::size_t count) {
     msgs[count_msgs].msg_hdr.msg_iovlen = 1;
     ++count_msgs;
   };
-  // On a session bus, the listeners' bursts first: each has every frame before a talker can
-  // answer one (bus.log stays causal). Then, or on a plain bus for everyone, frame by frame.
-  std::array<std::uint8_t, kUdpCanMaxBurstBytes> burst{};
-  std::array<bool, kMaxEndpointCount> framewise{};
-  const bool bursts = session_ != 0 && n_sendable > 0;
-  const std::size_t burst_size =
-      bursts ? encode_udp_can_burst(sendable.data(), n_sendable, burst, session_) : 0;
+  // The listeners' bursts first: each has every frame before a talker can answer one (bus.log
+  // stays causal).
   for (unsigned p = 0; p < peer_count; ++p) {
-    const unsigned slot = ntohs(peers[p].sin_port) - base_port_;
-    framewise[p] = !bursts || (talker_mask_ & (1U << slot)) != 0U;
     if (!framewise[p]) add(peers[p], burst.data(), burst_size);
   }
   for (std::size_t f = 0; f < n_sendable; ++f) {
