@@ -406,11 +406,11 @@ TEST_CASE("udp CAN port's receive_ready takes the waiting frames, which receive 
   CHECK_FALSE(receiver.receive_ready());
 }
 
-TEST_CASE("udp CAN port on a session bus gives a listener one burst, before the peers that talk") {
+TEST_CASE("udp CAN port on a session bus gives each peer one burst, the listeners first") {
   // Property: once a peer has sent the port a frame, a send_all of 4 frames reaches a peer that
-  // never sent (a recorder) as one burst datagram holding the 4 in order, and reaches it before
-  // the talker gets the first of its 4 single-frame datagrams (so a recorder sees every frame
-  // before an answer to it), though the listener has the lower port.
+  // never sent (a recorder) and the peer that did (a talker) as one burst datagram each, holding
+  // the 4 in order, and the listener's is sent first (so a recorder sees every frame before an
+  // answer to it), though the listener has the lower port.
   constexpr std::uint32_t kSession = 7;
   const std::uint16_t base = free_udp_base_port();
   REQUIRE(base != 0);
@@ -429,26 +429,22 @@ TEST_CASE("udp CAN port on a session bus gives a listener one burst, before the 
     frames[i] = classic_frame(static_cast<std::uint32_t>(0x100 + i));
   REQUIRE(port.send_all(frames.data(), frames.size()) == ErrorCode::kOk);
   CHECK(port.counters().tx == frames.size());
-  RawPeer::Datagram burst;
-  REQUIRE(listener.receive(burst, kDeliveryTimeoutMs));
-  std::array<CanFrame, kUdpCanMaxBurstFrames> got{};
-  std::size_t count = 0;
-  REQUIRE(decode_udp_can_burst(burst.bytes.data(), burst.bytes.size(), got, count, kSession) ==
-          DatagramVerdict::kValid);
-  REQUIRE(count == frames.size());
-  for (std::size_t i = 0; i < count; ++i) CHECK(same_frame(got[i], frames[i]));
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    RawPeer::Datagram d;
-    REQUIRE(talker.receive(d, kDeliveryTimeoutMs));
-    CanFrame f;
-    REQUIRE(decode_udp_can_datagram(d.bytes.data(), d.bytes.size(), f, kSession) ==
+  std::array<RawPeer::Datagram, 2> bursts;
+  REQUIRE(listener.receive(bursts[0], kDeliveryTimeoutMs));
+  REQUIRE(talker.receive(bursts[1], kDeliveryTimeoutMs));
+  for (const RawPeer::Datagram& burst : bursts) {
+    std::array<CanFrame, kUdpCanMaxBurstFrames> got{};
+    std::size_t count = 0;
+    REQUIRE(decode_udp_can_burst(burst.bytes.data(), burst.bytes.size(), got, count, kSession) ==
             DatagramVerdict::kValid);
-    CHECK(same_frame(f, frames[i]));
-    if (i == 0) CHECK(burst.stamp_ns <= d.stamp_ns);
+    REQUIRE(count == frames.size());
+    for (std::size_t i = 0; i < count; ++i) CHECK(same_frame(got[i], frames[i]));
   }
+  CHECK(bursts[0].stamp_ns <= bursts[1].stamp_ns);
   settle_loopback();
   RawPeer::Datagram extra;
   CHECK_FALSE(listener.receive(extra, kAbsenceTimeoutMs));
+  CHECK_FALSE(talker.receive(extra, kAbsenceTimeoutMs));
 }
 
 TEST_CASE("udp CAN port on a plain bus sends one datagram per frame and takes no burst") {

@@ -217,30 +217,13 @@ ErrorCode UdpCanPort::send_batch(const CanFrame* frames, std::size_t count) {
       invalid = true;
     }
   }
-  // On a session bus a listener (a peer that never sent us a valid frame) gets all the frames
-  // as one burst; the talkers, and everyone on a plain bus, get them frame by frame.
-  const bool bursts = session_ != 0 && n_sendable > 0;
-  std::array<bool, kMaxEndpointCount> framewise{};
-  bool any_framewise = false, any_burst = false;
   unsigned peer_count = 0;
   for (std::uint32_t i = 0; i < endpoint_count_ && peer_count < kMaxEndpointCount; ++i) {
     const auto port = static_cast<std::uint16_t>(base_port_ + i);
     if (port == bound_port_ && !receive_own_) continue;
     if ((bound_mask_ & (1U << i)) == 0U) continue;
-    framewise[peer_count] = !bursts || (talker_mask_ & (1U << i)) != 0U;
-    any_framewise = any_framewise || framewise[peer_count];
-    any_burst = any_burst || !framewise[peer_count];
     peers[peer_count++] = loopback_endpoint(address_, port);
   }
-  std::array<std::size_t, kMaxBatchFrames> sizes{};
-  if (any_framewise) {
-    for (std::size_t f = 0; f < n_sendable; ++f) {
-      sizes[f] = encode_udp_can_datagram(sendable[f], datagrams[f], session_);
-    }
-  }
-  std::array<std::uint8_t, kUdpCanMaxBurstBytes> burst{};
-  const std::size_t burst_size =
-      any_burst ? encode_udp_can_burst(sendable.data(), n_sendable, burst, session_) : 0;
   unsigned count_msgs = 0;
   const auto add = [&](sockaddr_in& peer, std::uint8_t* bytes, std::size_t size) {
     iov[count_msgs] = iovec{bytes, size};
@@ -250,14 +233,23 @@ ErrorCode UdpCanPort::send_batch(const CanFrame* frames, std::size_t count) {
     msgs[count_msgs].msg_hdr.msg_iovlen = 1;
     ++count_msgs;
   };
-  // The listeners' bursts first: each has every frame before a talker can answer one (bus.log
-  // stays causal).
-  for (unsigned p = 0; p < peer_count; ++p) {
-    if (!framewise[p]) add(peers[p], burst.data(), burst_size);
-  }
-  for (std::size_t f = 0; f < n_sendable; ++f) {
-    for (unsigned p = 0; p < peer_count; ++p) {
-      if (framewise[p]) add(peers[p], datagrams[f].data(), sizes[f]);
+  std::array<std::uint8_t, kUdpCanMaxBurstBytes> burst{};
+  if (session_ != 0 && n_sendable > 0) {
+    // A session bus: each peer gets the send's frames as one burst, the listeners (peers that
+    // never sent us a valid frame: a recorder) first, so that they have every frame before a
+    // talker can answer one (bus.log stays causal).
+    const std::size_t size = encode_udp_can_burst(sendable.data(), n_sendable, burst, session_);
+    for (const bool talkers : {false, true}) {
+      for (unsigned p = 0; p < peer_count; ++p) {
+        const unsigned slot = ntohs(peers[p].sin_port) - base_port_;
+        if (((talker_mask_ & (1U << slot)) != 0U) == talkers) add(peers[p], burst.data(), size);
+      }
+    }
+  } else {
+    // A plain bus (the ArduPilot SITL format): one datagram per frame to every peer.
+    for (std::size_t f = 0; f < n_sendable; ++f) {
+      const std::size_t size = encode_udp_can_datagram(sendable[f], datagrams[f], session_);
+      for (unsigned p = 0; p < peer_count; ++p) add(peers[p], datagrams[f].data(), size);
     }
   }
   bool would_block = false;

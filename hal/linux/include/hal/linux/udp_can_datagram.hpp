@@ -5,12 +5,12 @@
 // followed by len data bytes. flags: bit0 FD, bit1 BRS, bit2 extended id. A bus with a session id
 // (a run's own bus, issue 12) uses magic 0x2935 and a uint32 session after len, inside the CRC, so
 // a datagram of another run (or of a process without the id) is told apart and dropped.
-// On a session bus a sender gives each peer that never sent it a frame (a recorder) a burst
-// instead: one datagram of up to kUdpCanMaxBurstFrames frames, packed little-endian
+// On a session bus a sender gives each peer a send's frames as one burst instead: one datagram of
+// up to kUdpCanMaxBurstFrames frames, packed little-endian
 //   uint16 magic 0x2936 | uint16 crc16-ccitt(session..end) | uint32 session | uint8 count
-// then count × (uint16 flags | uint32 id | uint8 len | len data bytes), so a listener costs the
-// sender one datagram per burst, not one per frame. Pure functions, so the format is testable
-// without sockets.
+// then count × (uint16 flags | uint32 id | uint8 len | len data bytes), so a peer costs the
+// sender one datagram per send, not one per frame (0x2935 datagrams are still received). Pure
+// functions, so the format is testable without sockets.
 #include <array>
 #include <cstddef>
 #include <cstdint>

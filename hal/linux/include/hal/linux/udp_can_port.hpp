@@ -5,8 +5,8 @@
 // [base_port, base_port + endpoint_count). Each endpoint binds the first free port of the range
 // and sends every frame as one datagram to each other port of the range (unbound ports simply
 // discard it; with bound_ports_only, to the bound ones only), and to its own port only when
-// receive_own_messages is set; on a session bus a peer that never sent it a frame gets a send's
-// frames as one burst datagram instead, ahead of the others (udp_can_datagram.hpp). So
+// receive_own_messages is set; on a session bus each peer gets a send's frames as one burst
+// datagram instead, the peers that never sent it a frame first (udp_can_datagram.hpp). So
 // every other endpoint sees each frame and the sender does not, as on a vcan with
 // CAN_RAW_RECV_OWN_MSGS off.
 // `--bus udp:PORT` gives the base port. Only 127.0.0.0/8 addresses are accepted: this transport
@@ -108,8 +108,7 @@ class UdpCanPort final : public PollableCanPort {
   std::size_t burst_count_ = 0, burst_next_ = 0;
   /// Which ports of the range valid frames came from (bit i: base_port + i): the peers on a loop
   /// with this one. On a session bus the others (a recorder, which never sends) get each send's
-  /// frames as one burst datagram, before the talkers get theirs one by one: the listener costs
-  /// one datagram, and still has every frame before a talker can answer it.
+  /// burst before the talkers get theirs, so they have every frame before a talker can answer.
   std::uint32_t talker_mask_ = 0;
   /// A valid frame came from `source`: its port of the range is a talker from now on.
   void note_talker(const sockaddr_in& source);
