@@ -4,7 +4,7 @@
 // called them 24 times a step (a quarter of a campaign's CPU). Below kSmallAngleRad a Taylor
 // series is evaluated with the leading term added last, so the result is within one unit in the
 // last place of libm's; beyond it, and for NaN, libm's. Up to kTinyAngleRad (where a car's body
-// spends its life) four terms fewer suffice, which halves the cost.
+// spends its life) four terms each suffice, two and three fewer.
 #include <cmath>
 
 namespace sftc::plant {
