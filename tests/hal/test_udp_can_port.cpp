@@ -43,6 +43,13 @@ UdpCanPort::Config bus_config(std::uint16_t base_port, bool receive_own = false)
   return config;
 }
 
+/// The same on a session bus (a run's own: bursts, foreign sessions dropped).
+UdpCanPort::Config session_config(std::uint16_t base_port, std::uint32_t session) {
+  UdpCanPort::Config config = bus_config(base_port);
+  config.session = session;
+  return config;
+}
+
 void open_or_fail(UdpCanPort& port, const UdpCanPort::Config& config) {
   std::string error;
   REQUIRE(port.open(config, error) == ErrorCode::kOk);
@@ -284,8 +291,7 @@ TEST_CASE("udp CAN bus drops and counts another session's datagrams") {
   // counted as rejects.
   const std::uint16_t base = free_udp_base_port();
   REQUIRE(base != 0);
-  auto config = bus_config(base);
-  config.session = 1;
+  auto config = session_config(base, 1);
   UdpCanPort a1, b1;
   open_or_fail(a1, config);
   open_or_fail(b1, config);
@@ -373,8 +379,7 @@ TEST_CASE("udp CAN port's receive_ready takes the waiting frames, which receive 
   // readable descriptor would have led to.
   const std::uint16_t base = free_udp_base_port();
   REQUIRE(base != 0);
-  auto config = bus_config(base);
-  config.session = 1;
+  auto config = session_config(base, 1);
   UdpCanPort sender, receiver;
   open_or_fail(sender, config);
   open_or_fail(receiver, config);
@@ -416,8 +421,7 @@ TEST_CASE("udp CAN port on a session bus gives each peer one burst, the listener
   REQUIRE(base != 0);
   const RawPeer listener(base);
   UdpCanPort port;
-  auto config = bus_config(base);
-  config.session = kSession;
+  auto config = session_config(base, kSession);
   open_or_fail(port, config);
   REQUIRE(port.bound_port() == base + 1);
   const RawPeer talker(static_cast<std::uint16_t>(base + 2));
@@ -479,8 +483,7 @@ TEST_CASE("udp CAN port hands out a received burst's frames one by one, in order
   // it does, and counts each frame once.
   const std::uint16_t base = free_udp_base_port();
   REQUIRE(base != 0);
-  auto config = bus_config(base);
-  config.session = 9;
+  auto config = session_config(base, 9);
   UdpCanPort sender, listener;
   open_or_fail(sender, config);
   open_or_fail(listener, config);
