@@ -415,16 +415,16 @@ TEST_CASE("udp CAN port on a session bus gives each peer one burst, the listener
   // Property: once a peer has sent the port a frame, a send_all of 4 frames reaches a peer that
   // never sent (a recorder) and the peer that did (a talker) as one burst datagram each, holding
   // the 4 in order, and the listener's is sent first (so a recorder sees every frame before an
-  // answer to it), though the listener has the lower port.
+  // answer to it), though the talker has the lower port.
   constexpr std::uint32_t kSession = 7;
   const std::uint16_t base = free_udp_base_port();
   REQUIRE(base != 0);
-  const RawPeer listener(base);
+  const RawPeer talker(base);
   UdpCanPort port;
   auto config = session_config(base, kSession);
   open_or_fail(port, config);
   REQUIRE(port.bound_port() == base + 1);
-  const RawPeer talker(static_cast<std::uint16_t>(base + 2));
+  const RawPeer listener(static_cast<std::uint16_t>(base + 2));
   talker.send_to(port.bound_port(), classic_frame(0x050), kSession);
   CanFrame heard;
   REQUIRE(receive_within(port, heard, kDeliveryTimeoutMs) == ErrorCode::kOk);

@@ -14,6 +14,8 @@ add_executable(sftc_plant_tests
   test_uncertainty.cpp
   test_sensors.cpp)
 target_link_libraries(sftc_plant_tests PRIVATE sftc_plant sftc_catch_main sftc_warnings Threads::Threads)
+# The per-corner reference of Plant::derivative must round as the plant does: no fused multiply-add.
+target_compile_options(sftc_plant_tests PRIVATE -ffp-contract=off)
 catch_discover_tests(sftc_plant_tests)
 
 # The C++ plant (sftc-sil plant) against tests/plant/reference/plant_reference.py, written independently

@@ -10,6 +10,7 @@
 #include "plant/small_angle.hpp"
 
 using sftc::plant::kSmallAngleRad;
+using sftc::plant::kTinyAngleRad;
 using sftc::plant::small_angle_cos;
 using sftc::plant::small_angle_sin;
 
@@ -40,12 +41,20 @@ TEST_CASE("Small-angle sin and cos are within one ulp of libm on their range", "
       differ += static_cast<int>(ds != 0) + static_cast<int>(dc != 0);
     }
     INFO("range " << range << ": " << differ << " of " << 2 * kSamples << " differ by one ulp");
-    CHECK(differ <= (range <= 0.05 ? kSamples / 1000 : kSamples / 20));
+    if (range <= 1e-3) {
+      CHECK(differ == 0);  // both exact there
+    } else {
+      CHECK(differ <= (range <= 0.05 ? kSamples / 1000 : kSamples / 20));
+    }
   }
-  // The range's ends, both sides.
-  for (const double x : {kSmallAngleRad, -kSmallAngleRad}) {
-    CHECK(ulps_apart(small_angle_sin(x), std::sin(x)) <= 1);
-    CHECK(ulps_apart(small_angle_cos(x), std::cos(x)) <= 1);
+  // The ends of both series and of the x shortcut, their neighbours, both sides.
+  for (const double edge : {kSmallAngleRad, kTinyAngleRad, 0x1p-26}) {
+    for (const double x : {edge, std::nextafter(edge, 0.0), std::nextafter(edge, 1.0)}) {
+      for (const double signed_x : {x, -x}) {
+        CHECK(ulps_apart(small_angle_sin(signed_x), std::sin(signed_x)) <= 1);
+        CHECK(ulps_apart(small_angle_cos(signed_x), std::cos(signed_x)) <= 1);
+      }
+    }
   }
 }
 

@@ -191,6 +191,7 @@ ErrorCode UdpCanPort::send_all(const CanFrame* frames, std::size_t count) {
 ErrorCode UdpCanPort::send_batch(const CanFrame* frames, std::size_t count) {
   // One sendmmsg for every frame to every peer: the fan-out costs one system call, not one per
   // peer and frame.
+  // The datagrams live until the sendmmsg below (the messages point into them).
   std::array<std::array<std::uint8_t, kUdpCanMaxDatagramBytes>, kMaxBatchFrames> datagrams{};
   std::array<sockaddr_in, kMaxEndpointCount> peers{};
   std::array<iovec, kMaxBatchFrames * kMaxEndpointCount> iov{};

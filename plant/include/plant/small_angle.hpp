@@ -4,7 +4,7 @@
 // called them 24 times a step (a quarter of a campaign's CPU). Below kSmallAngleRad a Taylor
 // series is evaluated with the leading term added last, so the result is within one unit in the
 // last place of libm's; beyond it, and for NaN, libm's. Up to kTinyAngleRad (where a car's body
-// spends its life) four terms each suffice, two and three fewer.
+// spends its life) two terms fewer suffice.
 #include <cmath>
 
 namespace sftc::plant {
@@ -20,7 +20,7 @@ inline double small_angle_sin(double x) {
   if (!(a <= kSmallAngleRad)) return std::sin(x);
   if (a < 0x1p-26) return x;  // x³/6 is below half an ulp of x (and ±0 keeps its sign)
   const double x2 = x * x;
-  // −1/3!, 1/5!, …: x·x²·P(x²) is at most 1 % of x, so its rounding is far below x's ulp. The
+  // −1/3!, 1/5!, …: x·x²·P(x²) is at most 1.1 % of x, so its rounding is far below x's ulp. The
   // first omitted term (1/11! on the short range, 1/15! beyond) is below 1e-19 of x.
   const double head = x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362880.0));
   const double tail =
@@ -37,13 +37,12 @@ inline double small_angle_cos(double x) {
   const double a = std::abs(x);
   if (!(a <= kSmallAngleRad)) return std::cos(x);
   const double x2 = x * x;
-  // −1/2!, 1/4!, …: the correction is at most 3 % of 1; the first omitted term (1/10! on the
-  // short range, 1/16! beyond) is below 1e-18.
+  // −1/2!, 1/4!, …: the correction is at most 3.2 % of 1; the first omitted term (1/10! on the
+  // short range, 1/14! beyond) is below 1e-18.
   const double tail =
       a <= kTinyAngleRad
           ? x2 * (1.0 / 40320.0)
-          : x2 * (1.0 / 40320.0 +
-                  x2 * (-1.0 / 3628800.0 + x2 * (1.0 / 479001600.0 + x2 * (-1.0 / 87178291200.0))));
+          : x2 * (1.0 / 40320.0 + x2 * (-1.0 / 3628800.0 + x2 * (1.0 / 479001600.0)));
   const double p = -0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + tail));
   return 1.0 + x2 * p;
 }
