@@ -1,5 +1,6 @@
 // sftc-sil run: one scenario with one controller, plus the passive (and, with faults, the nominal)
 // reference runs its metrics need.
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -76,9 +77,13 @@ int run_command(const RunOptions& o) {
   // memory stays flat in the run's duration (samples take up to 16 MiB).
   const bool in_process = !o.bus || *o.bus == "inproc";
   auto road_samples = std::make_shared<plant::RoadSamples>();
+  // The references stop when the command ends early (an interrupted bus run, an error): their
+  // futures would otherwise hold the exit until a long run's passive car had driven all of it.
+  std::atomic<bool> references_cancelled{false};
   const auto streamed = [&](RunConfig c) {
     c.on_row = [](const TraceRow&) {};
     if (in_process) c.road_samples = road_samples;
+    c.cancel = &references_cancelled;
     return c;
   };
   try {
@@ -88,6 +93,12 @@ int run_command(const RunOptions& o) {
     auto conventional_f = std::async(road ? std::launch::async : std::launch::deferred, [&] {
       return road ? run_in_process(streamed(conventional_config(e))) : RunResult{};
     });
+    // Destroyed before the futures: on every way out of this block the references are told to
+    // stop (after a whole run both have been waited for already).
+    struct CancelOnExit {
+      std::atomic<bool>& flag;
+      ~CancelOnExit() { flag.store(true, std::memory_order_relaxed); }
+    } cancel_on_exit{references_cancelled};
     if (o.mode == "realtime" && (!o.bus || *o.bus == "inproc")) {
       throw std::invalid_argument(
           "--mode realtime needs two processes on a bus: --bus udp:PORT or a SocketCAN interface");

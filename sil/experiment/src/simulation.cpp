@@ -172,6 +172,10 @@ bool PlantLoop::next(TraceRow& row) {
   while (!done_) {
     const double t = static_cast<double>(n_) * h_s_;
     if (n_ % per_control_ == 0) {
+      if (config_.cancel != nullptr && config_.cancel->load(std::memory_order_relaxed)) {
+        done_ = true;
+        return false;
+      }
       control_(sensed_ ? sensors_.measure(plant_.outputs()) : plant_.outputs(),
                static_cast<std::uint64_t>(std::llround(t * 1e6)), out_);
       plant_.set_bypass_open(out_.bypass_open);

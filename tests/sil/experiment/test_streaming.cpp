@@ -1,6 +1,8 @@
 // Streaming runs (issue 12): the rows, metrics and recovery times a run gives a row at a time, in
 // constant memory, against those of the stored traces.
+#include <atomic>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <sstream>
 #include <string>
 
@@ -112,4 +114,32 @@ TEST_CASE("The trace reader gives a row at a time what read_trace_csv reads",
   sil::TraceCsvReader bad_reader(bad, "bad.csv");
   CHECK_FALSE(bad_reader.next(row));
   CHECK(bad_reader.error() == "bad.csv:2: column 3 is not a number");
+}
+
+TEST_CASE("A cancelled run stops at its next control period, and only when cancelled",
+          "[streaming]") {
+  // Property: a run whose cancel flag is raised from its rows' callback (as another thread would)
+  // makes no row after the next control period; a flag that stays down changes nothing.
+  const sil::RunConfig base = sil::run_config(experiment("nominal", 2.0));
+  std::atomic<bool> cancel{false};
+  std::size_t rows = 0;
+  sil::RunConfig config = base;
+  config.cancel = &cancel;
+  config.on_row = [&](const sil::TraceRow& row) {
+    ++rows;
+    if (row.t_s >= 0.5) cancel.store(true);
+  };
+  const sil::RunResult stopped = sil::run_in_process(config);
+  const auto rows_by_half_s = static_cast<std::size_t>(0.5 / base.record_period_s) + 1;
+  const auto rows_per_period = static_cast<std::size_t>(
+      std::lround(static_cast<double>(base.controller.period_s) / base.record_period_s));
+  CHECK(stopped.rows == rows);
+  CHECK(rows >= rows_by_half_s);
+  CHECK(rows <= rows_by_half_s + rows_per_period);
+  std::atomic<bool> never{false};
+  sil::RunConfig uncancelled = base;
+  uncancelled.cancel = &never;
+  const std::size_t whole = sil::run_in_process(base).rows;
+  CHECK(sil::run_in_process(uncancelled).rows == whole);
+  CHECK(whole > 3 * rows);
 }

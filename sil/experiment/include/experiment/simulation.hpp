@@ -1,6 +1,7 @@
 #pragma once
 // The in-process run: plant and firmware core in one loop, no bus. The plant integrates at its
 // RK4 step; the controller runs once per control period on y, its command held in between.
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -30,6 +31,9 @@ struct RunConfig {
   /// once. Used when it is this run's road at its plant step; else (or null) the plant evaluates
   /// its road itself. Either way the same trace, bit for bit.
   std::shared_ptr<plant::RoadSamples> road_samples;
+  /// When set and true, the run stops at its next control period (the rows so far are its
+  /// result): a reference on its own thread whose run was interrupted is not waited for.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 struct RunResult {
