@@ -41,6 +41,10 @@ add_executable(sftc_experiment_tests
 target_link_libraries(sftc_experiment_tests PRIVATE sftc_experiment sftc_catch_main sftc_warnings)
 catch_discover_tests(sftc_experiment_tests)
 
+add_executable(sftc_report_tests report/test_trace_file_writer.cpp)
+target_link_libraries(sftc_report_tests PRIVATE sftc_report sftc_catch_main sftc_warnings)
+catch_discover_tests(sftc_report_tests)
+
 add_executable(sftc_bus_tests
   bus/test_lockstep_bus.cpp
   bus/test_plant_link_degradation.cpp

@@ -142,7 +142,15 @@ void write_run_files(const std::string& dir, const RunRecord& record, const Trac
 }
 
 TraceFileWriter::TraceFileWriter(const std::string& path, bool binary)
-    : path_(path), binary_(binary), ring_(kRingRows) {
+    : path_(path), binary_(binary), ring_(kRingRows), buffer_(std::size_t{256} << 10U) {
+  // A new file, not the old one truncated: truncating a cached 7.7 MB trace frees its pages in
+  // the open, and ext4 then flushes the rewritten file on close (both on the run's critical
+  // path, 10 % of a 10 s run's wall time). A link at the path is replaced, as the bus harness does.
+  std::error_code ec;  // nothing there is fine; a folder there is kept, and fails the open
+  if (!std::filesystem::is_directory(std::filesystem::symlink_status(path, ec))) {
+    std::filesystem::remove(path, ec);
+  }
+  out_.rdbuf()->pubsetbuf(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
   out_.open(path, std::ios::binary);
   if (!out_) throw std::runtime_error(path + ": cannot open for writing");
   if (binary_)

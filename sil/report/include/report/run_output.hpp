@@ -25,7 +25,8 @@ void write_run_files(const std::string& dir, const RunRecord& record, const Trac
 
 /// trace.csv (or, binary, trace.bin) written by a second thread while the run goes (the recorder
 /// off the critical path), in constant memory: add() puts each row into a ring of kRingRows rows
-/// and the writer formats them from there; a full ring makes add() wait for the writer.
+/// and the writer formats them from there; a full ring makes add() wait for the writer. The file
+/// is a new one: whatever was at the path (an old trace, a link) is removed first.
 /// Throws std::runtime_error naming the file, as write_run_files.
 class TraceFileWriter {
  public:
@@ -38,14 +39,18 @@ class TraceFileWriter {
   void finish();
 
  private:
-  static constexpr std::size_t kRingRows = 4096;  ///< rows in flight (1.5 MB)
-  static constexpr std::size_t kWakeEvery = 512;  ///< rows between the writer's wake-ups
+  /// Rows in flight (368 KiB): a few ms of a run when the writer is off its core. A larger ring
+  /// costs its page faults before the first row (4096 rows: 8 % of a 10 s run's wall time).
+  static constexpr std::size_t kRingRows = 1024;
+  static constexpr std::size_t kWakeEvery = 256;  ///< rows between the writer's wake-ups
   void write_behind();
   void write_row(const TraceRow& row);
   void stop_writer();
   std::string path_;
   bool binary_;
   std::vector<TraceRow> ring_;
+  /// The stream's buffer: a write per 256 KiB, not per 8 KiB (9 % of a 10 s run's wall time).
+  std::vector<char> buffer_;
   std::ofstream out_;
   std::atomic<std::size_t> published_{0};  ///< rows added
   std::atomic<std::size_t> written_{0};    ///< rows the writer has formatted (their slots free)
