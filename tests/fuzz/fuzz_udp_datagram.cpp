@@ -48,17 +48,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     std::array<hal::CanFrame, hal::kUdpCanMaxBurstFrames> frames{};
     std::size_t count = 0;
-    if (session != 0 && hal::decode_udp_can_burst(data, size, frames, count, session) ==
+    std::uint64_t sent_ns = 0;
+    if (session != 0 && hal::decode_udp_can_burst(data, size, frames, count, session, sent_ns) ==
                             hal::DatagramVerdict::kValid) {
       require(count >= 1 && count <= hal::kUdpCanMaxBurstFrames);
       for (std::size_t i = 0; i < count; ++i) require(hal::frame_is_valid(frames[i]));
       std::array<std::uint8_t, hal::kUdpCanMaxBurstBytes> again{};
-      const std::size_t n = hal::encode_udp_can_burst(frames.data(), count, again, session);
+      const std::size_t n =
+          hal::encode_udp_can_burst(frames.data(), count, again, session, sent_ns);
       std::array<hal::CanFrame, hal::kUdpCanMaxBurstFrames> back{};
       std::size_t back_count = 0;
-      require(hal::decode_udp_can_burst(again.data(), n, back, back_count, session) ==
+      std::uint64_t back_sent_ns = 0;
+      require(hal::decode_udp_can_burst(again.data(), n, back, back_count, session, back_sent_ns) ==
               hal::DatagramVerdict::kValid);
-      require(back_count == count);
+      require(back_count == count && back_sent_ns == sent_ns);
       for (std::size_t i = 0; i < count; ++i) require(same(frames[i], back[i]));
     }
   }

@@ -113,29 +113,35 @@ TEST_CASE("CAN datagram with a length past 64 is refused without reading past th
   CHECK(decode_udp_can_datagram(bytes.data(), bytes.size(), frame) == DatagramVerdict::kBadLength);
 }
 
-TEST_CASE("CAN burst datagram carries up to four frames of its session, in order") {
-  // Property: decode_burst(encode_burst(f1..fn)) == f1..fn for n = 1..4 (classic, FD 64,
-  // extended), with magic 0x2936 and the layout magic|crc|session|count|(flags|id|len|data)*.
+TEST_CASE("CAN burst datagram carries up to four frames of its session and its send time") {
+  // Property: decode_burst(encode_burst(f1..fn, t)) == f1..fn and t for n = 1..4 (classic, FD
+  // 64, extended), with magic 0x2937 and the layout
+  // magic|crc|session|count|sent_ns|(flags|id|len|data)*, sent_ns little-endian.
   const std::array<CanFrame, 4> sent{classic_frame(0x101), fd64_frame(0x1FFFFFFF),
                                      classic_frame(0x7FF), fd64_frame(0x123)};
+  constexpr std::uint64_t kSent_ns = 0x0123456789ABCDEFULL;
   for (std::size_t n = 1; n <= sent.size(); ++n) {
     std::array<std::uint8_t, kUdpCanMaxBurstBytes> bytes{};
-    const std::size_t size = encode_udp_can_burst(sent.data(), n, bytes, 0xA5A5A5A5U);
-    CHECK(bytes[0] == 0x36);
+    const std::size_t size = encode_udp_can_burst(sent.data(), n, bytes, 0xA5A5A5A5U, kSent_ns);
+    CHECK(bytes[0] == 0x37);
     CHECK(bytes[1] == 0x29);
     CHECK(bytes[4] == 0xA5);
     CHECK(bytes[8] == n);
+    CHECK(bytes[9] == 0xEF);
+    CHECK(bytes[16] == 0x01);
     std::array<CanFrame, kUdpCanMaxBurstFrames> got{};
     std::size_t count = 0;
-    REQUIRE(decode_udp_can_burst(bytes.data(), size, got, count, 0xA5A5A5A5U) ==
+    std::uint64_t sent_ns = 0;
+    REQUIRE(decode_udp_can_burst(bytes.data(), size, got, count, 0xA5A5A5A5U, sent_ns) ==
             DatagramVerdict::kValid);
     REQUIRE(count == n);
+    CHECK(sent_ns == kSent_ns);
     for (std::size_t i = 0; i < n; ++i) CHECK(same_frame(got[i], sent[i]));
   }
   std::size_t expected = kUdpCanBurstHeaderBytes;
   for (const CanFrame& f : sent) expected += kUdpCanBurstFrameHeaderBytes + f.len;
   std::array<std::uint8_t, kUdpCanMaxBurstBytes> bytes{};
-  CHECK(encode_udp_can_burst(sent.data(), 4, bytes, 1) == expected);
+  CHECK(encode_udp_can_burst(sent.data(), 4, bytes, 1, 0) == expected);
 }
 
 TEST_CASE("CAN burst decoder names what is wrong with a damaged or foreign burst") {
@@ -144,11 +150,12 @@ TEST_CASE("CAN burst decoder names what is wrong with a damaged or foreign burst
   // kBadMagic, and a CRC-correct impossible frame kInvalidFrame; none fills the frames.
   const std::array<CanFrame, 2> sent{classic_frame(0x101), classic_frame(0x102)};
   std::array<std::uint8_t, kUdpCanMaxBurstBytes> good{};
-  const std::size_t size = encode_udp_can_burst(sent.data(), sent.size(), good, 7);
+  const std::size_t size = encode_udp_can_burst(sent.data(), sent.size(), good, 7, 42);
   std::array<CanFrame, kUdpCanMaxBurstFrames> got{};
   std::size_t count = 0;
+  std::uint64_t sent_ns = 0;
   const auto verdict = [&](const std::uint8_t* bytes, std::size_t n, std::uint32_t session = 7) {
-    return decode_udp_can_burst(bytes, n, got, count, session);
+    return decode_udp_can_burst(bytes, n, got, count, session, sent_ns);
   };
   const auto with_crc = [&](std::array<std::uint8_t, kUdpCanMaxBurstBytes> b, std::size_t n) {
     const std::uint16_t crc = crc16_ccitt(&b[4], n - 4);
@@ -156,9 +163,11 @@ TEST_CASE("CAN burst decoder names what is wrong with a damaged or foreign burst
     b[3] = static_cast<std::uint8_t>(crc >> 8);
     return b;
   };
-  auto flipped = good;
-  flipped[12] ^= 0x10U;
-  CHECK(verdict(flipped.data(), size) == DatagramVerdict::kBadCrc);
+  for (const std::size_t at : {std::size_t{12}, std::size_t{20}}) {  // sent_ns, a frame's id
+    auto flipped = good;
+    flipped[at] ^= 0x10U;
+    CHECK(verdict(flipped.data(), size) == DatagramVerdict::kBadCrc);
+  }
   CHECK(verdict(good.data(), size, 8) == DatagramVerdict::kForeignSession);
   CHECK(verdict(good.data(), size - 1) == DatagramVerdict::kBadLength);
   CHECK(verdict(good.data(), size + 1) == DatagramVerdict::kBadLength);
@@ -169,16 +178,18 @@ TEST_CASE("CAN burst decoder names what is wrong with a damaged or foreign burst
     CHECK(verdict(b.data(), size) == DatagramVerdict::kBadLength);
   }
   auto long_frame = good;
-  long_frame[9 + 6] = 65;
+  long_frame[kUdpCanBurstHeaderBytes + 6] = 65;
   CHECK(verdict(with_crc(long_frame, size).data(), size) == DatagramVerdict::kBadLength);
   auto bad_id = good;
-  bad_id[9 + 2] = 0x00;
-  bad_id[9 + 3] = 0x08;  // id 0x800 in an 11-bit frame
+  bad_id[kUdpCanBurstHeaderBytes + 2] = 0x00;
+  bad_id[kUdpCanBurstHeaderBytes + 3] = 0x08;  // id 0x800 in an 11-bit frame
   CHECK(verdict(with_crc(bad_id, size).data(), size) == DatagramVerdict::kInvalidFrame);
   CHECK(count == 0);
   std::array<std::uint8_t, kUdpCanMaxDatagramBytes> single{};
   const std::size_t single_size = encode_udp_can_datagram(sent[0], single, 7);
   CHECK(verdict(single.data(), single_size) == DatagramVerdict::kBadMagic);
+  CHECK(sent_ns == 0);
   CHECK(verdict(good.data(), size) == DatagramVerdict::kValid);
   CHECK(count == 2);
+  CHECK(sent_ns == 42);
 }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "frame_fixtures.hpp"
+#include "hal/linux/realtime.hpp"
 #include "hal/linux/udp_can_datagram.hpp"
 #include "hal/linux/udp_can_port.hpp"
 #include "udp_test_ports.hpp"
@@ -411,44 +412,85 @@ TEST_CASE("udp CAN port's receive_ready takes the waiting frames, which receive 
   CHECK_FALSE(receiver.receive_ready());
 }
 
-TEST_CASE("udp CAN port on a session bus gives each peer one burst, the listeners first") {
-  // Property: once a peer has sent the port a frame, a send_all of 4 frames reaches a peer that
-  // never sent (a recorder) and the peer that did (a talker) as one burst datagram each, holding
-  // the 4 in order, and the listener's is sent first (so a recorder sees every frame before an
-  // answer to it), though the talker has the lower port.
+TEST_CASE("udp CAN port on a session bus gives each peer one burst, the talkers first") {
+  // Property: once a peer has sent the port a frame, a send_all of 4 frames reaches that peer (a
+  // talker) and a peer that never sent (a recorder) as one burst datagram each, holding the 4 in
+  // order and the same send time, within the send_all call; the talker's is sent first (it is
+  // the one waiting for the frames), though it has the higher port.
   constexpr std::uint32_t kSession = 7;
   const std::uint16_t base = free_udp_base_port();
   REQUIRE(base != 0);
-  const RawPeer talker(base);
+  const RawPeer listener(base);
   UdpCanPort port;
   auto config = session_config(base, kSession);
   open_or_fail(port, config);
   REQUIRE(port.bound_port() == base + 1);
-  const RawPeer listener(static_cast<std::uint16_t>(base + 2));
+  const RawPeer talker(static_cast<std::uint16_t>(base + 2));
   talker.send_to(port.bound_port(), classic_frame(0x050), kSession);
   CanFrame heard;
   REQUIRE(receive_within(port, heard, kDeliveryTimeoutMs) == ErrorCode::kOk);
   std::array<CanFrame, 4> frames{};
   for (std::size_t i = 0; i < frames.size(); ++i)
     frames[i] = classic_frame(static_cast<std::uint32_t>(0x100 + i));
+  const std::uint64_t before_ns = rt::monotonic_ns();
   REQUIRE(port.send_all(frames.data(), frames.size()) == ErrorCode::kOk);
+  const std::uint64_t after_ns = rt::monotonic_ns();
   CHECK(port.counters().tx == frames.size());
   std::array<RawPeer::Datagram, 2> bursts;
-  REQUIRE(listener.receive(bursts[0], kDeliveryTimeoutMs));
-  REQUIRE(talker.receive(bursts[1], kDeliveryTimeoutMs));
-  for (const RawPeer::Datagram& burst : bursts) {
+  REQUIRE(talker.receive(bursts[0], kDeliveryTimeoutMs));
+  REQUIRE(listener.receive(bursts[1], kDeliveryTimeoutMs));
+  std::array<std::uint64_t, 2> sent_ns{};
+  for (std::size_t b = 0; b < bursts.size(); ++b) {
     std::array<CanFrame, kUdpCanMaxBurstFrames> got{};
     std::size_t count = 0;
-    REQUIRE(decode_udp_can_burst(burst.bytes.data(), burst.bytes.size(), got, count, kSession) ==
-            DatagramVerdict::kValid);
+    REQUIRE(decode_udp_can_burst(bursts[b].bytes.data(), bursts[b].bytes.size(), got, count,
+                                 kSession, sent_ns[b]) == DatagramVerdict::kValid);
     REQUIRE(count == frames.size());
     for (std::size_t i = 0; i < count; ++i) CHECK(same_frame(got[i], frames[i]));
   }
+  CHECK(sent_ns[0] == sent_ns[1]);
+  CHECK(sent_ns[0] >= before_ns);
+  CHECK(sent_ns[0] <= after_ns);
   CHECK(bursts[0].stamp_ns <= bursts[1].stamp_ns);
   settle_loopback();
   RawPeer::Datagram extra;
   CHECK_FALSE(listener.receive(extra, kAbsenceTimeoutMs));
   CHECK_FALSE(talker.receive(extra, kAbsenceTimeoutMs));
+}
+
+TEST_CASE("udp CAN port stamps a burst's frames with its send time only when asked, never later") {
+  // Property: with stamp_send_time a received burst's frames carry the sender's send time [us]
+  // (not the later receive time); without it the receive time; a send time past the receive
+  // time (a bad sender) gives the receive time.
+  constexpr std::uint32_t kSession = 11;
+  const std::uint16_t base = free_udp_base_port();
+  REQUIRE(base != 0);
+  const RawPeer sender(base);
+  auto config = session_config(base, kSession);
+  UdpCanPort plain, stamping;
+  open_or_fail(plain, config);
+  config.stamp_send_time = true;
+  open_or_fail(stamping, config);
+  const std::array<CanFrame, 2> frames{classic_frame(0x301), classic_frame(0x302)};
+  const std::uint64_t sent_ns = rt::monotonic_ns() - 5000000;  // 5 ms ago
+  std::array<std::uint8_t, kUdpCanMaxBurstBytes> burst{};
+  const std::size_t size = encode_udp_can_burst(frames.data(), 2, burst, kSession, sent_ns);
+  for (const UdpCanPort* to : {&plain, &stamping})
+    sender.send_bytes(to->bound_port(), burst.data(), size);
+  CanFrame a, b;
+  REQUIRE(receive_within(plain, a, kDeliveryTimeoutMs) == ErrorCode::kOk);
+  REQUIRE(receive_within(stamping, b, kDeliveryTimeoutMs) == ErrorCode::kOk);
+  CHECK(b.timestamp_us == sent_ns / 1000);
+  CHECK(a.timestamp_us >= sent_ns / 1000 + 4000);  // received now, not 5 ms ago
+  REQUIRE(stamping.receive(b) == ErrorCode::kOk);  // the burst's second frame: the same stamp
+  CHECK(b.timestamp_us == sent_ns / 1000);
+  const std::uint64_t future_ns = rt::monotonic_ns() + 60000000000ULL;
+  const std::size_t later = encode_udp_can_burst(frames.data(), 1, burst, kSession, future_ns);
+  const std::uint64_t before_us = rt::monotonic_ns() / 1000;
+  sender.send_bytes(stamping.bound_port(), burst.data(), later);
+  REQUIRE(receive_within(stamping, b, kDeliveryTimeoutMs) == ErrorCode::kOk);
+  CHECK(b.timestamp_us >= before_us);
+  CHECK(b.timestamp_us <= rt::monotonic_ns() / 1000);
 }
 
 TEST_CASE("udp CAN port on a plain bus sends one datagram per frame and takes no burst") {
@@ -470,7 +512,7 @@ TEST_CASE("udp CAN port on a plain bus sends one datagram per frame and takes no
   }
   std::array<std::uint8_t, kUdpCanMaxBurstBytes> burst{};
   listener.send_bytes(port.bound_port(), burst.data(),
-                      encode_udp_can_burst(frames.data(), frames.size(), burst, 1));
+                      encode_udp_can_burst(frames.data(), frames.size(), burst, 1, 0));
   settle_loopback();
   CanFrame none;
   CHECK(port.receive(none) == ErrorCode::kEmpty);

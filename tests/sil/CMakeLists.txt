@@ -49,6 +49,7 @@ add_executable(sftc_bus_tests
   bus/test_lockstep_bus.cpp
   bus/test_plant_link_degradation.cpp
   bus/test_plant_link_udp.cpp
+  bus/test_send_order.cpp
   bus/test_fault_injection.cpp)
 target_link_libraries(sftc_bus_tests PRIVATE sftc_bus sftc_catch_main sftc_warnings)
 catch_discover_tests(sftc_bus_tests)

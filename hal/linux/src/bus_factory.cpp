@@ -91,6 +91,7 @@ std::unique_ptr<PollableCanPort> open_bus_port(const BusArgument& bus,
       config.receive_own_messages = options.receive_own_messages;
       config.session = options.session;
       config.bound_ports_only = options.udp_bound_ports_only;
+      config.stamp_send_time = options.udp_stamp_send_time;
       if (port->open(config, error) != ErrorCode::kOk) return nullptr;
       return port;
     }

@@ -26,6 +26,15 @@ std::uint32_t get_u32(const std::uint8_t* in) {
   for (std::size_t i = 0; i < 4; ++i) value |= static_cast<std::uint32_t>(in[i]) << (8 * i);
   return value;
 }
+void put_u64(std::uint8_t* out, std::uint64_t value) {
+  put_u32(out, static_cast<std::uint32_t>(value & 0xFFFFFFFFU));
+  put_u32(out + 4, static_cast<std::uint32_t>(value >> 32));
+}
+std::uint64_t get_u64(const std::uint8_t* in) {
+  return std::uint64_t{get_u32(in)} | (std::uint64_t{get_u32(in + 4)} << 32);
+}
+constexpr std::size_t kBurstCountOffset = 8;
+constexpr std::size_t kBurstSentOffset = 9;
 
 // A frame's flags, id and len: the same 7 bytes after a single datagram's CRC and before each
 // frame of a burst.
@@ -48,6 +57,7 @@ void get_frame_header(const std::uint8_t* in, CanFrame& frame) {
 }
 static_assert(kUdpCanBurstFrameHeaderBytes == 7 && kUdpCanHeaderBytes == kFlagsOffset + 7,
               "a frame header is flags (2), id (4) and len (1) in both forms");
+static_assert(kUdpCanBurstHeaderBytes == kBurstSentOffset + 8, "a burst's header ends at sent_ns");
 
 }  // namespace
 
@@ -106,11 +116,12 @@ DatagramVerdict decode_udp_can_datagram(const std::uint8_t* bytes, std::size_t s
 
 std::size_t encode_udp_can_burst(const CanFrame* frames, std::size_t count,
                                  std::array<std::uint8_t, kUdpCanMaxBurstBytes>& out,
-                                 std::uint32_t session) {
+                                 std::uint32_t session, std::uint64_t sent_ns) {
   count = std::min(count, kUdpCanMaxBurstFrames);  // the contract's bound; out holds no more
   put_u16(&out[0], kUdpCanBurstMagic);
   put_u32(&out[4], session);
-  out[8] = static_cast<std::uint8_t>(count);
+  out[kBurstCountOffset] = static_cast<std::uint8_t>(count);
+  put_u64(&out[kBurstSentOffset], sent_ns);
   std::size_t at = kUdpCanBurstHeaderBytes;
   for (std::size_t f = 0; f < count; ++f) {
     put_frame_header(&out[at], frames[f]);
@@ -125,10 +136,11 @@ std::size_t encode_udp_can_burst(const CanFrame* frames, std::size_t count,
 
 DatagramVerdict decode_udp_can_burst(const std::uint8_t* bytes, std::size_t size,
                                      std::array<CanFrame, kUdpCanMaxBurstFrames>& frames,
-                                     std::size_t& count, std::uint32_t session) {
+                                     std::size_t& count, std::uint32_t session,
+                                     std::uint64_t& sent_ns) {
   if (size < kUdpCanBurstHeaderBytes) return DatagramVerdict::kBadLength;
   if (get_u16(bytes) != kUdpCanBurstMagic) return DatagramVerdict::kBadMagic;
-  const std::size_t n = bytes[8];
+  const std::size_t n = bytes[kBurstCountOffset];
   if (n == 0 || n > kUdpCanMaxBurstFrames) return DatagramVerdict::kBadLength;
   // The frames' lengths must add up to the datagram's exactly.
   std::size_t at = kUdpCanBurstHeaderBytes;
@@ -156,6 +168,7 @@ DatagramVerdict decode_udp_can_burst(const std::uint8_t* bytes, std::size_t size
   }
   frames = decoded;
   count = n;
+  sent_ns = get_u64(bytes + kBurstSentOffset);
   return DatagramVerdict::kValid;
 }
 

@@ -6,6 +6,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cstring>
@@ -155,6 +156,7 @@ ErrorCode UdpCanPort::open(const Config& config, std::string& error) {
       bound_port_ = static_cast<std::uint16_t>(port);
       receive_own_ = config.receive_own_messages;
       bound_ports_only_ = config.bound_ports_only;
+      stamp_send_time_ = config.stamp_send_time;
       session_ = config.session;
       return ErrorCode::kOk;
     }
@@ -191,22 +193,23 @@ ErrorCode UdpCanPort::send_all(const CanFrame* frames, std::size_t count) {
 ErrorCode UdpCanPort::send_batch(const CanFrame* frames, std::size_t count) {
   // One sendmmsg for every frame to every peer: the fan-out costs one system call, not one per
   // peer and frame.
-  // The datagrams live until the sendmmsg below (the messages point into them).
-  std::array<std::array<std::uint8_t, kUdpCanMaxDatagramBytes>, kMaxBatchFrames> datagrams{};
+  // The datagrams live until the sendmmsg below (the messages point into them); a session bus
+  // fills only the burst, a plain one only the datagrams, so neither is cleared first.
+  std::array<std::array<std::uint8_t, kUdpCanMaxDatagramBytes>, kMaxBatchFrames> datagrams;
+  std::array<std::uint8_t, kUdpCanMaxBurstBytes> burst;
   std::array<sockaddr_in, kMaxEndpointCount> peers{};
+  std::array<bool, kMaxEndpointCount> peer_talks{};
   std::array<iovec, kMaxBatchFrames * kMaxEndpointCount> iov{};
   std::array<mmsghdr, kMaxBatchFrames * kMaxEndpointCount> msgs{};
   // Only to the ports bound now (a datagram to an empty one costs the kernel a lookup and an
   // ICMP reply on loopback); looked up again every kPeerRescan_ns so that a late joiner hears
   // the bus within that time. Without /proc/net/udp: every port, as before.
-  if (bound_ports_only_) {
-    const std::uint64_t now_ns = rt::monotonic_ns();
-    if (!peers_scanned_ || now_ns - peers_scanned_ns_ >= kPeerRescan_ns) {
-      std::uint32_t mask = 0;
-      bound_mask_ = udp_bound_ports(address_, base_port_, endpoint_count_, mask) ? mask : ~0U;
-      peers_scanned_ = true;
-      peers_scanned_ns_ = now_ns;
-    }
+  const std::uint64_t now_ns = rt::monotonic_ns();
+  if (bound_ports_only_ && (!peers_scanned_ || now_ns - peers_scanned_ns_ >= kPeerRescan_ns)) {
+    std::uint32_t mask = 0;
+    bound_mask_ = udp_bound_ports(address_, base_port_, endpoint_count_, mask) ? mask : ~0U;
+    peers_scanned_ = true;
+    peers_scanned_ns_ = now_ns;
   }
   bool invalid = false;
   std::array<CanFrame, kMaxBatchFrames> sendable{};
@@ -223,6 +226,7 @@ ErrorCode UdpCanPort::send_batch(const CanFrame* frames, std::size_t count) {
     const auto port = static_cast<std::uint16_t>(base_port_ + i);
     if (port == bound_port_ && !receive_own_) continue;
     if ((bound_mask_ & (1U << i)) == 0U) continue;
+    peer_talks[peer_count] = (talker_mask_ & (1U << i)) != 0U;
     peers[peer_count++] = loopback_endpoint(address_, port);
   }
   unsigned count_msgs = 0;
@@ -234,16 +238,15 @@ ErrorCode UdpCanPort::send_batch(const CanFrame* frames, std::size_t count) {
     msgs[count_msgs].msg_hdr.msg_iovlen = 1;
     ++count_msgs;
   };
-  std::array<std::uint8_t, kUdpCanMaxBurstBytes> burst{};
   if (session_ != 0 && n_sendable > 0) {
-    // A session bus: each peer gets the send's frames as one burst, the listeners (peers that
-    // never sent us a valid frame: a recorder) first, so that they have every frame before a
-    // talker can answer one (bus.log stays causal).
-    const std::size_t size = encode_udp_can_burst(sendable.data(), n_sendable, burst, session_);
-    for (const bool talkers : {false, true}) {
+    // A session bus: each peer gets the send's frames as one burst stamped with the send time,
+    // the talkers (the peers on a loop with this one, waiting for these frames) first, then the
+    // listeners (a recorder: it orders by the stamp, so it need not have them first).
+    const std::size_t size =
+        encode_udp_can_burst(sendable.data(), n_sendable, burst, session_, now_ns);
+    for (const bool talkers : {true, false}) {
       for (unsigned p = 0; p < peer_count; ++p) {
-        const unsigned slot = ntohs(peers[p].sin_port) - base_port_;
-        if (((talker_mask_ & (1U << slot)) != 0U) == talkers) add(peers[p], burst.data(), size);
+        if (peer_talks[p] == talkers) add(peers[p], burst.data(), size);
       }
     }
   } else {
@@ -346,15 +349,19 @@ ErrorCode UdpCanPort::receive(CanFrame& frame) {
     const std::uint8_t* buffer = r.data.data();
     const std::size_t size = r.size;
     detail::accumulate_drops(meta, kernel_drops_seen_, counters_.rx_dropped);
-    // Bursts exist only on a session bus; on a plain one 0x2936 is a bad magic like any other.
+    // Bursts exist only on a session bus; on a plain one 0x2937 is a bad magic like any other.
     const bool is_burst = session_ != 0 && size >= 2 && buffer[0] == (kUdpCanBurstMagic & 0xFFU) &&
                           buffer[1] == (kUdpCanBurstMagic >> 8);
     DatagramVerdict verdict = DatagramVerdict::kBadLength;  // a truncated one stays that
     if (!meta.truncated && is_burst) {
       std::size_t count = 0;
-      verdict = decode_udp_can_burst(buffer, size, burst_, count, session_);
+      std::uint64_t sent_ns = 0;
+      verdict = decode_udp_can_burst(buffer, size, burst_, count, session_, sent_ns);
       if (verdict == DatagramVerdict::kValid) {
-        for (std::size_t i = 0; i < count; ++i) burst_[i].timestamp_us = meta.timestamp_us;
+        // A send time after the receive time is no send time (another clock, a bad sender).
+        const std::uint64_t stamp_us =
+            stamp_send_time_ ? std::min(sent_ns / 1000U, meta.timestamp_us) : meta.timestamp_us;
+        for (std::size_t i = 0; i < count; ++i) burst_[i].timestamp_us = stamp_us;
         frame = burst_[0];
         burst_count_ = count;
         burst_next_ = 1;

@@ -1,4 +1,5 @@
 #include "bus/bus_harness.hpp"
+#include "bus/send_order.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -34,6 +35,9 @@ void on_interrupt(int /*signal*/) {
 constexpr std::uint16_t kFallbackUdpPort = 47000;
 constexpr useconds_t kRecorderBatch_us = 1000;
 constexpr int kRecorderBuffer_bytes = 32 << 20;
+/// How long the recorder holds a frame for one sent earlier to come (SendOrder): a datagram
+/// takes microseconds from its sender's stamp to the socket, a descheduled sender milliseconds.
+constexpr std::uint64_t kSendOrderWindow_us = 50000;
 /// After SIGTERM, a child has this long to flush and exit before SIGKILL.
 constexpr std::uint64_t kStopGrace_ns = 700000000ULL;
 /// A child stopped (SIGSTOP) this long holds the whole run: it ends, naming the child.
@@ -112,6 +116,7 @@ std::unique_ptr<hal::PollableCanPort> open_recorder(std::string& bus_text, std::
   if (!bus) return nullptr;
   hal::BusPortOptions options;
   options.session = session;
+  options.udp_stamp_send_time = true;  // bus.log in send order (SendOrder)
   auto port = hal::open_bus_port(*bus, options, error);
   if (port || bus->kind != hal::BusKind::kSocketCan) return port;
   if (geteuid() == 0 && bus->interface_name.rfind("vcan", 0) == 0) {
@@ -387,20 +392,24 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
   int plant_status = 0, ecu_status = 0, proxy_status = 0;
   bool plant_done = false, ecu_done = false;
   std::string failure;  // who ended the run early, and how
-  // Sensor frame to command frame, as an observer on the bus sees them (kernel receive times).
+  // Sensor frame to command frame, as sent on the bus (send times on a udp bus, kernel receive
+  // times on SocketCAN).
   TimingStats latency_us;
   std::uint64_t last_sensors_us = 0;
+  const auto write = [&](const hal::CanFrame& f) {
+    log << format_candump_line(f.timestamp_us, iface, f) << '\n';
+    if (f.id == protocol::dbc::kSensors.can_id) last_sensors_us = f.timestamp_us;
+    if (f.id == protocol::dbc::kValveCommand.can_id && last_sensors_us != 0) {
+      // The first command after a sensor frame answers it; one without a new frame is stale.
+      latency_us.add(static_cast<double>(f.timestamp_us) - static_cast<double>(last_sensors_us));
+      last_sensors_us = 0;
+    }
+  };
+  SendOrder in_send_order(kSendOrderWindow_us);
   const auto drain = [&] {
     hal::CanFrame f;
-    while (recorder->receive(f) == hal::ErrorCode::kOk) {
-      log << format_candump_line(f.timestamp_us, iface, f) << '\n';
-      if (f.id == protocol::dbc::kSensors.can_id) last_sensors_us = f.timestamp_us;
-      if (f.id == protocol::dbc::kValveCommand.can_id && last_sensors_us != 0) {
-        // The first command after a sensor frame answers it; one without a new frame is stale.
-        latency_us.add(static_cast<double>(f.timestamp_us) - static_cast<double>(last_sensors_us));
-        last_sensors_us = 0;
-      }
-    }
+    while (recorder->receive(f) == hal::ErrorCode::kOk) in_send_order.add(f);
+    in_send_order.release(hal::rt::monotonic_ns() / 1000U, write);
   };
   const std::pair<const char*, const pid_t*> children[] = {
       {"sftc-plant", &plant}, {"sftc-ecu", &ecu}, {"sftc-can-proxy", &proxy}};
@@ -458,6 +467,12 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
       failure = "sftc-can-proxy lost frames (" + describe(proxy_status) + ")";
   }
   drain();
+  in_send_order.release_all(write);
+  if (in_send_order.late() > 0) {
+    std::cerr << "sftc-sil: " << in_send_order.late() << " frames reached the bus recorder over "
+              << kSendOrderWindow_us / 1000U
+              << " ms after they were sent; bus.log has them at the time of the frame before\n";
+  }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   log.flush();

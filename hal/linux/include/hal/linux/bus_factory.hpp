@@ -32,6 +32,9 @@ struct BusPortOptions {
   std::uint32_t session = 0;              ///< udp: the run's session id (udp_can_port.hpp); 0 none
   /// udp: send only to the ports bound at the last look (udp_can_port.hpp); the lockstep nodes.
   bool udp_bound_ports_only = false;
+  /// udp: frames of a burst carry their send time (UdpCanPort::Config::stamp_send_time); the
+  /// bus recorder, which orders the bus by it.
+  bool udp_stamp_send_time = false;
 };
 
 /// Opens a port on the bus; nullptr and the reason in error on failure.

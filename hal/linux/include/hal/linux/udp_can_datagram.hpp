@@ -7,10 +7,14 @@
 // a datagram of another run (or of a process without the id) is told apart and dropped.
 // On a session bus a sender gives each peer a send's frames as one burst instead: one datagram of
 // up to kUdpCanMaxBurstFrames frames, packed little-endian
-//   uint16 magic 0x2936 | uint16 crc16-ccitt(session..end) | uint32 session | uint8 count
+//   uint16 magic 0x2937 | uint16 crc16-ccitt(session..end) | uint32 session | uint8 count |
+//   uint64 sent_ns
 // then count × (uint16 flags | uint32 id | uint8 len | len data bytes), so a peer costs the
-// sender one datagram per send, not one per frame (0x2935 datagrams are still received). Pure
-// functions, so the format is testable without sockets.
+// sender one datagram per send, not one per frame (0x2935 datagrams are still received).
+// sent_ns is the sender's CLOCK_MONOTONIC when it sent (a session bus is on one machine: one
+// clock): a recorder orders the bus by it, so an answer never precedes what it answers however
+// the datagrams reach it. (0x2936 was the burst without sent_ns.) Pure functions, so the format
+// is testable without sockets.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -25,9 +29,9 @@ constexpr std::uint16_t kUdpCanSessionMagic = 0x2935U;
 constexpr std::size_t kUdpCanSessionBytes = 4;
 constexpr std::size_t kUdpCanMaxDatagramBytes =
     kUdpCanHeaderBytes + kUdpCanSessionBytes + kMaxFdLen;
-constexpr std::uint16_t kUdpCanBurstMagic = 0x2936U;
+constexpr std::uint16_t kUdpCanBurstMagic = 0x2937U;
 constexpr std::size_t kUdpCanMaxBurstFrames = 4;
-constexpr std::size_t kUdpCanBurstHeaderBytes = 9;       ///< magic, crc, session, count
+constexpr std::size_t kUdpCanBurstHeaderBytes = 17;      ///< magic, crc, session, count, sent_ns
 constexpr std::size_t kUdpCanBurstFrameHeaderBytes = 7;  ///< flags, id, len
 constexpr std::size_t kUdpCanMaxBurstBytes =
     kUdpCanBurstHeaderBytes + kUdpCanMaxBurstFrames * (kUdpCanBurstFrameHeaderBytes + kMaxFdLen);
@@ -57,16 +61,17 @@ std::size_t encode_udp_can_datagram(const CanFrame& frame,
 DatagramVerdict decode_udp_can_datagram(const std::uint8_t* bytes, std::size_t size,
                                         CanFrame& frame, std::uint32_t session = 0);
 
-/// Writes the burst of frames[0..count) (1..kUdpCanMaxBurstFrames valid frames, session != 0)
-/// into out; returns its size in bytes.
+/// Writes the burst of frames[0..count) (1..kUdpCanMaxBurstFrames valid frames, session != 0),
+/// sent at sent_ns, into out; returns its size in bytes.
 std::size_t encode_udp_can_burst(const CanFrame* frames, std::size_t count,
                                  std::array<std::uint8_t, kUdpCanMaxBurstBytes>& out,
-                                 std::uint32_t session);
+                                 std::uint32_t session, std::uint64_t sent_ns);
 
-/// Parses a burst of `session`; fills frames[0..count) (timestamps untouched) only when the
-/// verdict is kValid. kBadMagic for any other format (a single-frame datagram included).
+/// Parses a burst of `session`; fills frames[0..count) (timestamps untouched) and sent_ns only
+/// when the verdict is kValid. kBadMagic for any other format (a single-frame datagram included).
 DatagramVerdict decode_udp_can_burst(const std::uint8_t* bytes, std::size_t size,
                                      std::array<CanFrame, kUdpCanMaxBurstFrames>& frames,
-                                     std::size_t& count, std::uint32_t session);
+                                     std::size_t& count, std::uint32_t session,
+                                     std::uint64_t& sent_ns);
 
 }  // namespace sftc::hal

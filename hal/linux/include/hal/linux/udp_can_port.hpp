@@ -6,7 +6,7 @@
 // and sends every frame as one datagram to each other port of the range (unbound ports simply
 // discard it; with bound_ports_only, to the bound ones only), and to its own port only when
 // receive_own_messages is set; on a session bus each peer gets a send's frames as one burst
-// datagram instead, the peers that never sent it a frame first (udp_can_datagram.hpp). So
+// datagram instead, the peers that talk to it first (udp_can_datagram.hpp). So
 // every other endpoint sees each frame and the sender does not, as on a vcan with
 // CAN_RAW_RECV_OWN_MSGS off.
 // `--bus udp:PORT` gives the base port. Only 127.0.0.0/8 addresses are accepted: this transport
@@ -44,6 +44,10 @@ class UdpCanPort final : public PollableCanPort {
     /// joiner hears the bus within that), not to empty ones. Off: every port, no look-up on the
     /// send path (the real-time loops).
     bool bound_ports_only = false;
+    /// Frames of a burst carry the time their sender sent them (its sent_ns, never later than
+    /// the receive time) instead of the kernel's receive time: a recorder that orders the bus by
+    /// it logs every answer after what it answers (bus.log). Single-frame datagrams keep theirs.
+    bool stamp_send_time = false;
   };
 
   /// Datagrams dropped by receive(), each also counted in counters().errors.
@@ -107,8 +111,9 @@ class UdpCanPort final : public PollableCanPort {
   std::array<CanFrame, kUdpCanMaxBurstFrames> burst_{};
   std::size_t burst_count_ = 0, burst_next_ = 0;
   /// Which ports of the range valid frames came from (bit i: base_port + i): the peers on a loop
-  /// with this one. On a session bus the others (a recorder, which never sends) get each send's
-  /// burst before the talkers get theirs, so they have every frame before a talker can answer.
+  /// with this one. On a session bus they get each send's burst before the others (a recorder,
+  /// which never sends): the peer waiting for the frames does not wait for the recorder's copy
+  /// too, and the recorder orders the bus by the bursts' send times (stamp_send_time).
   std::uint32_t talker_mask_ = 0;
   /// A valid frame came from `source`: its port of the range is a talker from now on.
   void note_talker(const sockaddr_in& source);
@@ -127,6 +132,7 @@ class UdpCanPort final : public PollableCanPort {
   std::uint16_t bound_port_ = 0;
   bool receive_own_ = false;
   bool bound_ports_only_ = false;
+  bool stamp_send_time_ = false;
   std::uint32_t session_ = 0;
   std::uint32_t kernel_drops_seen_ = 0;
   CanCounters counters_;
