@@ -461,7 +461,8 @@ TEST_CASE("udp CAN port on a session bus gives each peer one burst, the talkers 
 TEST_CASE("udp CAN port stamps a burst's frames with its send time only when asked, never later") {
   // Property: with stamp_send_time a received burst's frames carry the sender's send time [us]
   // (not the later receive time); without it the receive time; a send time past the receive
-  // time (a bad sender) gives the receive time.
+  // time (a bad sender) gives the receive time; a single-frame datagram has no send time and
+  // keeps its receive time.
   constexpr std::uint32_t kSession = 11;
   const std::uint16_t base = free_udp_base_port();
   REQUIRE(base != 0);
@@ -489,8 +490,15 @@ TEST_CASE("udp CAN port stamps a burst's frames with its send time only when ask
   const std::uint64_t before_us = rt::monotonic_ns() / 1000;
   sender.send_bytes(stamping.bound_port(), burst.data(), later);
   REQUIRE(receive_within(stamping, b, kDeliveryTimeoutMs) == ErrorCode::kOk);
-  CHECK(b.timestamp_us >= before_us);
-  CHECK(b.timestamp_us <= rt::monotonic_ns() / 1000);
+  // (The receive time is the kernel's wall-clock stamp mapped onto CLOCK_MONOTONIC: 1 ms slack.)
+  CHECK(b.timestamp_us + 1000 >= before_us);
+  CHECK(b.timestamp_us <= rt::monotonic_ns() / 1000 + 1000);
+  const std::uint64_t single_before_us = rt::monotonic_ns() / 1000;
+  sender.send_to(stamping.bound_port(), classic_frame(0x303), kSession);
+  REQUIRE(receive_within(stamping, b, kDeliveryTimeoutMs) == ErrorCode::kOk);
+  CHECK(b.id == 0x303);
+  CHECK(b.timestamp_us + 1000 >= single_before_us);
+  CHECK(b.timestamp_us <= rt::monotonic_ns() / 1000 + 1000);
 }
 
 TEST_CASE("udp CAN port on a plain bus sends one datagram per frame and takes no burst") {

@@ -21,7 +21,8 @@ struct CanFrame {
   bool error = false;     ///< error frame (SocketCAN CAN_ERR_FLAG): id holds the error class bits
   std::uint8_t len = 0;   ///< payload bytes: 0..8 classic, FD lengths per fd_len_is_valid
   std::array<std::uint8_t, kMaxFdLen> data{};
-  std::uint64_t timestamp_us = 0;  ///< receive time on the port's monotonic clock [us]
+  /// Receive time on the port's monotonic clock [us] (a udp recorder's port: the send time).
+  std::uint64_t timestamp_us = 0;
 };
 
 /// DLC code (0..15) to payload length; codes 9..15 are the FD lengths 12..64 (ISO 11898-1).

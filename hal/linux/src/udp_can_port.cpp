@@ -204,12 +204,14 @@ ErrorCode UdpCanPort::send_batch(const CanFrame* frames, std::size_t count) {
   // Only to the ports bound now (a datagram to an empty one costs the kernel a lookup and an
   // ICMP reply on loopback); looked up again every kPeerRescan_ns so that a late joiner hears
   // the bus within that time. Without /proc/net/udp: every port, as before.
-  const std::uint64_t now_ns = rt::monotonic_ns();
-  if (bound_ports_only_ && (!peers_scanned_ || now_ns - peers_scanned_ns_ >= kPeerRescan_ns)) {
-    std::uint32_t mask = 0;
-    bound_mask_ = udp_bound_ports(address_, base_port_, endpoint_count_, mask) ? mask : ~0U;
-    peers_scanned_ = true;
-    peers_scanned_ns_ = now_ns;
+  if (bound_ports_only_) {
+    const std::uint64_t now_ns = rt::monotonic_ns();
+    if (!peers_scanned_ || now_ns - peers_scanned_ns_ >= kPeerRescan_ns) {
+      std::uint32_t mask = 0;
+      bound_mask_ = udp_bound_ports(address_, base_port_, endpoint_count_, mask) ? mask : ~0U;
+      peers_scanned_ = true;
+      peers_scanned_ns_ = now_ns;
+    }
   }
   bool invalid = false;
   std::array<CanFrame, kMaxBatchFrames> sendable{};
@@ -243,7 +245,7 @@ ErrorCode UdpCanPort::send_batch(const CanFrame* frames, std::size_t count) {
     // the talkers (the peers on a loop with this one, waiting for these frames) first, then the
     // listeners (a recorder: it orders by the stamp, so it need not have them first).
     const std::size_t size =
-        encode_udp_can_burst(sendable.data(), n_sendable, burst, session_, now_ns);
+        encode_udp_can_burst(sendable.data(), n_sendable, burst, session_, rt::monotonic_ns());
     for (const bool talkers : {true, false}) {
       for (unsigned p = 0; p < peer_count; ++p) {
         if (peer_talks[p] == talkers) add(peers[p], burst.data(), size);

@@ -1,5 +1,4 @@
 #include "bus/bus_harness.hpp"
-#include "bus/send_order.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -13,12 +12,14 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <random>
 #include <utility>
 
 #include "bus/fault_injection.hpp"
 #include "bus/realtime_loops.hpp"
+#include "bus/send_order.hpp"
 #include "canlog/candump_log.hpp"
 #include "hal/linux/bus_factory.hpp"
 #include "hal/linux/udp_can_port.hpp"
@@ -396,7 +397,7 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
   // times on SocketCAN).
   TimingStats latency_us;
   std::uint64_t last_sensors_us = 0;
-  const auto write = [&](const hal::CanFrame& f) {
+  const std::function<void(const hal::CanFrame&)> log_frame = [&](const hal::CanFrame& f) {
     log << format_candump_line(f.timestamp_us, iface, f) << '\n';
     if (f.id == protocol::dbc::kSensors.can_id) last_sensors_us = f.timestamp_us;
     if (f.id == protocol::dbc::kValveCommand.can_id && last_sensors_us != 0) {
@@ -405,11 +406,18 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
       last_sensors_us = 0;
     }
   };
+  // Over udp the frames carry their send times and come in delivery order: bus.log is written
+  // in send order. SocketCAN delivers in bus order with receive times: written as they come.
   SendOrder in_send_order(kSendOrderWindow_us);
   const auto drain = [&] {
     hal::CanFrame f;
-    while (recorder->receive(f) == hal::ErrorCode::kOk) in_send_order.add(f);
-    in_send_order.release(hal::rt::monotonic_ns() / 1000U, write);
+    while (recorder->receive(f) == hal::ErrorCode::kOk) {
+      if (udp)
+        in_send_order.add(f);
+      else
+        log_frame(f);
+    }
+    in_send_order.release(hal::rt::monotonic_ns() / 1000U, log_frame);
   };
   const std::pair<const char*, const pid_t*> children[] = {
       {"sftc-plant", &plant}, {"sftc-ecu", &ecu}, {"sftc-can-proxy", &proxy}};
@@ -467,7 +475,7 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
       failure = "sftc-can-proxy lost frames (" + describe(proxy_status) + ")";
   }
   drain();
-  in_send_order.release_all(write);
+  in_send_order.release_all(log_frame);
   if (in_send_order.late() > 0) {
     std::cerr << "sftc-sil: " << in_send_order.late() << " frames reached the bus recorder over "
               << kSendOrderWindow_us / 1000U

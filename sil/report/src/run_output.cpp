@@ -142,17 +142,25 @@ void write_run_files(const std::string& dir, const RunRecord& record, const Trac
 }
 
 TraceFileWriter::TraceFileWriter(const std::string& path, bool binary)
-    : path_(path), binary_(binary), ring_(kRingRows), buffer_(std::size_t{256} << 10U) {
-  // A new file, not the old one truncated: truncating a cached 7.7 MB trace frees its pages in
-  // the open, and ext4 then flushes the rewritten file on close (both on the run's critical
-  // path, 10 % of a 10 s run's wall time). A link at the path is replaced, as the bus harness does.
-  std::error_code ec;  // nothing there is fine; a folder there is kept, and fails the open
-  if (!std::filesystem::is_directory(std::filesystem::symlink_status(path, ec))) {
-    std::filesystem::remove(path, ec);
+    : path_(path),
+      partial_(path + ".partial"),
+      binary_(binary),
+      ring_(kRingRows),
+      buffer_(new char[kBufferBytes]) {  // NOLINT(cppcoreguidelines-owning-memory): not cleared
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(fs::symlink_status(path, ec))) {
+    throw std::runtime_error(path + ": cannot write the trace: a folder is there");
   }
-  out_.rdbuf()->pubsetbuf(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
-  out_.open(path, std::ios::binary);
-  if (!out_) throw std::runtime_error(path + ": cannot open for writing");
+  // Renamed at the end onto nothing, not over the last run's file nor into it truncated: ext4
+  // flushes a file that replaces another (by rename or truncation) at once, and truncating a
+  // cached 7.7 MB trace frees its pages inside the open, both on the run's critical path (10 % of
+  // a 10 s run's wall time). A link at the path is replaced, as the bus harness does.
+  fs::remove(path, ec);
+  fs::remove(partial_, ec);
+  out_.rdbuf()->pubsetbuf(buffer_.get(), static_cast<std::streamsize>(kBufferBytes));
+  out_.open(partial_, std::ios::binary);
+  if (!out_) throw std::runtime_error(partial_ + ": cannot open for writing");
   if (binary_)
     write_trace_binary_header(out_);
   else
@@ -162,6 +170,10 @@ TraceFileWriter::TraceFileWriter(const std::string& path, bool binary)
 
 TraceFileWriter::~TraceFileWriter() {
   stop_writer();
+  if (finished_) return;
+  out_.close();  // a run that ended early leaves no torn trace
+  std::error_code ec;
+  std::filesystem::remove(partial_, ec);
 }
 
 void TraceFileWriter::write_row(const TraceRow& row) {
@@ -217,8 +229,12 @@ void TraceFileWriter::stop_writer() {
 void TraceFileWriter::finish() {
   stop_writer();  // the writer returns once every published row is written
   out_.flush();
-  if (!out_) throw std::runtime_error(path_ + ": write failed");
+  if (!out_) throw std::runtime_error(partial_ + ": write failed");
   out_.close();
+  std::error_code ec;
+  std::filesystem::rename(partial_, path_, ec);
+  if (ec) throw std::runtime_error(path_ + ": cannot rename into place: " + ec.message());
+  finished_ = true;
 }
 
 namespace {

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Read a SIL bus.log with python-can's candump reader (a third-party parser) and check its frames:
 per control cycle one SENSORS (0x100), SYNC (0x040) and VALVE_CMD (0x110), every 10th an
-ECU_STATUS (0x300); all CAN FD. Exit 0 ok, 1 mismatch, 77 when python-can is not installed."""
+ECU_STATUS (0x300); all CAN FD; the times never go back (the recorder writes in send order).
+Exit 0 ok, 1 mismatch, 77 when python-can is not installed."""
 import argparse
 import sys
 
@@ -17,10 +18,15 @@ parser.add_argument("--expect-cycles", type=int, required=True)
 args = parser.parse_args()
 
 counts = {}
+last_t = None
 for msg in can.CanutilsLogReader(args.log):
     if not msg.is_fd:
         print(f"{args.log}: frame {msg.arbitration_id:#x} is not CAN FD")
         sys.exit(1)
+    if last_t is not None and msg.timestamp < last_t:
+        print(f"{args.log}: frame {msg.arbitration_id:#x} at {msg.timestamp:.6f} s after one at {last_t:.6f} s")
+        sys.exit(1)
+    last_t = msg.timestamp
     counts[msg.arbitration_id] = counts.get(msg.arbitration_id, 0) + 1
 n = args.expect_cycles
 expected = {0x100: n, 0x040: n, 0x110: n, 0x300: n // 10}

@@ -4,6 +4,7 @@
 // recorder before what it answers; each frame carries its send time (UdpCanPort's
 // stamp_send_time), so the recorder holds frames for a window and writes them oldest first:
 // bus.log lists an answer after what it answers, and its times never go back.
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <vector>

@@ -4,6 +4,7 @@
 #include <condition_variable>
 #include <fstream>
 #include <iosfwd>
+#include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -26,8 +27,9 @@ void write_run_files(const std::string& dir, const RunRecord& record, const Trac
 /// trace.csv (or, binary, trace.bin) written by a second thread while the run goes (the recorder
 /// off the critical path), in constant memory: add() puts each row into a ring of kRingRows rows
 /// and the writer formats them from there; a full ring makes add() wait for the writer. The file
-/// is a new one: whatever was at the path (an old trace, a link) is removed first.
-/// Throws std::runtime_error naming the file, as write_run_files.
+/// is written as PATH.partial and renamed to PATH by finish(), onto nothing: whatever was at PATH
+/// (an old trace, a link) is removed first; a writer destroyed without finish() removes the
+/// partial file. Throws std::runtime_error naming the file, as write_run_files.
 class TraceFileWriter {
  public:
   explicit TraceFileWriter(const std::string& path, bool binary = false);
@@ -35,7 +37,7 @@ class TraceFileWriter {
   TraceFileWriter(const TraceFileWriter&) = delete;
   TraceFileWriter& operator=(const TraceFileWriter&) = delete;
   void add(const TraceRow& row);
-  /// Waits for the writer, flushes; the file is whole on return.
+  /// Waits for the writer, flushes, renames the file into place; it is whole on return.
   void finish();
 
  private:
@@ -43,14 +45,16 @@ class TraceFileWriter {
   /// costs its page faults before the first row (4096 rows: 8 % of a 10 s run's wall time).
   static constexpr std::size_t kRingRows = 1024;
   static constexpr std::size_t kWakeEvery = 256;  ///< rows between the writer's wake-ups
+  /// The stream's buffer: a write per 256 KiB, not per 8 KiB (9 % of a 10 s run's wall time).
+  static constexpr std::size_t kBufferBytes = std::size_t{256} << 10U;
   void write_behind();
   void write_row(const TraceRow& row);
   void stop_writer();
-  std::string path_;
+  std::string path_, partial_;
   bool binary_;
+  bool finished_ = false;
   std::vector<TraceRow> ring_;
-  /// The stream's buffer: a write per 256 KiB, not per 8 KiB (9 % of a 10 s run's wall time).
-  std::vector<char> buffer_;
+  std::unique_ptr<char[]> buffer_;  ///< kBufferBytes, not cleared: the stream writes it first
   std::ofstream out_;
   std::atomic<std::size_t> published_{0};  ///< rows added
   std::atomic<std::size_t> written_{0};    ///< rows the writer has formatted (their slots free)
