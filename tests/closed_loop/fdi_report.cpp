@@ -4,7 +4,7 @@
 //   sftc_fdi_report latency      FIRST LAST [source]  per fault scenario: ρ crosses 0.5 → ρ̂ < 0.5
 //   sftc_fdi_report false-alarms FIRST LAST [source]  fault-free uncertain vehicles × every road
 //   sftc_fdi_report robustness   FIRST LAST [source]  nominal and dead-corner goals vs passive
-// source: both (this tool's default), model, residual (the product's default, faults.source).
+// source: both (the default here and the product's, faults.source), model, residual.
 // Tools: tools/fdi-report.sh runs all three on the report seeds. FDI_GATE_MPA / FDI_GATE_S set
 // faults.model_gate / model_gate_filter (the per-corner consistency gate of the model source);
 // FDI_SET=faults.model_motion_weight=0 with FDI_MEMORY_S=0.1 is the model before its feasibility
@@ -439,18 +439,18 @@ int main(int argc, char** argv) {
   const std::string what = argv[1];
   const auto first = std::strtoull(argv[2], nullptr, 10);
   const auto last = std::strtoull(argv[3], nullptr, 10);
-  const fw::EffectivenessSource source = parse_source(argc > 4 ? argv[4] : nullptr);
-  if (what == "latency") return latency(first, last, source);
-  if (what == "false-alarms") return false_alarms(first, last, source);
-  if (what == "trace") return trace(argv[2], last, source);
-  if (what == "pose") return pose(argv[2], last, source);
-  if (what == "robustness") return robustness(first, last, source);
   if (what == "vehicles") {  // vehicles SCENARIO FIRST LAST [source]
     if (argc < 5) return 2;
     return vehicles(argv[2], std::strtoull(argv[3], nullptr, 10),
                     std::strtoull(argv[4], nullptr, 10),
                     parse_source(argc > 5 ? argv[5] : nullptr));
   }
+  const fw::EffectivenessSource source = parse_source(argc > 4 ? argv[4] : nullptr);
+  if (what == "latency") return latency(first, last, source);
+  if (what == "false-alarms") return false_alarms(first, last, source);
+  if (what == "trace") return trace(argv[2], last, source);
+  if (what == "pose") return pose(argv[2], last, source);
+  if (what == "robustness") return robustness(first, last, source);
   std::fprintf(stderr, "unknown report '%s'\n", what.c_str());
   return 2;
 }

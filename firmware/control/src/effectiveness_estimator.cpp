@@ -35,7 +35,9 @@ Vec4 EffectivenessEstimator::update(const Vec4& residual_mpa, const FdiInputs& i
     const Real gate_blend = std::min(Real(1), dt_s / cfg_.model_gate_filter_s);
     gate_residual_mpa_ += gate_blend * (residual_mpa.cwiseAbs() - gate_residual_mpa_);
     for (Eigen::Index c = 0; c < 4; ++c) {
-      const bool consistent = gate_residual_mpa_[c] >= cfg_.model_gate_mpa || rho_hat_[c] < Real(1);
+      // Held while weak and not tracking: a recovered corner tracks its shrunk reference.
+      const bool held = rho_hat_[c] < Real(1) && residual_mpa_[c] > cfg_.residual_healthy_mpa;
+      const bool consistent = gate_residual_mpa_[c] >= cfg_.model_gate_mpa || held;
       if (!consistent) from_model[c] = Real(1);
     }
   }

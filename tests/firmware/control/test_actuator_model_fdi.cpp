@@ -150,6 +150,35 @@ TEST_CASE("Model estimate lowers a corner's effectiveness only while that corner
   }
 }
 
+// Property: a corner the model has declared weak stays weak while its residual says it still
+// fails to track (the hysteresis below the gate), and is released once its residual is back
+// under `residual_healthy` (a weak corner gets too little command for the model to see it back).
+TEST_CASE(
+    "Model estimate holds a weak corner while it fails to track and releases it once it tracks",
+    "[effectiveness]") {
+  FaultHandling cfg;
+  cfg.source = sftc::fw::EffectivenessSource::kActuatorModel;
+  constexpr int kDead = 2;  // rr
+  Vec4 rho = Vec4::Ones();
+  rho[kDead] = Real(0);  // the body keeps saying dead in both phases
+  const auto after = [&](Real second_residual_mpa) {
+    sftc::fw::EffectivenessEstimator est(cfg, kNominalVehicle, kPeriod_s);
+    Vec4 residual = Vec4::Zero();
+    residual[kDead] = Real(2) * cfg.model_gate_mpa;
+    const Vec4 declared =
+        run_body(rho, [&](const FdiInputs& in) { return est.update(residual, in, kPeriod_s); });
+    REQUIRE(declared[kDead] < Real(0.5));
+    residual[kDead] = second_residual_mpa;
+    return run_body(rho, [&](const FdiInputs& in) { return est.update(residual, in, kPeriod_s); });
+  };
+  const Real failing_mpa = Real(0.5) * (cfg.residual_healthy_mpa + cfg.model_gate_mpa);
+  const Vec4 held = after(failing_mpa);  // under the gate, over residual_healthy
+  const Vec4 released = after(Real(0.5) * cfg.residual_healthy_mpa);
+  INFO("held " << held.transpose() << ", released " << released.transpose());
+  CHECK(held[kDead] < Real(0.5));
+  CHECK(released[kDead] == Real(1));
+}
+
 // Property: on a healthy car whose estimator has the wrong actuator (the ±20 % of an uncertain
 // vehicle: the piston area, oil stiffness and valve gain off by 20 %), a rough road that drives
 // the struts far harder than the spools do leaves every corner's estimate above the level that

@@ -103,9 +103,9 @@ enum class EffectivenessSource : std::uint8_t {
 
 struct FaultHandling {
   bool estimate_effectiveness = true;  ///< estimate ρ̂ (else ρ̂ ≡ 1)
-  /// The residual by default: the fault modes below were tuned on its ρ̂; driven by the faster
-  /// model they miss a dead-corner goal (README "Fault handling").
-  EffectivenessSource source = EffectivenessSource::kResidual;
+  /// Both, the smaller (README "Fault handling"): the model finds a dead corner 4–5× sooner, the
+  /// residual keeps the fault modes tuned on it (the model alone misses a dead-corner goal).
+  EffectivenessSource source = EffectivenessSource::kBoth;
   /// Actuator-model FDI: bandwidth of the filter ω²/(s+ω)² on every signal [Hz], memory of the
   /// exponentially weighted least squares [s], weight of the prior ρ = 1 [units of H², 1/s²].
   Real model_filter_hz = to_real(4.0);
@@ -119,7 +119,9 @@ struct FaultHandling {
   /// Per-corner consistency: the model may lower a corner's ρ̂ only while that corner's own
   /// tracking residual |P_d − P|, low-passed over `model_gate_filter_s` [s], is at least
   /// `model_gate_mpa` [MPa] (a dead corner cannot track its reference), or while its ρ̂ is already
-  /// below 1 (hysteresis: the fault modes shrink a weak corner's reference and its residual).
+  /// below 1 and its residual (`residual_filter_s`) above `residual_healthy_mpa` (hysteresis: the
+  /// fault modes shrink a weak corner's reference and its residual; a corner back to tracking is
+  /// released, since a weak corner gets too little command for the model to see it recover).
   /// 0 disables the gate.
   Real model_gate_mpa = to_real(3.5);
   Real model_gate_filter_s = to_real(0.02);
