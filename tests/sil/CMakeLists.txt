@@ -71,10 +71,11 @@ set_tests_properties(sil_realtime_mode_runs_the_loop_on_the_wall_clock PROPERTIE
 # The paper's scenarios are untouched by the road work: trace.csv's values bit for bit as recorded
 # before it (skipped, exit 77, where the baseline is not on this machine). Compared as doubles:
 # the number format became the shortest round-trip decimal (issue 15), the values did not change.
-# One change to the paper's law since is deliberate and undone here: the APID gain ceiling of 1×
-# while every corner is healthy (README "Robustness on unseen vehicles"; the old 2.08× restored).
+# Two changes since are deliberate and undone here: the APID gain ceiling of 1× while every corner
+# is healthy (README "Robustness on unseen vehicles"; the old 2.08× restored) and ρ̂ from both
+# sources (README "Fault detection"; the residual alone restored).
 add_test(NAME sil_paper_trace_is_byte_identical_to_baseline
-  COMMAND sh -c "test -f \"$1\" || exit 77; \"$0\" run --scenario synchronous-faults --controller apid-smc --set apid.gain_ceiling=2.08 --out \"$2\" >/dev/null && \"$3\" \"$4\" \"$2/trace.csv\" \"$1\""
+  COMMAND sh -c "test -f \"$1\" || exit 77; \"$0\" run --scenario synchronous-faults --controller apid-smc --set apid.gain_ceiling=2.08 --set faults.source=residual --out \"$2\" >/dev/null && \"$3\" \"$4\" \"$2/trace.csv\" \"$1\""
           $<TARGET_FILE:sftc-sil> ${SFTC_PAPER_BASELINE_TRACE} ${CMAKE_CURRENT_BINARY_DIR}/paper_baseline
           ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/experiment/trace_values_equal.py)
 # Label baseline: Release only (tools/run-tests.sh), the build that recorded the baseline.
