@@ -12,5 +12,5 @@ args=(run --scenario synchronous-faults --seed 2 --controller apid-smc --duratio
 cmp "$work/inproc/trace.csv" "$work/udp/trace.csv"
 # Same frames in the same order (timestamps and interface names differ by transport).
 diff <(cut -d' ' -f3 "$work/inproc/bus.log") <(cut -d' ' -f3 "$work/udp/bus.log")
-"$python" "$(dirname "$0")/check_bus_log.py" "$work/udp/bus.log" --expect-cycles 3001
+"$python" "$(dirname "$0")/check_bus_log.py" "$work/udp/bus.log" --expect-cycles 3001 --monotonic
 echo "bus determinism: trace.csv identical, $(wc -l <"$work/udp/bus.log") frames identical"

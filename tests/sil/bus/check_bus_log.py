@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Read a SIL bus.log with python-can's candump reader (a third-party parser) and check its frames:
 per control cycle one SENSORS (0x100), SYNC (0x040) and VALVE_CMD (0x110), every 10th an
-ECU_STATUS (0x300); all CAN FD; the times never go back (the recorder writes in send order).
+ECU_STATUS (0x300); all CAN FD; with --monotonic, the times never go back (a udp bus.log, which
+the recorder writes in send order; candump's and SocketCAN's receive times need not be).
 Exit 0 ok, 1 mismatch, 77 when python-can is not installed."""
 import argparse
 import sys
@@ -15,6 +16,7 @@ except ImportError:
 parser = argparse.ArgumentParser(description=__doc__)
 parser.add_argument("log")
 parser.add_argument("--expect-cycles", type=int, required=True)
+parser.add_argument("--monotonic", action="store_true", help="fail if a frame's time goes back")
 args = parser.parse_args()
 
 counts = {}
@@ -23,7 +25,7 @@ for msg in can.CanutilsLogReader(args.log):
     if not msg.is_fd:
         print(f"{args.log}: frame {msg.arbitration_id:#x} is not CAN FD")
         sys.exit(1)
-    if last_t is not None and msg.timestamp < last_t:
+    if args.monotonic and last_t is not None and msg.timestamp < last_t:
         print(f"{args.log}: frame {msg.arbitration_id:#x} at {msg.timestamp:.6f} s after one at {last_t:.6f} s")
         sys.exit(1)
     last_t = msg.timestamp
