@@ -43,10 +43,11 @@ fw::EffectivenessSource parse_source(const char* s) {
   const std::string v = s == nullptr ? "both" : s;
   if (v == "model" || v == "actuator-model") return fw::EffectivenessSource::kActuatorModel;
   if (v == "residual") return fw::EffectivenessSource::kResidual;
+  if (v == "model-led") return fw::EffectivenessSource::kModelLed;
   if (v != "both") {
     std::fprintf(stderr,
-                 "sftc_fdi_report: SOURCE must be residual, model (actuator-model) or "
-                 "both, not '%s'\n",
+                 "sftc_fdi_report: SOURCE must be residual, model (actuator-model), both or "
+                 "model-led, not '%s'\n",
                  v.c_str());
     std::exit(2);
   }

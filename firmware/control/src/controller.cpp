@@ -51,7 +51,7 @@ void Controller::reset() {
 BodyReference Controller::body_reference(const SensorSample& y) {
   if (!params_.faults.follow_dead_corner) return BodyReference{};  // level body (model.md §4.1)
   // A bypassed corner is a conventional one, not rigid: nothing to follow.
-  Vec4 rigid_rho = out_.effectiveness;
+  Vec4 rigid_rho = out_.allocation_rho;
   for (std::size_t i = 0; i < kCorners; ++i) {
     if (out_.bypass_open[i]) rigid_rho[static_cast<Eigen::Index>(i)] = Real(1);
   }
@@ -67,7 +67,7 @@ Vec4 Controller::pressure_reference_pa(const Vec3& forces, const Vec4& pressure_
     // A weak corner's force is whatever its locked strut transmits: count it as given and share the
     // rest among the corners in proportion to their effectiveness.
     // A bypassed corner gives no actuator force, only its measured passive (bypass) force.
-    Vec4 rho = out_.effectiveness;
+    Vec4 rho = out_.allocation_rho;
     for (std::size_t i = 0; i < kCorners; ++i) {
       if (out_.bypass_open[i]) rho[static_cast<Eigen::Index>(i)] = Real(0);
     }
@@ -112,7 +112,7 @@ const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_u
   const Real dt = params_.period_s;
   // How far the weakest corner has fallen (last step's ρ̂): blends both the chassis SMC's and the
   // APID's gains toward their fault sets.
-  const Real fault_blend = Real(1) - out_.effectiveness.minCoeff();
+  const Real fault_blend = Real(1) - out_.allocation_rho.minCoeff();
   if (params_.ride.enabled) {
     // README "Ride control": the ride law replaces the chassis SMC (no body reference to hold).
     const RideDemand d = ride_.step(y.pose, y.rate, y.pressure_pa, out_.spool_cmd_m);
@@ -150,7 +150,8 @@ const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_u
   }
   if (params_.faults.estimate_effectiveness) {
     const FdiInputs fdi{y.pressure_pa, y.rate, last_spool_cmd_m};
-    out_.effectiveness = effectiveness_.update(ref_mpa - meas_mpa, fdi, dt);
+    out_.allocation_rho = effectiveness_.update(ref_mpa - meas_mpa, fdi, dt);
+    out_.effectiveness = effectiveness_.fault_estimate();
   }
   if (params_.faults.bypass_dead_corner) {
     out_.bypass_open = bypass_.update(out_.effectiveness, params_.faults, dt);

@@ -13,6 +13,7 @@ Vec4 EffectivenessEstimator::residual_target() const {
 
 Vec4 EffectivenessEstimator::recover_limited(const Vec4& target, Real dt_s) {
   rho_hat_ = target.cwiseMin(rho_hat_ + Vec4::Constant(cfg_.recovery_rate_per_s * dt_s));
+  fault_rho_hat_ = rho_hat_;  // one estimate unless model-led (update below)
   return rho_hat_;
 }
 
@@ -23,6 +24,7 @@ Vec4 EffectivenessEstimator::update(const Vec4& residual_mpa, Real dt_s) {
 }
 
 Vec4 EffectivenessEstimator::update(const Vec4& residual_mpa, const FdiInputs& in, Real dt_s) {
+  constexpr Real kWeak = Real(0.5);  // ρ̂ below this declares a corner weak (kCornerWeak)
   const Real blend = std::min(Real(1), dt_s / cfg_.residual_filter_s);
   residual_mpa_ += blend * (residual_mpa.cwiseAbs() - residual_mpa_);
   const bool use_model = has_model_ && cfg_.source != EffectivenessSource::kResidual;
@@ -41,10 +43,23 @@ Vec4 EffectivenessEstimator::update(const Vec4& residual_mpa, const FdiInputs& i
       if (!consistent) from_model[c] = Real(1);
     }
   }
+  const Vec4 last_fault = fault_rho_hat_;
   const Vec4 target = cfg_.source == EffectivenessSource::kActuatorModel
                           ? from_model
                           : Vec4(from_model.cwiseMin(residual_target()));
-  return recover_limited(target, dt_s);
+  recover_limited(target, dt_s);
+  if (cfg_.source == EffectivenessSource::kModelLed) {
+    // The fault estimate: the residual may lower a corner only once the model has found it weak
+    // (or it is weak already), never start an alarm (a healthy actuator loses tracking on rough
+    // roads too; a model's brief dip on such a road would otherwise let the residual in).
+    Vec4 fault_target = target;
+    for (Eigen::Index c = 0; c < 4; ++c) {
+      if (from_model[c] >= kWeak && last_fault[c] >= kWeak) fault_target[c] = from_model[c];
+    }
+    fault_rho_hat_ =
+        fault_target.cwiseMin(last_fault + Vec4::Constant(cfg_.recovery_rate_per_s * dt_s));
+  }
+  return rho_hat_;
 }
 
 }  // namespace sftc::fw

@@ -144,8 +144,11 @@ std::string set_controller_param(fw::ControllerParams& params, const std::string
       params.faults.source = fw::EffectivenessSource::kActuatorModel;
     } else if (value == "both") {
       params.faults.source = fw::EffectivenessSource::kBoth;
+    } else if (value == "model-led") {
+      params.faults.source = fw::EffectivenessSource::kModelLed;
     } else {
-      return "'faults.source' expects residual, actuator-model or both, got '" + value + "'";
+      return "'faults.source' expects residual, actuator-model, both or model-led, got '" + value +
+             "'";
     }
     return {};
   }
@@ -173,7 +176,7 @@ std::string set_controller_param(fw::ControllerParams& params, const std::string
 std::vector<std::string> controller_param_keys() {
   std::vector<std::string> keys;
   keys.emplace_back("derivative_source [levant|backward-difference]");
-  keys.emplace_back("faults.source [residual|actuator-model|both]");
+  keys.emplace_back("faults.source [residual|actuator-model|both|model-led]");
   for (const auto& [k, e] : entries()) keys.push_back(k + " [" + e.unit + "]");
   return keys;
 }

@@ -179,6 +179,32 @@ TEST_CASE(
   CHECK(released[kDead] == Real(1));
 }
 
+// Property: with faults.source = model-led a healthy corner that fails to track (its residual
+// far over the gate, as on a rough road) loses allocation weight but raises no fault, while a dead
+// corner the model sees is both lightened and declared weak.
+TEST_CASE("Model-led estimate alarms only where the model sees a fault, the residual still weighs",
+          "[effectiveness]") {
+  FaultHandling cfg;
+  cfg.source = sftc::fw::EffectivenessSource::kModelLed;
+  constexpr int kDead = 2;         // rr: dead in the body
+  constexpr int kNotTracking = 0;  // fr: healthy in the body, its residual high
+  Vec4 rho = Vec4::Ones();
+  rho[kDead] = Real(0);
+  sftc::fw::EffectivenessEstimator est(cfg, kNominalVehicle, kPeriod_s);
+  Vec4 residual = Vec4::Zero();
+  residual[kDead] = Real(2) * cfg.model_gate_mpa;
+  residual[kNotTracking] = Real(2) * cfg.model_gate_mpa;
+  const Vec4 weight =
+      run_body(rho, [&](const FdiInputs& in) { return est.update(residual, in, kPeriod_s); });
+  const Vec4& fault = est.fault_estimate();
+  INFO("allocation weight " << weight.transpose() << ", fault estimate " << fault.transpose());
+  CHECK(weight[kNotTracking] < Real(0.5));
+  CHECK(fault[kNotTracking] == Real(1));
+  CHECK(weight[kDead] < Real(0.5));
+  CHECK(fault[kDead] < Real(0.5));
+  for (const int c : {1, 3}) CHECK(fault[c] == Real(1));
+}
+
 // Property: on a healthy car whose estimator has the wrong actuator (the ±20 % of an uncertain
 // vehicle: the piston area, oil stiffness and valve gain off by 20 %), a rough road that drives
 // the struts far harder than the spools do leaves every corner's estimate above the level that

@@ -54,19 +54,21 @@ TEST_CASE("The passive-term observer refuses a bandwidth its discretization cann
 }
 
 TEST_CASE("The fault estimate's source is chosen by name and a wrong one is named", "[scenario]") {
-  // Property: --set faults.source takes residual, actuator-model or both; another value is an
-  // input error that lists the three.
+  // Property: --set faults.source takes residual, actuator-model, both or model-led; another value
+  // is an input error that lists the four.
   double period_s = 1e-3;  // make_controller_params may round it to the controller's
   using sftc::fw::EffectivenessSource;
   const std::pair<const char*, EffectivenessSource> names[] = {
       {"residual", EffectivenessSource::kResidual},
       {"actuator-model", EffectivenessSource::kActuatorModel},
-      {"both", EffectivenessSource::kBoth}};
+      {"both", EffectivenessSource::kBoth},
+      {"model-led", EffectivenessSource::kModelLed}};
   for (const auto& [name, source] : names) {
     CHECK(sil::make_controller_params("apid-smc", 1.0 / 30.0, period_s, {{"faults.source", name}})
               .faults.source == source);
   }
   REQUIRE_THROWS_WITH(
       sil::make_controller_params("apid-smc", 1.0 / 30.0, period_s, {{"faults.source", "model"}}),
-      Catch::Contains("'faults.source' expects residual, actuator-model or both, got 'model'"));
+      Catch::Contains(
+          "'faults.source' expects residual, actuator-model, both or model-led, got 'model'"));
 }

@@ -33,8 +33,11 @@ enum StatusFlag : std::uint8_t {
 struct ControlOutput {
   Vec4 spool_cmd_m = Vec4::Zero();
   Vec4 pressure_ref_pa = Vec4::Zero();
-  Vec4 effectiveness = Vec4::Ones();  ///< ρ̂ per corner
-  Vec3 body_ref = Vec3::Zero();       ///< x_d = (z_d, θ_d, φ_d)
+  Vec4 effectiveness = Vec4::Ones();  ///< ρ̂ per corner: the fault estimate (reported, flagged)
+  /// ρ̂ as the allocation and gain schedule use it (faults.source = model-led: the smaller of
+  /// both sources; otherwise = effectiveness).
+  Vec4 allocation_rho = Vec4::Ones();
+  Vec3 body_ref = Vec3::Zero();  ///< x_d = (z_d, θ_d, φ_d)
   std::uint64_t time_us = 0;
   std::uint8_t flags = 0;
   /// Corners declared dead with their bypass opened (faults.bypass_dead_corner), latched.

@@ -99,13 +99,18 @@ enum class EffectivenessSource : std::uint8_t {
   kResidual,       ///< the low-passed tracking residual |P_d − P| alone
   kActuatorModel,  ///< the actuator model against the body's response (actuator_model_fdi.hpp)
   kBoth,           ///< the smaller of the two
+  /// The control as kBoth; the fault estimate (reported ρ̂, kCornerWeak, the bypass) is the
+  /// model's, which the residual may hold but not start: a healthy actuator's losses of tracking
+  /// on rough roads still lighten its share of the allocation, and raise no alarm.
+  kModelLed,
 };
 
 struct FaultHandling {
   bool estimate_effectiveness = true;  ///< estimate ρ̂ (else ρ̂ ≡ 1)
-  /// Both, the smaller (README "Fault handling"): the model finds a dead corner 4–5× sooner, the
-  /// residual keeps the fault modes tuned on it (the model alone misses a dead-corner goal).
-  EffectivenessSource source = EffectivenessSource::kBoth;
+  /// Model-led (README "Fault handling"): the model finds a dead corner 4–5× sooner and raises
+  /// almost no false alarm; the control keeps the smaller of both, as the fault modes, tuned on
+  /// the residual, expect (driven by the model alone they miss a dead-corner goal).
+  EffectivenessSource source = EffectivenessSource::kModelLed;
   /// Actuator-model FDI: bandwidth of the filter ω²/(s+ω)² on every signal [Hz], memory of the
   /// exponentially weighted least squares [s], weight of the prior ρ = 1 [units of H², 1/s²].
   Real model_filter_hz = to_real(4.0);

@@ -5,7 +5,9 @@
 //   move under faults.
 // - the actuator model (actuator_model_fdi.hpp): the commanded spool through its lag, the
 //   pressure equation and the body's measured response give ρ by least squares.
-// `FaultHandling::source` picks one or the smaller of both. ρ̂ falls as fast as its source but
+// `FaultHandling::source` picks one or the smaller of both; `model-led` keeps the smaller of both
+// for the control (allocation weight) and gives a separate fault estimate, which only the model
+// can start (fault_estimate()). ρ̂ falls as fast as its source but
 // recovers rate-limited, so the fault modes it drives (which shrink the residual and the command
 // of a dead corner) cannot toggle themselves off and on.
 #include "control/actuator_model_fdi.hpp"
@@ -26,6 +28,7 @@ class EffectivenessEstimator {
     residual_mpa_.setZero();
     gate_residual_mpa_.setZero();
     rho_hat_.setOnes();
+    fault_rho_hat_.setOnes();
     model_.reset();
   }
   /// One period with the residuals P_d − P [MPa] alone; returns ρ̂ per corner.
@@ -33,6 +36,8 @@ class EffectivenessEstimator {
   /// One period with the residuals and what the actuator model needs; returns ρ̂ per corner.
   Vec4 update(const Vec4& residual_mpa, const FdiInputs& in, Real dt_s);
   const Vec4& filtered_residual_mpa() const { return residual_mpa_; }
+  /// The fault estimate of the last update: ρ̂ itself, except with `model-led` (see above).
+  const Vec4& fault_estimate() const { return fault_rho_hat_; }
   /// The actuator model's unclamped least-squares ρ (1 when the model is not used).
   const Vec4& model_rho() const { return model_.rho(); }
 
@@ -45,7 +50,8 @@ class EffectivenessEstimator {
   bool has_model_ = false;
   Vec4 residual_mpa_ = Vec4::Zero();
   Vec4 gate_residual_mpa_ = Vec4::Zero();  ///< |P_d − P| over `model_gate_filter_s` [MPa]
-  Vec4 rho_hat_ = Vec4::Ones();
+  Vec4 rho_hat_ = Vec4::Ones();            ///< the control's ρ̂ (allocation weight)
+  Vec4 fault_rho_hat_ = Vec4::Ones();      ///< the fault estimate
 };
 
 }  // namespace sftc::fw
