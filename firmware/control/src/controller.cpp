@@ -165,7 +165,7 @@ const ControlOutput& Controller::step(const SensorSample& y, std::uint64_t now_u
     out_.flags = kInputRejected;
     return out_;
   }
-  if (out_.effectiveness.minCoeff() < Real(0.5)) out_.flags |= kCornerWeak;
+  if (out_.effectiveness.minCoeff() < kWeakBelow) out_.flags |= kCornerWeak;
   return out_;
 }
 

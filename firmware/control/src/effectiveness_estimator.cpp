@@ -11,9 +11,12 @@ Vec4 EffectivenessEstimator::residual_target() const {
       .cwiseMin(Real(1));
 }
 
+Vec4 EffectivenessEstimator::rise_limited(const Vec4& target, const Vec4& last, Real dt_s) const {
+  return target.cwiseMin(last + Vec4::Constant(cfg_.recovery_rate_per_s * dt_s));
+}
+
 Vec4 EffectivenessEstimator::recover_limited(const Vec4& target, Real dt_s) {
-  rho_hat_ = target.cwiseMin(rho_hat_ + Vec4::Constant(cfg_.recovery_rate_per_s * dt_s));
-  fault_rho_hat_ = rho_hat_;  // one estimate unless model-led (update below)
+  rho_hat_ = rise_limited(target, rho_hat_, dt_s);
   return rho_hat_;
 }
 
@@ -24,7 +27,6 @@ Vec4 EffectivenessEstimator::update(const Vec4& residual_mpa, Real dt_s) {
 }
 
 Vec4 EffectivenessEstimator::update(const Vec4& residual_mpa, const FdiInputs& in, Real dt_s) {
-  constexpr Real kWeak = Real(0.5);  // ρ̂ below this declares a corner weak (kCornerWeak)
   const Real blend = std::min(Real(1), dt_s / cfg_.residual_filter_s);
   residual_mpa_ += blend * (residual_mpa.cwiseAbs() - residual_mpa_);
   const bool use_model = has_model_ && cfg_.source != EffectivenessSource::kResidual;
@@ -43,7 +45,6 @@ Vec4 EffectivenessEstimator::update(const Vec4& residual_mpa, const FdiInputs& i
       if (!consistent) from_model[c] = Real(1);
     }
   }
-  const Vec4 last_fault = fault_rho_hat_;
   const Vec4 target = cfg_.source == EffectivenessSource::kActuatorModel
                           ? from_model
                           : Vec4(from_model.cwiseMin(residual_target()));
@@ -54,10 +55,11 @@ Vec4 EffectivenessEstimator::update(const Vec4& residual_mpa, const FdiInputs& i
     // roads too; a model's brief dip on such a road would otherwise let the residual in).
     Vec4 fault_target = target;
     for (Eigen::Index c = 0; c < 4; ++c) {
-      if (from_model[c] >= kWeak && last_fault[c] >= kWeak) fault_target[c] = from_model[c];
+      if (from_model[c] >= kWeakBelow && fault_rho_hat_[c] >= kWeakBelow) {
+        fault_target[c] = from_model[c];
+      }
     }
-    fault_rho_hat_ =
-        fault_target.cwiseMin(last_fault + Vec4::Constant(cfg_.recovery_rate_per_s * dt_s));
+    fault_rho_hat_ = rise_limited(fault_target, fault_rho_hat_, dt_s);
   }
   return rho_hat_;
 }

@@ -105,6 +105,9 @@ enum class EffectivenessSource : std::uint8_t {
   kModelLed,
 };
 
+/// ρ̂ below this declares a corner weak (kCornerWeak, and where model-led lets the residual in).
+inline constexpr Real kWeakBelow = to_real(0.5);
+
 struct FaultHandling {
   bool estimate_effectiveness = true;  ///< estimate ρ̂ (else ρ̂ ≡ 1)
   /// Model-led (README "Fault handling"): the model finds a dead corner 4–5× sooner and raises

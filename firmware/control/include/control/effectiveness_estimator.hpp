@@ -37,13 +37,16 @@ class EffectivenessEstimator {
   Vec4 update(const Vec4& residual_mpa, const FdiInputs& in, Real dt_s);
   const Vec4& filtered_residual_mpa() const { return residual_mpa_; }
   /// The fault estimate of the last update: ρ̂ itself, except with `model-led` (see above).
-  const Vec4& fault_estimate() const { return fault_rho_hat_; }
+  const Vec4& fault_estimate() const { return model_led() ? fault_rho_hat_ : rho_hat_; }
   /// The actuator model's unclamped least-squares ρ (1 when the model is not used).
   const Vec4& model_rho() const { return model_.rho(); }
 
  private:
   Vec4 residual_target() const;
+  /// `target`, but at most `recovery_rate_per_s` above `last`: falls at once, rises slowly.
+  Vec4 rise_limited(const Vec4& target, const Vec4& last, Real dt_s) const;
   Vec4 recover_limited(const Vec4& target, Real dt_s);
+  bool model_led() const { return has_model_ && cfg_.source == EffectivenessSource::kModelLed; }
 
   FaultHandling cfg_{};
   ActuatorModelFdi model_{};
@@ -51,7 +54,7 @@ class EffectivenessEstimator {
   Vec4 residual_mpa_ = Vec4::Zero();
   Vec4 gate_residual_mpa_ = Vec4::Zero();  ///< |P_d − P| over `model_gate_filter_s` [MPa]
   Vec4 rho_hat_ = Vec4::Ones();            ///< the control's ρ̂ (allocation weight)
-  Vec4 fault_rho_hat_ = Vec4::Ones();      ///< the fault estimate
+  Vec4 fault_rho_hat_ = Vec4::Ones();      ///< the fault estimate when model-led
 };
 
 }  // namespace sftc::fw
