@@ -28,9 +28,9 @@ using namespace sftc;
 namespace {
 
 constexpr double kTau_s = 1.0 / 30.0;
-constexpr double kWeak = fw::kWeakBelow;  // ρ̂ below this declares a corner weak (kCornerWeak)
-constexpr double kSettledHealthy = 0.9;   // a corner is healthy with ρ ≥ this ...
-constexpr double kHealthyFor_s = 0.5;     // ... for this long before (excludes recovery lag)
+constexpr double kWeak = 0.5;            // ρ̂ below this declares a corner weak (kCornerWeak)
+constexpr double kSettledHealthy = 0.9;  // a corner is healthy with ρ ≥ this ...
+constexpr double kHealthyFor_s = 0.5;    // ... for this long before (excludes recovery lag)
 
 /// The oracle modes' uniform loop gain: the APID's initial P, I and D gains times r.
 void scale_pid_gains(fw::ApidGains& apid, float r) {
