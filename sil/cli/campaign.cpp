@@ -22,6 +22,7 @@
 #include "commands.hpp"
 #include "experiment/controller_variant.hpp"
 #include "experiment/experiment.hpp"
+#include "experiment/whole_file.hpp"
 #include "report/campaign_report.hpp"
 
 #ifndef SFTC_SOURCE_DIR
@@ -175,8 +176,9 @@ int report_campaign(const std::vector<std::string>& dirs, const std::string& out
     plots.message = "skipped (--no-plots)";
   }
   const std::string report_path = (fs::path(out) / "report.md").string();
-  write_file_atomically(report_path,
-                        [&](std::ostream& os) { write_campaign_report(os, store, info, plots); });
+  write_whole_file(
+      report_path, [&](std::ostream& os) { write_campaign_report(os, store, info, plots); },
+      WholeFile::Partial::kPerWriter);
   std::size_t runs = 0, diverged = 0, failing = 0;
   store.each_run([&](const CampaignRun& r) {
     ++runs;
@@ -237,8 +239,9 @@ int prepare_out_dir(const CampaignOptions& o, const Plan& plan) {
     std::cerr << "error: " << o.out_dir << ": cannot create: " << ec.message() << "\n";
     return 2;
   }
-  write_file_atomically(plan_path.string(),
-                        [&plan](std::ostream& os) { write_plan_json(os, plan); });
+  write_whole_file(
+      plan_path.string(), [&plan](std::ostream& os) { write_plan_json(os, plan); },
+      WholeFile::Partial::kPerWriter);
   return 0;
 }
 

@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "campaign/runner.hpp"
+#include "experiment/whole_file.hpp"
 
 namespace sftc::sil {
 namespace {
@@ -97,8 +98,9 @@ int slurm_campaign(const CampaignOptions& o, const Plan& plan) {
       return 2;
     }
   }
-  write_file_atomically(plan_path.string(),
-                        [&plan](std::ostream& os) { write_plan_json(os, plan); });
+  write_whole_file(
+      plan_path.string(), [&plan](std::ostream& os) { write_plan_json(os, plan); },
+      WholeFile::Partial::kPerWriter);
 
   // Tasks: about 100 runs each (tens of seconds), never more than the cells.
   unsigned tasks = o.tasks;
@@ -126,7 +128,9 @@ int slurm_campaign(const CampaignOptions& o, const Plan& plan) {
          << "echo \"$rc\" > " << sh((sdir / "status").string())
          << "/task-\"$SLURM_ARRAY_TASK_ID\".rc\nexit \"$rc\"\n";
   const std::string script_path = (sdir / "campaign.sbatch").string();
-  write_file_atomically(script_path, script.str());
+  const std::string text = script.str();
+  write_whole_file(
+      script_path, [&text](std::ostream& os) { os << text; }, WholeFile::Partial::kPerWriter);
   fs::permissions(script_path, fs::perms::owner_exec, fs::perm_options::add, ec);
   std::fprintf(stderr, "campaign: %zu runs in %u array tasks; wrote %s\n", plan.size(), tasks,
                script_path.c_str());

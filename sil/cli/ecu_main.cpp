@@ -4,7 +4,6 @@
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 
 #include "app/ecu_app.hpp"
@@ -12,6 +11,7 @@
 #include "app/lockstep_ecu.hpp"
 #include "bus/realtime_loops.hpp"
 #include "experiment/experiment.hpp"
+#include "experiment/whole_file.hpp"
 #include "guarded_main.hpp"
 #include "hal/linux/bus_factory.hpp"
 #include "hal/linux/realtime.hpp"
@@ -68,14 +68,16 @@ int run_realtime(app::EcuApp& ecu, hal::PollableCanPort& port, std::uint64_t per
   if (opt.run.out_dir) {
     std::error_code ec;
     std::filesystem::create_directories(*opt.run.out_dir, ec);
-    std::ofstream j(*opt.run.out_dir + "/ecu_timing.json");
-    j << "{\"cycles\": " << r.cycles << ", \"missed_deadlines\": " << r.missed_deadlines
-      << ", \"stale_cycles\": " << r.stale_cycles
-      << ",\n \"wake_lateness_us\": " << r.wake_lateness_us.json()
-      << ",\n \"period_us\": " << r.period_us.json()
-      << ",\n \"compute_us\": " << r.compute_us.json() << "}\n";
-    if (!j.flush()) {
-      std::cerr << "sftc-ecu: cannot write " << *opt.run.out_dir << "/ecu_timing.json\n";
+    try {
+      sil::write_whole_file(*opt.run.out_dir + "/ecu_timing.json", [&r](std::ostream& j) {
+        j << "{\"cycles\": " << r.cycles << ", \"missed_deadlines\": " << r.missed_deadlines
+          << ", \"stale_cycles\": " << r.stale_cycles
+          << ",\n \"wake_lateness_us\": " << r.wake_lateness_us.json()
+          << ",\n \"period_us\": " << r.period_us.json()
+          << ",\n \"compute_us\": " << r.compute_us.json() << "}\n";
+      });
+    } catch (const std::runtime_error& e) {
+      std::cerr << "sftc-ecu: " << e.what() << "\n";
       return 1;
     }
   }

@@ -4,20 +4,21 @@
 // wall clock on absolute deadlines, applying each command from its arrival time on.
 #include <CLI/CLI.hpp>
 #include <array>
-#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
+#include <functional>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "bus/plant_link.hpp"
 #include "bus/realtime_loops.hpp"
 #include "experiment/experiment.hpp"
 #include "experiment/trace.hpp"
+#include "experiment/whole_file.hpp"
 #include "guarded_main.hpp"
 #include "hal/linux/bus_factory.hpp"
 #include "hal/linux/realtime.hpp"
@@ -53,29 +54,15 @@ std::string transport_rejects(const hal::PollableCanPort& port) {
   return s + ", " + std::to_string(port.counters().rx_dropped) + " lost in the kernel";
 }
 
-/// Writes `write` to path.partial and renames it over path: whole or not there.
-template <class Write>
-bool write_whole(const std::string& path, Write write) {
-  const std::string partial = path + ".partial";
-  std::error_code ec;
-  {
-    std::ofstream out(partial);
-    if (out) write(out);
-    out.flush();
-    if (!out) {
-      std::cerr << "sftc-plant: cannot write " << partial << ": "
-                << (errno != 0 ? std::strerror(errno) : "write failed") << "\n";
-      std::filesystem::remove(partial, ec);
-      return false;
-    }
-  }
-  std::filesystem::rename(partial, path, ec);
-  if (ec) {
-    std::cerr << "sftc-plant: cannot write " << path << ": " << ec.message() << "\n";
-    std::filesystem::remove(partial, ec);
+/// Writes `write` to path whole (sil::WholeFile); false, said on stderr, on a failure.
+bool write_whole(const std::string& path, const std::function<void(std::ostream&)>& write) {
+  try {
+    sil::write_whole_file(path, write);
+    return true;
+  } catch (const std::runtime_error& e) {
+    std::cerr << "sftc-plant: " << e.what() << "\n";
     return false;
   }
-  return true;
 }
 /// Lockstep: trace.csv written while the run goes, in constant memory. Rows wait in a short queue
 /// and are formatted while the plant waits for the ECU's answer (PlantLink's wait), so the
@@ -83,47 +70,44 @@ bool write_whole(const std::string& path, Write write) {
 class StreamingTrace {
  public:
   static constexpr std::size_t kMaxPending = 64;  ///< then written at once (no wait came)
+  /// False, said on stderr, if the partial file cannot be opened.
   bool open(const std::string& path) {
-    path_ = path;
-    out_.rdbuf()->pubsetbuf(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
-    out_.open(path + ".partial");
+    try {
+      file_.emplace(path, sil::WholeFile::Partial::kShared, buffer_.data(), buffer_.size());
+    } catch (const std::runtime_error& e) {
+      std::cerr << "sftc-plant: " << e.what() << "\n";
+      return false;
+    }
     pending_.reserve(kMaxPending);
-    if (out_) sil::write_trace_csv_header(out_);
-    return static_cast<bool>(out_);
+    sil::write_trace_csv_header(file_->stream());
+    return true;
   }
   void add(const sil::TraceRow& row) {
     pending_.push_back(row);
     if (pending_.size() >= kMaxPending) write_pending();
   }
   void write_pending() {
-    for (const sil::TraceRow& r : pending_) sil::write_trace_csv_row(out_, r);
+    for (const sil::TraceRow& r : pending_) sil::write_trace_csv_row(file_->stream(), r);
     pending_.clear();
   }
   /// Whole file renamed over path; false (said on stderr, partial removed) on a write failure.
   bool finish() {
     write_pending();
-    out_.flush();
-    const bool ok = static_cast<bool>(out_);
-    out_.close();
-    std::error_code ec;
-    if (ok) std::filesystem::rename(path_ + ".partial", path_, ec);
-    if (ok && !ec) return true;
-    std::cerr << "sftc-plant: cannot write " << path_ << ": "
-              << (ok ? ec.message() : std::string("write failed (disk full?)")) << "\n";
-    discard();
-    return false;
+    try {
+      file_->commit();
+      return true;
+    } catch (const std::runtime_error& e) {
+      std::cerr << "sftc-plant: " << e.what() << "\n";
+      discard();
+      return false;
+    }
   }
-  void discard() {
-    if (out_.is_open()) out_.close();
-    std::error_code ec;
-    std::filesystem::remove(path_ + ".partial", ec);
-  }
+  void discard() { file_.reset(); }
 
  private:
   std::array<char, 1 << 20> buffer_{};
-  std::ofstream out_;
+  std::optional<sil::WholeFile> file_;  ///< after buffer_, which its stream uses
   std::vector<sil::TraceRow> pending_;
-  std::string path_;
 };
 
 int run(int argc, char** argv) {
@@ -192,11 +176,7 @@ int run(int argc, char** argv) {
   }
   const bool lockstep = mode != "realtime";
   auto streamed = std::make_unique<StreamingTrace>();
-  if (lockstep && !streamed->open(dir + "/trace.csv")) {
-    std::cerr << "sftc-plant: cannot write " << dir
-              << "/trace.csv.partial: " << std::strerror(errno) << "\n";
-    return 1;
-  }
+  if (lockstep && !streamed->open(dir + "/trace.csv")) return 1;
   // Each period's wait ends at one absolute deadline: datagrams that are not the answer (a flood,
   // another run's) cannot keep extending it. No frame at all from the ECU for the peer timeout:
   // it is gone, give up rather than wait out every remaining period.

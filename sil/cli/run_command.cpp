@@ -16,6 +16,7 @@
 #include "experiment/controller_variant.hpp"
 #include "experiment/experiment.hpp"
 #include "experiment/scenario_file.hpp"
+#include "experiment/whole_file.hpp"
 #include "plant/road_samples.hpp"
 #include "report/run_output.hpp"
 
@@ -136,8 +137,9 @@ int run_command(const RunOptions& o) {
         compare(row);
       };
       if (o.bus) {  // inproc
-        std::ofstream log(out_dir + "/bus.log");
-        run = run_lockstep_in_process(config, &log);
+        WholeFile log(out_dir + "/bus.log");
+        run = run_lockstep_in_process(config, &log.stream());
+        log.commit();
       } else {
         run = run_in_process(config);
       }

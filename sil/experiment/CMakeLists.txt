@@ -11,7 +11,8 @@ add_library(sftc_experiment
   src/run_options.cpp
   src/metrics.cpp
   src/ride_criteria.cpp
-  src/trace.cpp)
+  src/trace.cpp
+  src/whole_file.cpp)
 target_include_directories(sftc_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sftc_experiment PUBLIC sftc_plant sftc_control
   PRIVATE tomlplusplus::tomlplusplus sftc_warnings)

@@ -201,6 +201,8 @@ int latency(std::uint64_t first, std::uint64_t last, fw::EffectivenessSource sou
       "median_from_axle_ms worst_from_axle_ms\n");
   for (const std::string sc :
        {"fault-fr", "fault-fl", "fault-rr", "fault-rl", "synchronous-faults"}) {
+    const char* only = std::getenv("FDI_SCENARIOS");  // a comma-separated subset
+    if (only != nullptr && std::string(only).find(sc) == std::string::npos) continue;
     std::array<std::vector<double>, 4> lat, lat_axle;
     std::array<int, 4> runs{}, missed{};
     int wrong = 0;

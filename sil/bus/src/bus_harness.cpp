@@ -14,6 +14,7 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <optional>
 #include <random>
 #include <utility>
 
@@ -21,6 +22,7 @@
 #include "bus/realtime_loops.hpp"
 #include "bus/send_order.hpp"
 #include "canlog/candump_log.hpp"
+#include "experiment/whole_file.hpp"
 #include "hal/linux/bus_factory.hpp"
 #include "hal/linux/udp_can_port.hpp"
 #include "protocol/suspension_dbc.hpp"
@@ -298,13 +300,14 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
     setsockopt(recorder->read_fd(), SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
   }
   // Written under a temporary name and renamed when whole: a reader never sees a torn log.
-  const std::string log_path = request.out_dir + "/bus.log";
-  const std::string log_partial = log_path + ".partial";
-  std::ofstream log(log_partial);
-  if (!log) {
-    std::cerr << "error: cannot write " << log_partial << ": " << std::strerror(errno) << "\n";
+  std::optional<WholeFile> log_file;
+  try {
+    log_file.emplace(request.out_dir + "/bus.log");
+  } catch (const std::runtime_error& e) {
+    std::cerr << "error: " << e.what() << "\n";
     return 1;
   }
+  std::ostream& log = log_file->stream();
   const bool udp = bus.rfind("udp:", 0) == 0;
   const std::string iface = udp ? "udp" + bus.substr(4) : bus;
 
@@ -382,9 +385,7 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
     stop_child(plant, status);
     stop_child(ecu, status);
     stop_child(proxy, status);
-    log.close();
-    std::error_code ec;
-    std::filesystem::remove(log_partial, ec);
+    log_file.reset();  // no bus.log of a run that never started
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
     return 1;
@@ -483,16 +484,10 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
   }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  log.flush();
-  const bool log_ok = log.good();
-  log.close();
-  std::error_code rename_error;
-  if (log_ok) std::filesystem::rename(log_partial, log_path, rename_error);
-  if (!log_ok || rename_error) {
-    std::cerr << "error: cannot write " << log_path << ": "
-              << (log_ok ? rename_error.message() : std::string("write failed (disk full?)"))
-              << "\n";
-    if (!log_ok) std::filesystem::remove(log_partial, rename_error);
+  try {
+    log_file->commit();
+  } catch (const std::runtime_error& e) {
+    std::cerr << "error: " << e.what() << "\n";
     return 1;
   }
   if (recorder->counters().errors > 0) {  // transport rejects: say so, however the run ended
@@ -517,10 +512,12 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
   }
   if (request.realtime) {
     std::cerr << "sftc-sil: sensor frame -> command frame latency " << latency_us.summary() << "\n";
-    std::ofstream j(request.out_dir + "/bus_latency.json");
-    j << "{\"sensor_to_command_us\": " << latency_us.json() << "}\n";
-    if (!j.flush()) {
-      std::cerr << "error: cannot write " << request.out_dir << "/bus_latency.json\n";
+    try {
+      write_whole_file(request.out_dir + "/bus_latency.json", [&](std::ostream& j) {
+        j << "{\"sensor_to_command_us\": " << latency_us.json() << "}\n";
+      });
+    } catch (const std::runtime_error& e) {
+      std::cerr << "error: " << e.what() << "\n";
       return 1;
     }
   }

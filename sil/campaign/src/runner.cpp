@@ -17,6 +17,7 @@
 #include "campaign/result_store.hpp"
 #include "experiment/controller_variant.hpp"
 #include "experiment/experiment.hpp"
+#include "experiment/whole_file.hpp"
 #include "report/run_output.hpp"
 
 namespace sftc::sil {
@@ -94,26 +95,6 @@ class NominalCache {
 };
 
 }  // namespace
-
-void write_file_atomically(const std::string& path, const std::string& text) {
-  write_file_atomically(path, [&text](std::ostream& out) { out << text; });
-}
-
-void write_file_atomically(const std::string& path,
-                           const std::function<void(std::ostream&)>& write) {
-  const std::string tmp = path + ".partial." + std::to_string(getpid()) + "." +
-                          std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id()));
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw std::runtime_error(tmp + ": cannot open for writing");
-    write(out);
-    out.flush();
-    if (!out) throw std::runtime_error(tmp + ": write failed");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error(path + ": cannot rename into place: " + ec.message());
-}
 
 std::string shard_results_path(const std::string& out_dir, unsigned k, unsigned n) {
   return (fs::path(out_dir) / "results" /
@@ -276,10 +257,14 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
         const fs::path dir = fs::path(o.out_dir) / "runs" / pr.id;
         fs::create_directories(dir);
         if (pr.keep_trace) {
-          write_file_atomically((dir / "trace.csv").string(),
-                                [run](std::ostream& file) { write_trace_csv(file, run->trace); });
+          write_whole_file((dir / "trace.csv").string(),
+                           [run](std::ostream& file) { write_trace_csv(file, run->trace); },
+                           WholeFile::Partial::kPerWriter);
         }
-        write_file_atomically((dir / "metrics.json").string(), metrics_json(rec).dump(2) + "\n");
+        const std::string json = metrics_json(rec).dump(2) + "\n";
+        write_whole_file((dir / "metrics.json").string(),
+                         [&json](std::ostream& file) { file << json; },
+                         WholeFile::Partial::kPerWriter);
         const CampaignRun row = campaign_run(rec, faulted->count(), pr.id, pr.point, pr.reproduce);
         failing = false;
         for (const GoalCheck& g : run_goals(row)) failing = failing || !g.pass;
@@ -346,8 +331,8 @@ std::string assemble_campaign(const std::vector<std::string>& dirs, const std::s
   }
   if (fs::weakly_canonical(dirs[0]) != out_path) {
     std::ifstream in((fs::path(dirs[0]) / "plan.json").string(), std::ios::binary);
-    write_file_atomically((out_path / "plan.json").string(),
-                          [&in](std::ostream& o) { o << in.rdbuf(); });
+    write_whole_file((out_path / "plan.json").string(), [&in](std::ostream& o) { o << in.rdbuf(); },
+                     WholeFile::Partial::kPerWriter);
   }
   std::string db = (out_path / "campaign.sqlite").string();
   merge_results(files, db);

@@ -143,7 +143,6 @@ void write_run_files(const std::string& dir, const RunRecord& record, const Trac
 
 TraceFileWriter::TraceFileWriter(const std::string& path, bool binary)
     : path_(path),
-      partial_(path + ".partial"),
       binary_(binary),
       ring_(kRingRows),
       buffer_(new char[kBufferBytes]) {  // NOLINT(cppcoreguidelines-owning-memory): not cleared
@@ -152,35 +151,27 @@ TraceFileWriter::TraceFileWriter(const std::string& path, bool binary)
   if (fs::is_directory(fs::symlink_status(path, ec))) {
     throw std::runtime_error(path + ": cannot write the trace: a folder is there");
   }
-  // Renamed at the end onto nothing, not over the last run's file nor into it truncated: ext4
-  // flushes a file that replaces another (by rename or truncation) at once, and truncating a
-  // cached 7.7 MB trace frees its pages inside the open, both on the run's critical path (10 % of
-  // a 10 s run's wall time). A link at the path is replaced, as the bus harness does.
+  // Renamed at the end onto nothing, not over the last run's file: ext4 flushes a file that
+  // replaces another (by rename or truncation) at once, on the run's critical path (10 % of a
+  // 10 s run's wall time). A link at the path is replaced, as the bus harness does.
   fs::remove(path, ec);
-  fs::remove(partial_, ec);
-  out_.rdbuf()->pubsetbuf(buffer_.get(), static_cast<std::streamsize>(kBufferBytes));
-  out_.open(partial_, std::ios::binary);
-  if (!out_) throw std::runtime_error(partial_ + ": cannot open for writing");
+  file_.emplace(path, WholeFile::Partial::kShared, buffer_.get(), kBufferBytes);
   if (binary_)
-    write_trace_binary_header(out_);
+    write_trace_binary_header(file_->stream());
   else
-    write_trace_csv_header(out_);
+    write_trace_csv_header(file_->stream());
   writer_ = std::thread([this] { write_behind(); });
 }
 
 TraceFileWriter::~TraceFileWriter() {
-  stop_writer();
-  if (finished_) return;
-  out_.close();  // a run that ended early leaves no torn trace
-  std::error_code ec;
-  std::filesystem::remove(partial_, ec);
+  stop_writer();  // then file_ removes its partial file unless finish() committed it
 }
 
 void TraceFileWriter::write_row(const TraceRow& row) {
   if (binary_)
-    write_trace_binary_row(out_, row);
+    write_trace_binary_row(file_->stream(), row);
   else
-    write_trace_csv_row(out_, row);
+    write_trace_csv_row(file_->stream(), row);
 }
 
 void TraceFileWriter::add(const TraceRow& row) {
@@ -228,13 +219,7 @@ void TraceFileWriter::stop_writer() {
 
 void TraceFileWriter::finish() {
   stop_writer();  // the writer returns once every published row is written
-  out_.flush();
-  if (!out_) throw std::runtime_error(partial_ + ": write failed");
-  out_.close();
-  std::error_code ec;
-  std::filesystem::rename(partial_, path_, ec);
-  if (ec) throw std::runtime_error(path_ + ": cannot rename into place: " + ec.message());
-  finished_ = true;
+  file_->commit();
 }
 
 namespace {

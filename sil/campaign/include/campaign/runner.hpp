@@ -5,8 +5,6 @@
 // results file of DIR are skipped (--resume), so an interrupted campaign finishes and no run is
 // done twice. Assembly: every results file of one or more folders into DIR/campaign.sqlite.
 #include <atomic>
-#include <functional>
-#include <ostream>
 #include <string>
 #include <vector>
 
@@ -49,11 +47,5 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& options);
 /// Throws std::runtime_error: no plan.json, plans that differ.
 std::string assemble_campaign(const std::vector<std::string>& dirs, const std::string& out,
                               CampaignInfo& info);
-
-/// Write `text` to `path` whole: a temporary file in the same folder, then rename.
-void write_file_atomically(const std::string& path, const std::string& text);
-/// The same with what `write` puts on the stream (not held in memory).
-void write_file_atomically(const std::string& path,
-                           const std::function<void(std::ostream&)>& write);
 
 }  // namespace sftc::sil

@@ -2,17 +2,18 @@
 // What a run leaves behind: metrics.json (README "metrics.json"), trace.csv, the summary table.
 #include <atomic>
 #include <condition_variable>
-#include <fstream>
 #include <iosfwd>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "experiment/experiment.hpp"
 #include "experiment/trace.hpp"
+#include "experiment/whole_file.hpp"
 
 namespace sftc::sil {
 
@@ -50,12 +51,11 @@ class TraceFileWriter {
   void write_behind();
   void write_row(const TraceRow& row);
   void stop_writer();
-  std::string path_, partial_;
+  std::string path_;
   bool binary_;
-  bool finished_ = false;
   std::vector<TraceRow> ring_;
   std::unique_ptr<char[]> buffer_;  ///< kBufferBytes, not cleared: the stream writes it first
-  std::ofstream out_;
+  std::optional<WholeFile> file_;   ///< after buffer_, which its stream uses
   std::atomic<std::size_t> published_{0};  ///< rows added
   std::atomic<std::size_t> written_{0};    ///< rows the writer has formatted (their slots free)
   std::mutex mutex_;
