@@ -10,11 +10,14 @@
 // FDI_SET=faults.model_motion_weight=0 with FDI_MEMORY_S=0.1 is the model before its feasibility
 // weighting. FDI_BYPASS=1 runs the controlled car with the bypass valves (`vehicles fault-rl ...`
 // per vehicle). Diagnosis: FDI_ORACLE / FDI_ORACLE_ONLY (the drawn vehicle, or one group of it, as
-// the controller's model), FDI_NO_BUMP_STOP (the plant without its bump stops).
+// the controller's model), FDI_NO_BUMP_STOP (the plant without its bump stops), FDI_TRACE=DIR
+// (false-alarms: each alarm run's trace.csv as DIR/SCENARIO-SEED.csv). FDI_SCENARIOS=a,b limits
+// any mode to those scenarios.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -22,6 +25,7 @@
 #include "experiment/controller_variant.hpp"
 #include "experiment/metrics.hpp"
 #include "experiment/simulation.hpp"
+#include "experiment/trace.hpp"
 
 using namespace sftc;
 
@@ -271,6 +275,11 @@ int false_alarms(std::uint64_t first, std::uint64_t last, fw::EffectivenessSourc
       for (const auto& r : run.trace)
         for (double v : r.rho_hat) m = std::min(m, v);
       if (m < kWeak) ++alarms;
+      if (const char* dir = std::getenv("FDI_TRACE"); dir != nullptr && m < kWeak) {
+        // FDI_TRACE=DIR: the trace of every alarm run as DIR/SCENARIO-SEED.csv (diagnosis).
+        std::ofstream out(std::string(dir) + "/" + sc + "-" + std::to_string(s) + ".csv");
+        sil::write_trace_csv(out, run.trace);
+      }
       if (m < min_rho) {
         min_rho = m;
         worst = s;
