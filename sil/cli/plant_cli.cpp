@@ -7,12 +7,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
+#include "experiment/whole_file.hpp"
 #include "plant/plant.hpp"
 
 namespace sftc::sil {
@@ -152,11 +154,15 @@ int plant_command(const PlantCliOptions& o) {
   const std::string path = (std::filesystem::path(o.out_dir) / "trace.csv").string();
   std::error_code ec;
   std::filesystem::create_directories(o.out_dir, ec);
-  std::ofstream out(path);
-  if (ec || !out) {
-    std::cerr << "error: " << path << ": cannot open for writing\n";
+  std::optional<WholeFile> file;
+  try {
+    if (ec) throw std::runtime_error("cannot write " + path + ": " + ec.message());
+    file.emplace(path);
+  } catch (const std::runtime_error& e) {
+    std::cerr << "error: " << e.what() << "\n";
     return 2;
   }
+  std::ostream& out = file->stream();
   out << "t";
   for (int i = 1; i <= plant::kStates; ++i) out << ",x" << i;
   out << '\n';
@@ -189,9 +195,10 @@ int plant_command(const PlantCliOptions& o) {
     write_row(t_out);
     finite = finite && plant.state().allFinite();
   }
-  out.flush();
-  if (!out) {
-    std::cerr << "error: " << path << ": write failed\n";
+  try {
+    file->commit();
+  } catch (const std::runtime_error& e) {
+    std::cerr << "error: " << e.what() << "\n";
     return 2;
   }
   std::cout << "wrote " << path << " (" << n_out + 1 << " rows"

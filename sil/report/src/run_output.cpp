@@ -123,13 +123,7 @@ void write_run_files(const std::string& dir, const RunRecord& record, const Trac
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error(dir + ": cannot create the output folder: " + ec.message());
-  const auto write = [](const std::string& path, auto&& body) {
-    std::ofstream out(path, std::ios::binary);
-    if (!out) throw std::runtime_error(path + ": cannot open for writing");
-    body(out);
-    out.flush();
-    if (!out) throw std::runtime_error(path + ": write failed");
-  };
+  const auto write = [](const std::string& path, auto&& body) { write_whole_file(path, body); };
   if (trace != nullptr && binary_trace) {
     write((fs::path(dir) / "trace.bin").string(),
           [&](std::ostream& o) { write_trace_binary(o, *trace); });
