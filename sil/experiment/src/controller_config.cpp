@@ -94,6 +94,7 @@ std::map<std::string, Entry> registry() {
   real("faults.model_gate", "MPa", [](auto& p) { return &p.faults.model_gate_mpa; });
   real("faults.model_gate_filter", "s", [](auto& p) { return &p.faults.model_gate_filter_s; });
   real("faults.model_motion_weight", "-", [](auto& p) { return &p.faults.model_motion_weight; });
+  real("faults.model_gate_relative", "-", [](auto& p) { return &p.faults.model_gate_relative; });
   for (int a = 0; a < 3; ++a) {
     r[std::string("faults.follow_scale.") + axes[a]] =
         Entry{"m | rad", [a](auto& p) { return &p.faults.follow_scale[a]; }, nullptr};

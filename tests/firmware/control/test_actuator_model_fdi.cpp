@@ -179,6 +179,60 @@ TEST_CASE(
   CHECK(released[kDead] == Real(1));
 }
 
+// Property: with faults.source = model-led the model may declare a corner weak only while that
+// corner's loss of tracking stands out from the other corners' (faults.model_gate_relative): a
+// corner the body shows dead is not declared while every corner fails to track alike (a rough
+// road), though it loses allocation weight, and is declared once the others track.
+TEST_CASE("Model-led estimate declares a corner only while its loss of tracking stands out",
+          "[effectiveness]") {
+  FaultHandling cfg;
+  cfg.source = sftc::fw::EffectivenessSource::kModelLed;
+  constexpr int kDead = 2;  // rr
+  Vec4 rho = Vec4::Ones();
+  rho[kDead] = Real(0);
+  Vec4 weight;
+  const auto declared = [&](Real others_mpa) {
+    sftc::fw::EffectivenessEstimator est(cfg, kNominalVehicle, kPeriod_s);
+    Vec4 residual = Vec4::Constant(others_mpa);
+    residual[kDead] = Real(2) * cfg.model_gate_mpa;
+    weight =
+        run_body(rho, [&](const FdiInputs& in) { return est.update(residual, in, kPeriod_s); });
+    return Vec4(est.fault_estimate());
+  };
+  const Vec4 shared = declared(Real(2) * cfg.model_gate_mpa);
+  const Vec4 shared_weight = weight;
+  const Vec4 alone = declared(Real(0.5) * cfg.model_gate_mpa);
+  INFO("shared " << shared.transpose() << " (weight " << shared_weight.transpose() << "), alone "
+                 << alone.transpose());
+  CHECK(shared[kDead] == Real(1));
+  CHECK(shared_weight[kDead] < Real(0.5));
+  CHECK(alone[kDead] < Real(0.5));
+  cfg.model_gate_relative = Real(0);  // the gate without the comparison declares it either way
+  CHECK(declared(Real(2) * cfg.model_gate_mpa)[kDead] < Real(0.5));
+}
+
+// Property: corners already declared weak do not count among the others the relative gate
+// compares with, so a third corner dying while two declared ones still fail to track is declared.
+TEST_CASE("Model-led estimate compares a corner's loss of tracking only with undeclared corners",
+          "[effectiveness]") {
+  FaultHandling cfg;
+  cfg.source = sftc::fw::EffectivenessSource::kModelLed;
+  sftc::fw::EffectivenessEstimator est(cfg, kNominalVehicle, kPeriod_s);
+  const auto update = [&](const Vec4& residual) {
+    return [&est, residual](const FdiInputs& in) { return est.update(residual, in, kPeriod_s); };
+  };
+  const Real g = cfg.model_gate_mpa;
+  run_body(Vec4(0, 0, 1, 1), update(Vec4(3 * g, 3 * g, 0, 0)));
+  const Vec4 first = est.fault_estimate();
+  REQUIRE(first[0] < Real(0.5));
+  REQUIRE(first[1] < Real(0.5));
+  run_body(Vec4(0, 0, 1, 0), update(Vec4(3 * g, 3 * g, Real(0.1) * g, 2 * g)));
+  const Vec4 then = est.fault_estimate();
+  INFO("after the front axle " << first.transpose() << ", then " << then.transpose());
+  CHECK(then[3] < Real(0.5));
+  CHECK(then[2] == Real(1));
+}
+
 // Property: with faults.source = model-led a healthy corner that fails to track (its residual
 // far over the gate, as on a rough road) loses allocation weight but raises no fault, while a dead
 // corner the model sees is both lightened and declared weak.

@@ -133,6 +133,11 @@ struct FaultHandling {
   /// 0 disables the gate.
   Real model_gate_mpa = to_real(3.5);
   Real model_gate_filter_s = to_real(0.02);
+  /// Model-led's fault estimate (the alarm) also asks the corner's gate residual to be at least
+  /// `model_gate_relative` times the lower median of the other corners' not declared weak: a
+  /// rough road takes tracking from several healthy corners at once, a fault from its own corner
+  /// (README "Fault detection"). The control's weight keeps the gate above. 0 disables.
+  Real model_gate_relative = to_real(3.0);
   /// Feasibility weighting of the model's evidence (issue 11, FDI): each period enters the least
   /// squares with the trust e/(e + κ²k), e = |H·1|² the body response the commanded flow makes,
   /// k = |the response the measured pressures and strut motion explain|², whose error is a share

@@ -7,7 +7,8 @@
 //   pressure equation and the body's measured response give ρ by least squares.
 // `FaultHandling::source` picks one or the smaller of both; `model-led` keeps the smaller of both
 // for the control (allocation weight) and gives a separate fault estimate, which only the model
-// can start (fault_estimate()). ρ̂ falls as fast as its source but
+// can start, and only on a corner whose loss of tracking stands out (fault_estimate()). ρ̂ falls
+// as fast as its source but
 // recovers rate-limited, so the fault modes it drives (which shrink the residual and the command
 // of a dead corner) cannot toggle themselves off and on.
 #include "control/actuator_model_fdi.hpp"
@@ -43,6 +44,8 @@ class EffectivenessEstimator {
 
  private:
   Vec4 residual_target() const;
+  /// Corner c's gate residual is model_gate_relative times the others' (see FaultHandling).
+  bool stands_out(Eigen::Index c) const;
   /// `target`, but at most `recovery_rate_per_s` above `last`: falls at once, rises slowly.
   Vec4 rise_limited(const Vec4& target, const Vec4& last, Real dt_s) const;
   Vec4 recover_limited(const Vec4& target, Real dt_s);
