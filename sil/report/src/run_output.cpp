@@ -123,16 +123,15 @@ void write_run_files(const std::string& dir, const RunRecord& record, const Trac
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error(dir + ": cannot create the output folder: " + ec.message());
-  const auto write = [](const std::string& path, auto&& body) { write_whole_file(path, body); };
   if (trace != nullptr && binary_trace) {
-    write((fs::path(dir) / "trace.bin").string(),
-          [&](std::ostream& o) { write_trace_binary(o, *trace); });
+    write_whole_file((fs::path(dir) / "trace.bin").string(),
+                     [&](std::ostream& o) { write_trace_binary(o, *trace); });
   } else if (trace != nullptr) {
-    write((fs::path(dir) / "trace.csv").string(),
-          [&](std::ostream& o) { write_trace_csv(o, *trace); });
+    write_whole_file((fs::path(dir) / "trace.csv").string(),
+                     [&](std::ostream& o) { write_trace_csv(o, *trace); });
   }
-  write((fs::path(dir) / "metrics.json").string(),
-        [&](std::ostream& o) { o << metrics_json(record).dump(2) << '\n'; });
+  write_whole_file((fs::path(dir) / "metrics.json").string(),
+                   [&](std::ostream& o) { o << metrics_json(record).dump(2) << '\n'; });
 }
 
 TraceFileWriter::TraceFileWriter(const std::string& path, bool binary)
