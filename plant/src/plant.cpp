@@ -173,32 +173,77 @@ State Plant::derivative(const State& x, const Eigen::Vector4d& u, const Eigen::V
   return dx;
 }
 
-void Plant::step(const Eigen::Vector4d& u) {
+Plant::StageRoads Plant::stage_roads() {
   const double h = options_.step_s;
   const double t = time_s();
+  StageRoads r;
   // The road at this step's start is the last step's end (saves a third of the road sines).
-  const Eigen::Vector4d r0 = cached_road_step_ == steps_ ? cached_road_ : road_.heights(t);
-  Eigen::Vector4d r_half, r1;
-  if (!samples_ || !samples_->get(steps_, r_half, r1)) {
-    r_half = road_.heights(t + 0.5 * h);
-    r1 = road_.heights(t + h);
-    if (samples_) samples_->put(steps_, r_half, r1);
+  r.start_m = cached_road_step_ == steps_ ? cached_road_ : road_.heights(t);
+  if (!samples_ || !samples_->get(steps_, r.half_m, r.end_m)) {
+    r.half_m = road_.heights(t + 0.5 * h);
+    r.end_m = road_.heights(t + h);
+    if (samples_) samples_->put(steps_, r.half_m, r.end_m);
   }
-  if (bypass_leaking()) {
-    x_ = step_with_open_bypass(u, r0, r_half, r1);
-  } else {
-    const State k1 = derivative(x_, u, r0);
-    const State k2 = derivative(x_ + 0.5 * h * k1, u, r_half);
-    const State k3 = derivative(x_ + 0.5 * h * k2, u, r_half);
-    const State k4 = derivative(x_ + h * k3, u, r1);
-    x_ += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-  }
-  cached_road_ = r1;
+  return r;
+}
+
+void Plant::end_step(const Eigen::Vector4d& u, const StageRoads& r) {
+  cached_road_ = r.end_m;
   cached_road_step_ = steps_ + 1;
-  cached_road_t_s_ = t + h;
+  cached_road_t_s_ = time_s() + options_.step_s;
   last_u_ = u;
   ++steps_;
   if (options_.bump_stop.enabled) count_bump_stop_contacts();
+}
+
+template <std::size_t N>
+void Plant::step_lanes(const std::array<Plant*, N>& plants,
+                       const std::array<const Eigen::Vector4d*, N>& u) {
+  std::array<StageRoads, N> r;
+  for (std::size_t i = 0; i < N; ++i) r[i] = plants[i]->stage_roads();
+  // Stage by stage over the plants: each plant's RK4 is a chain of dependent operations, and
+  // the CPU overlaps independent chains. Each plant does its own operations in its own order.
+  std::array<State, N> k1, k2, k3, k4;
+  for (std::size_t i = 0; i < N; ++i) {
+    const Plant& p = *plants[i];
+    k1[i] = p.derivative(p.x_, *u[i], r[i].start_m);
+  }
+  for (std::size_t i = 0; i < N; ++i) {
+    const Plant& p = *plants[i];
+    k2[i] = p.derivative(p.x_ + 0.5 * p.options_.step_s * k1[i], *u[i], r[i].half_m);
+  }
+  for (std::size_t i = 0; i < N; ++i) {
+    const Plant& p = *plants[i];
+    k3[i] = p.derivative(p.x_ + 0.5 * p.options_.step_s * k2[i], *u[i], r[i].half_m);
+  }
+  for (std::size_t i = 0; i < N; ++i) {
+    const Plant& p = *plants[i];
+    k4[i] = p.derivative(p.x_ + p.options_.step_s * k3[i], *u[i], r[i].end_m);
+  }
+  for (std::size_t i = 0; i < N; ++i) {
+    Plant& p = *plants[i];
+    p.x_ += (p.options_.step_s / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    p.end_step(*u[i], r[i]);
+  }
+}
+
+void Plant::step(const Eigen::Vector4d& u) {
+  if (bypass_leaking()) {
+    const StageRoads r = stage_roads();
+    x_ = step_with_open_bypass(u, r.start_m, r.half_m, r.end_m);
+    end_step(u, r);
+  } else {
+    step_lanes<1>({this}, {&u});
+  }
+}
+
+void step_side_by_side(Plant& a, const Eigen::Vector4d& u_a, Plant& b, const Eigen::Vector4d& u_b) {
+  if (a.bypass_leaking() || b.bypass_leaking()) {
+    a.step(u_a);
+    b.step(u_b);
+  } else {
+    Plant::step_lanes<2>({&a, &b}, {&u_a, &u_b});
+  }
 }
 
 bool Plant::bypass_leaking() const {

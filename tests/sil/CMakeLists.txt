@@ -38,6 +38,7 @@ add_executable(sftc_experiment_tests
   experiment/test_toml_key_depth.cpp
   experiment/test_trace_format.cpp
   experiment/test_streaming.cpp
+  experiment/test_side_by_side.cpp
   experiment/test_whole_file.cpp)
 target_link_libraries(sftc_experiment_tests PRIVATE sftc_experiment sftc_catch_main sftc_warnings)
 catch_discover_tests(sftc_experiment_tests)

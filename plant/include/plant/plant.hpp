@@ -110,6 +110,10 @@ class Plant {
                    const Eigen::Vector4d& road_m) const;
   /// One RK4 step from t_n to t_{n+1}; the road is evaluated at every stage time.
   void step(const Eigen::Vector4d& u_applied_m);
+  /// a.step(u_a) and b.step(u_b), the two plants' stages interleaved (about 1.3× the steps per
+  /// second of one after the other on a latency-bound core); each plant's bits are its own step's.
+  friend void step_side_by_side(Plant& a, const Eigen::Vector4d& u_a, Plant& b,
+                                const Eigen::Vector4d& u_b);
   /// The bypass valves from now on (held until changed); ignored unless options().bypass.enabled.
   void set_bypass_open(const BypassState& open) { bypass_open_ = open; }
   const BypassState& bypass_open() const { return bypass_open_; }
@@ -146,6 +150,16 @@ class Plant {
   double strut_deflection_m(const State& x, int corner) const;
   void count_bump_stop_contacts();
   bool bypass_leaking() const;
+  /// The road heights of one step's stages: at t_n, t_n + h/2 and t_n + h.
+  struct StageRoads {
+    Eigen::Vector4d start_m, half_m, end_m;
+  };
+  StageRoads stage_roads();  ///< non-const: it may put the heights into the shared samples
+  void end_step(const Eigen::Vector4d& u, const StageRoads& roads);  ///< the step's bookkeeping
+  /// The classic RK4 step of N plants without an open bypass, stage by stage across them.
+  template <std::size_t N>
+  static void step_lanes(const std::array<Plant*, N>& plants,
+                         const std::array<const Eigen::Vector4d*, N>& u);
   /// One step while a bypass is open: ETDRK4 (Cox & Matthews 2002) with the linear part the
   /// bypass leak −α·G_b·P of the open corners' pressures, integrated exactly; every other state
   /// sees the classic RK4 weights (the scheme reduces to RK4 where the linear part is zero).
@@ -180,5 +194,7 @@ class Plant {
   };
   ExponentialWeights bypass_weights_{};
 };
+
+void step_side_by_side(Plant& a, const Eigen::Vector4d& u_a, Plant& b, const Eigen::Vector4d& u_b);
 
 }  // namespace sftc::plant

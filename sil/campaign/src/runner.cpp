@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include <mutex>
 #include <set>
 #include <thread>
+#include <tuple>
 
 #include "campaign/result_store.hpp"
 #include "experiment/controller_variant.hpp"
@@ -164,13 +166,10 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
   };
 
   double simulation_s = 0, worker_s = 0;
-  const auto timed = [&](const RunConfig& config) {
-    const auto t = Clock::now();
-    RunResult result = run_in_process(config);
+  const auto add_simulation_time = [&](Clock::time_point t) {
     const double dt = seconds_since(t);
     const std::lock_guard<std::mutex> lock(mutex);
     simulation_s += dt;
-    return result;
   };
   // `worker_road`: the worker's road samples, refilled cell after cell in the same memory.
   const auto do_cell = [&](std::size_t c, std::shared_ptr<plant::RoadSamples>& worker_road) {
@@ -194,22 +193,34 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
     const Experiment& e0 = exps.front();
     const bool road = is_road_scenario(e0.scenario);
     const bool faults = e0.scenario.faults.any_fault();
-    RunResult passive, conventional;
-    Metrics passive_metrics;
     // The cell's runs drive one vehicle over one road: its heights are evaluated once for all.
     std::shared_ptr<plant::RoadSamples> road_samples;
     // Without faults (no recovery to compare with the nominal run's trace) and with no trace to
     // keep, the cell's runs stream their rows: none holds its trace.
     const bool stream = !faults && std::none_of(planned.begin(), planned.end(),
                                                 [](const PlannedRun& p) { return p.keep_trace; });
-    const auto simulate = [&](RunConfig config, FaultedCorners& faulted) {
-      config.road_samples = road_samples;
-      if (stream) config.on_row = [&faulted](const TraceRow& row) { faulted.add(row); };
-      RunResult result = timed(config);
-      faulted.add(result.trace);  // empty when streamed
-      return result;
+    // What the cell simulates, in this order: its references (passive; conventional on a
+    // road), then each run that is neither. They go two at a time, side by side
+    // (run_in_process_side_by_side: the same bits, more runs a second on a core); a pair whose
+    // set-up fails goes one at a time, so that each run reports its own error.
+    struct Simulated {
+      RunResult result;
+      FaultedCorners faulted;
     };
-    FaultedCorners passive_faulted, conventional_faulted;
+    Simulated passive, conventional;
+    const auto reference_of = [&](std::size_t k) -> const Simulated* {
+      if (exps[k].controller == "passive") return &passive;
+      if (road && exps[k].controller == kConventional) return &conventional;
+      return nullptr;
+    };
+    struct Job {
+      RunConfig config;
+      Simulated* out;
+      std::size_t k;  ///< todo's index; kReference for a reference
+    };
+    constexpr std::size_t kReference = static_cast<std::size_t>(-1);
+    std::vector<Simulated> own_runs(todo.size());  // emptied once recorded
+    std::vector<Job> jobs;
     try {
       {  // part of the simulation time: the road's heights, once for the cell
         const auto t = Clock::now();
@@ -217,13 +228,12 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
           worker_road = std::make_shared<plant::RoadSamples>();
         sample_road(passive_config(e0), *worker_road);
         road_samples = worker_road;
-        const double dt = seconds_since(t);
-        const std::lock_guard<std::mutex> lock(mutex);
-        simulation_s += dt;
+        add_simulation_time(t);
       }
-      passive = simulate(passive_config(e0), passive_faulted);
-      if (road) conventional = simulate(conventional_config(e0), conventional_faulted);
-      passive_metrics = passive.metrics;
+      jobs.push_back({passive_config(e0), &passive, kReference});
+      if (road) jobs.push_back({conventional_config(e0), &conventional, kReference});
+      for (std::size_t k = 0; k < todo.size(); ++k)
+        if (reference_of(k) == nullptr) jobs.push_back({run_config(exps[k]), &own_runs[k], k});
     } catch (const std::exception& e) {
       for (const PlannedRun& pr : planned) {
         error(pr.id, std::string("reference run: ") + e.what());
@@ -231,41 +241,48 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
       }
       return;
     }
-    for (std::size_t k = 0; k < todo.size(); ++k) {
-      if (stopped()) return;
+    for (Job& job : jobs) {
+      job.config.road_samples = road_samples;
+      FaultedCorners& faulted = job.out->faulted;
+      if (stream) job.config.on_row = [&faulted](const TraceRow& row) { faulted.add(row); };
+    }
+    const auto simulate = [&](const Job& job) {
+      const auto t = Clock::now();
+      job.out->result = run_in_process(job.config);
+      add_simulation_time(t);
+      job.out->faulted.add(job.out->result.trace);  // empty when streamed
+    };
+    const auto simulate_pair = [&](const Job& a, const Job& b) {
+      const auto t = Clock::now();
+      std::tie(a.out->result, b.out->result) = run_in_process_side_by_side(a.config, b.config);
+      add_simulation_time(t);
+      a.out->faulted.add(a.out->result.trace);
+      b.out->faulted.add(b.out->result.trace);
+    };
+    const Metrics& passive_metrics = passive.result.metrics;
+    const auto record = [&](std::size_t k, const Simulated& sim) {
       const PlannedRun& pr = planned[k];
       const Experiment& e = exps[k];
       bool failing = true;
       try {
-        RunResult own_run;
-        FaultedCorners own_faulted;
-        const RunResult* run = &own_run;
-        const FaultedCorners* faulted = &own_faulted;
-        if (e.controller == "passive") {
-          run = &passive;
-          faulted = &passive_faulted;
-        } else if (road && e.controller == kConventional) {
-          run = &conventional;
-          faulted = &conventional_faulted;
-        } else {
-          own_run = simulate(run_config(e), own_faulted);
-        }
+        const RunResult& run = sim.result;
         std::shared_ptr<const RunResult> nominal;
         if (faults) nominal = nominal_cache.get(e, pr.options);
-        const RunRecord rec =
-            make_record(e, *run, passive_metrics, nominal.get(), {passive.ride, conventional.ride});
+        const RunRecord rec = make_record(e, run, passive_metrics, nominal.get(),
+                                          {passive.result.ride, conventional.result.ride});
         const fs::path dir = fs::path(o.out_dir) / "runs" / pr.id;
         fs::create_directories(dir);
         if (pr.keep_trace) {
           write_whole_file((dir / "trace.csv").string(),
-                           [run](std::ostream& file) { write_trace_csv(file, run->trace); },
+                           [&run](std::ostream& file) { write_trace_csv(file, run.trace); },
                            WholeFile::Partial::kPerWriter);
         }
         const std::string json = metrics_json(rec).dump(2) + "\n";
         write_whole_file((dir / "metrics.json").string(),
                          [&json](std::ostream& file) { file << json; },
                          WholeFile::Partial::kPerWriter);
-        const CampaignRun row = campaign_run(rec, faulted->count(), pr.id, pr.point, pr.reproduce);
+        const CampaignRun row =
+            campaign_run(rec, sim.faulted.count(), pr.id, pr.point, pr.reproduce);
         failing = false;
         for (const GoalCheck& g : run_goals(row)) failing = failing || !g.pass;
         store.insert(row, todo[k]);  // the run counts as done from here
@@ -276,6 +293,62 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
         error(pr.id, err.what());
       }
       progress.tick(failing);
+    };
+    enum class Own : std::uint8_t { kPending, kSimulated, kFailed };
+    std::vector<Own> state(todo.size(), Own::kPending);
+    std::size_t next_record = 0;  // todo's runs are recorded in plan order
+    for (std::size_t j = 0; j < jobs.size(); j += 2) {
+      if (stopped()) return;
+      const std::size_t n = std::min<std::size_t>(2, jobs.size() - j);
+      std::array<bool, 2> ok{false, false};
+      std::array<std::string, 2> why;
+      try {
+        if (n == 2)
+          simulate_pair(jobs[j], jobs[j + 1]);
+        else
+          simulate(jobs[j]);
+        ok = {true, n == 2};
+      } catch (const std::exception& e) {
+        why[0] = e.what();
+      }
+      if (n == 2 && !ok[0]) {
+        for (std::size_t i = 0; i < 2; ++i) {
+          *jobs[j + i].out = {};
+          try {
+            simulate(jobs[j + i]);
+            ok[i] = true;
+          } catch (const std::exception& e) {
+            why[i] = e.what();
+          }
+        }
+      }
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t k = jobs[j + i].k;
+        if (k != kReference) {
+          state[k] = ok[i] ? Own::kSimulated : Own::kFailed;
+          if (!ok[i]) error(planned[k].id, why[i]);
+        } else if (!ok[i]) {
+          for (const PlannedRun& pr : planned) {
+            error(pr.id, "reference run: " + why[i]);
+            progress.tick(true);
+          }
+          return;
+        }
+      }
+      // The references are the first jobs: from here on they are simulated.
+      for (; next_record < todo.size(); ++next_record) {
+        const std::size_t k = next_record;
+        if (const Simulated* ref = reference_of(k)) {
+          record(k, *ref);
+        } else if (state[k] == Own::kSimulated) {
+          record(k, own_runs[k]);
+          own_runs[k] = {};
+        } else if (state[k] == Own::kFailed) {
+          progress.tick(true);
+        } else {
+          break;
+        }
+      }
     }
   };
 

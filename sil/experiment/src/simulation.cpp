@@ -66,24 +66,39 @@ plant::RoadOptions run_road(const Scenario& scenario, std::uint64_t seed,
 
 namespace {
 
+/// A run's rows into config.on_row, or kept for its RunResult::trace.
+class RowSink {
+ public:
+  explicit RowSink(const RunConfig& config) : config_(config) {
+    if (config.on_row) return;
+    const auto rows = std::llround(config.scenario.duration_s / config.record_period_s);
+    trace_.reserve(static_cast<std::size_t>(rows + 1));
+  }
+  void add(const TraceRow& row) {
+    if (config_.on_row)
+      config_.on_row(row);
+    else
+      trace_.push_back(row);
+  }
+  template <typename Loop>
+  RunResult result(const Loop& loop) {
+    RunResult result = loop.result();
+    result.trace = std::move(trace_);
+    return result;
+  }
+
+ private:
+  const RunConfig& config_;
+  Trace trace_;
+};
+
 /// A row at a time into config.on_row, or kept in RunResult::trace.
 template <typename Loop>
 RunResult drive(Loop& loop, const RunConfig& config) {
-  Trace trace;
-  if (!config.on_row) {
-    const auto rows = std::llround(config.scenario.duration_s / config.record_period_s);
-    trace.reserve(static_cast<std::size_t>(rows + 1));
-  }
+  RowSink sink(config);
   TraceRow row;
-  while (loop.next(row)) {
-    if (config.on_row)
-      config.on_row(row);
-    else
-      trace.push_back(row);
-  }
-  RunResult result = loop.result();
-  result.trace = std::move(trace);
-  return result;
+  while (loop.next(row)) sink.add(row);
+  return sink.result(loop);
 }
 
 /// A result with the vehicle the plant simulates (the plant is built from it).
@@ -147,6 +162,39 @@ RunResult run_in_process(const RunConfig& config) {
   return drive(loop, config);
 }
 
+namespace {
+void step_side_by_side(PlantLoop& a, PlantLoop& b) {
+  plant::step_side_by_side(a.plant(), a.applied_input(), b.plant(), b.applied_input());
+  a.end_step();
+  b.end_step();
+}
+}  // namespace
+
+std::pair<RunResult, RunResult> run_in_process_side_by_side(const RunConfig& a,
+                                                            const RunConfig& b) {
+  InProcessLoop loop_a(a), loop_b(b);
+  RowSink sink_a(a), sink_b(b);
+  PlantLoop& pa = loop_a.plant_loop();
+  PlantLoop& pb = loop_b.plant_loop();
+  TraceRow row;
+  // Each loop goes through next()'s pieces in next()'s order; only the plants' steps pair up.
+  while (!pa.done() && !pb.done()) {
+    if (pa.begin_step(row)) sink_a.add(row);
+    if (pb.begin_step(row)) sink_b.add(row);
+    const bool ready_a = pa.ready_to_step(), ready_b = pb.ready_to_step();
+    if (ready_a && ready_b)
+      step_side_by_side(pa, pb);
+    else if (ready_a)
+      pa.finish_step();
+    else if (ready_b)
+      pb.finish_step();
+  }
+  // The longer run goes on alone (next() begins with the step begin_step has not yet seen).
+  while (pa.next(row)) sink_a.add(row);
+  while (pb.next(row)) sink_b.add(row);
+  return {sink_a.result(loop_a), sink_b.result(loop_b)};
+}
+
 PlantLoop::PlantLoop(const RunConfig& config, const ControlFn& control)
     : config_(config),
       control_(control),
@@ -170,22 +218,7 @@ bool PlantLoop::next(TraceRow& row) {
     if (!finish_step()) return false;
   }
   while (!done_) {
-    const double t = static_cast<double>(n_) * h_s_;
-    if (n_ % per_control_ == 0) {
-      if (config_.cancel != nullptr && config_.cancel->load(std::memory_order_relaxed)) {
-        done_ = true;
-        return false;
-      }
-      control_(sensed_ ? sensors_.measure(plant_.outputs()) : plant_.outputs(),
-               static_cast<std::uint64_t>(std::llround(t * 1e6)), out_);
-      plant_.set_bypass_open(out_.bypass_open);
-    }
-    rho_ = config_.scenario.faults.rho(t);
-    if (n_ % per_record_ == 0) {
-      row = trace_row(t, plant_, out_.spool_cmd_m, rho_, out_);
-      metrics_.add(row);
-      // Each record-period sample stands for the interval after it: the criteria cover [0, T).
-      if (ride_ && n_ < total_) ride_->add(ride_sample(plant_, row), config_.record_period_s);
+    if (begin_step(row)) {
       row_pending_step_ = true;
       return true;
     }
@@ -194,12 +227,32 @@ bool PlantLoop::next(TraceRow& row) {
   return false;
 }
 
-bool PlantLoop::finish_step() {
-  if (n_ == total_) {
-    done_ = true;
-    return false;
+bool PlantLoop::begin_step(TraceRow& row) {
+  const double t = static_cast<double>(n_) * h_s_;
+  if (n_ % per_control_ == 0) {
+    if (config_.cancel != nullptr && config_.cancel->load(std::memory_order_relaxed)) {
+      done_ = true;
+      return false;
+    }
+    control_(sensed_ ? sensors_.measure(plant_.outputs()) : plant_.outputs(),
+             static_cast<std::uint64_t>(std::llround(t * 1e6)), out_);
+    plant_.set_bypass_open(out_.bypass_open);
   }
-  plant_.step(rho_.cwiseProduct(out_.spool_cmd_m));
+  rho_ = config_.scenario.faults.rho(t);
+  if (n_ % per_record_ != 0) return false;
+  row = trace_row(t, plant_, out_.spool_cmd_m, rho_, out_);
+  metrics_.add(row);
+  // Each record-period sample stands for the interval after it: the criteria cover [0, T).
+  if (ride_ && n_ < total_) ride_->add(ride_sample(plant_, row), config_.record_period_s);
+  return true;
+}
+
+bool PlantLoop::ready_to_step() {
+  if (n_ == total_) done_ = true;
+  return !done_;
+}
+
+bool PlantLoop::end_step() {
   if (!plant_.state().allFinite()) {
     result_.finite = false;
     done_ = true;
@@ -207,6 +260,12 @@ bool PlantLoop::finish_step() {
   }
   ++n_;
   return true;
+}
+
+bool PlantLoop::finish_step() {
+  if (!ready_to_step()) return false;
+  plant_.step(applied_input());
+  return end_step();
 }
 
 RunResult PlantLoop::result() const {

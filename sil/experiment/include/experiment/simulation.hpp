@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include <optional>
@@ -58,6 +59,10 @@ plant::RoadOptions run_road(const Scenario& scenario, std::uint64_t seed,
                             const VehicleParams& vehicle);
 
 RunResult run_in_process(const RunConfig& config);
+/// Two runs at once, each result the same bits as its run_in_process: their plants step side by
+/// side (plant::step_side_by_side), so a core does more runs a second. Throws where either
+/// run's set-up does (before either has stepped).
+std::pair<RunResult, RunResult> run_in_process_side_by_side(const RunConfig& a, const RunConfig& b);
 
 /// config's road sampled at its plant step for its duration into `samples`, in their memory (no
 /// plant may be reading them meanwhile), for RunConfig::road_samples of every run on the same
@@ -97,8 +102,19 @@ class PlantLoop {
   /// What the rows so far give (RunResult::trace empty); whole once next() returned false.
   RunResult result() const;
 
+  // next()'s pieces, for loops driven side by side (run_in_process_side_by_side): per step,
+  // begin_step, then (if ready_to_step) the plant's step of applied_input() and end_step.
+  /// The control at its period, ρ, and the trace row at its period (true: `row` is made).
+  bool begin_step(TraceRow& row);
+  /// False once the run is over (its end, a non-finite state or a cancel).
+  bool ready_to_step();
+  Eigen::Vector4d applied_input() const { return rho_.cwiseProduct(out_.spool_cmd_m); }
+  bool end_step();     ///< after the plant stepped: false where the state left the finite numbers
+  bool finish_step();  ///< ready_to_step, the plant's step, end_step: false at the end
+  bool done() const { return done_; }
+  plant::Plant& plant() { return plant_; }
+
  private:
-  bool finish_step();  ///< the rest of plant step n_: false at the end
   const RunConfig& config_;
   const ControlFn& control_;
   RunResult result_;
@@ -129,6 +145,7 @@ class InProcessLoop {
   InProcessLoop& operator=(const InProcessLoop&) = delete;
   bool next(TraceRow& row) { return loop_.next(row); }
   RunResult result() const { return loop_.result(); }
+  PlantLoop& plant_loop() { return loop_; }
 
  private:
   fw::Controller controller_;

@@ -1,0 +1,93 @@
+// Runs side by side (a campaign worker's pairs, issue 15): each run's rows, metrics and ride
+// results against those of the same run alone.
+#include <catch2/catch.hpp>
+#include <cstring>
+#include <string>
+#include <type_traits>
+
+#include "experiment/experiment.hpp"
+#include "experiment/simulation.hpp"
+#include "experiment/trace.hpp"
+
+using namespace sftc;
+
+namespace {
+
+constexpr double kTau_s = 1.0 / 30.0;
+constexpr double kPeriod_s = 1e-3;
+
+sil::RunConfig config(const std::string& scenario, const std::string& controller,
+                      std::uint64_t seed, double duration_s, bool bypass = false) {
+  sil::Scenario s = *sil::builtin_scenario(scenario);
+  s.duration_s = duration_s;
+  s.plant.bypass.enabled = bypass;
+  return sil::run_config(sil::make_experiment(s, controller, seed, kTau_s, kPeriod_s, {}));
+}
+
+/// Every field of every row, bit for bit (NaN references included).
+bool same_bits(const sil::Trace& a, const sil::Trace& b) {
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(sil::TraceRow)) == 0);
+}
+
+static_assert(std::is_trivially_copyable_v<sil::TraceRow> &&
+                  std::is_trivially_copyable_v<sil::Metrics> &&
+                  std::is_trivially_copyable_v<sil::RideResults>,
+              "compared byte for byte");
+
+/// The same bytes: the property is bit-identity (a NaN equals its own bits, −0 is not +0).
+template <typename T>
+bool same_bytes(const T& a, const T& b) {
+  return std::memcmp(&a, &b, sizeof(T)) == 0;  // NOLINT(bugprone-suspicious-memory-comparison)
+}
+
+void check_same_run(const sil::RunResult& paired, const sil::RunResult& alone) {
+  CHECK(same_bits(paired.trace, alone.trace));
+  CHECK(same_bytes(paired.metrics, alone.metrics));
+  CHECK(paired.rows == alone.rows);
+  CHECK(paired.finite == alone.finite);
+  REQUIRE(paired.ride.has_value() == alone.ride.has_value());
+  if (paired.ride) CHECK(same_bytes(*paired.ride, *alone.ride));
+}
+
+}  // namespace
+
+TEST_CASE("Two runs side by side give each the bits of its run alone", "[simulation][batch]") {
+  // Property: run_in_process_side_by_side returns, for either run, the trace, metrics and ride
+  // results of run_in_process on it, bit for bit: different vehicles, roads, controllers and
+  // lengths (the longer goes on alone), and a dead corner whose bypass opens mid-run (that
+  // plant's steps leave the pair for the exponential integrator).
+  struct Pair {
+    sil::RunConfig a, b;
+  };
+  const Pair pairs[] = {
+      {config("uncertain", "apid-smc", 3, 1.0), config("uncertain", "smc", 4, 1.0)},
+      {config("iso-c-20", "passive", 5, 0.8), config("iso-c-20", "conventional", 5, 0.5)},
+      {config("synchronous-faults", "apid-smc", 1, 0.4),
+       config("fault-rl", "apid-smc", 7, 0.9, true)},
+  };
+  for (const Pair& p : pairs) {
+    CAPTURE(p.a.scenario.name, p.b.scenario.name);
+    const auto [a, b] = sil::run_in_process_side_by_side(p.a, p.b);
+    check_same_run(a, sil::run_in_process(p.a));
+    check_same_run(b, sil::run_in_process(p.b));
+  }
+}
+
+TEST_CASE("A streamed run side by side hands out the rows of its stored run alone",
+          "[simulation][batch]") {
+  // Property: with on_row set on one run of the pair, that run keeps no row and hands out
+  // exactly the rows its stored run alone has; the other run keeps its trace.
+  const sil::RunConfig stored = config("uncertain", "apid-smc", 11, 0.7);
+  sil::Trace handed;
+  sil::RunConfig streamed = stored;
+  streamed.on_row = [&handed](const sil::TraceRow& row) { handed.push_back(row); };
+  const sil::RunConfig other = config("nominal", "apid-smc", 1, 0.7);
+  const auto [s, o] = sil::run_in_process_side_by_side(streamed, other);
+  const sil::RunResult alone = sil::run_in_process(stored);
+  CHECK(s.trace.empty());
+  CHECK(s.rows == alone.trace.size());
+  CHECK(same_bits(handed, alone.trace));
+  CHECK(same_bytes(s.metrics, alone.metrics));
+  CHECK(same_bits(o.trace, sil::run_in_process(other).trace));
+}
