@@ -43,6 +43,9 @@ constexpr int kRecorderBuffer_bytes = 32 << 20;
 constexpr std::uint64_t kSendOrderWindow_us = 50000;
 /// After SIGTERM, a child has this long to flush and exit before SIGKILL.
 constexpr std::uint64_t kStopGrace_ns = 700000000ULL;
+/// After a whole run, the proxy's time to give its verdict (its exit status) after SIGTERM: it
+/// exits in milliseconds, so this is paid only by a proxy that hangs.
+constexpr std::uint64_t kProxyVerdictGrace_ns = 30000000000ULL;
 /// A child stopped (SIGSTOP) this long holds the whole run: it ends, naming the child.
 constexpr std::uint64_t kStoppedLimit_ns = 1000000000ULL;
 constexpr std::uint64_t kStoppedCheck_ns = 100000000ULL;
@@ -468,12 +471,19 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
   if (!ecu_done) stop_child(ecu, ecu_status);
   if (proxy > 0) {
     // After a whole run the proxy's exit status is its verdict (1: a frame it could not forward),
-    // so it gets the time to give it: under ASan its exit (the leak check) can outlast the grace.
-    stop_child(proxy, proxy_status,
-               failure.empty() && plant_done ? 5 * kStopGrace_ns : kStopGrace_ns);
-    // It exits 1 when a frame could not be forwarded: a loss nobody injected.
-    if (failure.empty() && (!WIFEXITED(proxy_status) || WEXITSTATUS(proxy_status) != 0))
+    // so it gets the time to give it: under ASan its exit (the leak check) can outlast the grace
+    // by seconds on a loaded machine (3.5 s was seen to be too short with 2 cores busy).
+    const bool verdict = failure.empty() && plant_done;
+    const std::uint64_t grace_ns = verdict ? kProxyVerdictGrace_ns : kStopGrace_ns;
+    stop_child(proxy, proxy_status, grace_ns);
+    const bool killed = WIFSIGNALED(proxy_status) && WTERMSIG(proxy_status) == SIGKILL;
+    if (verdict && killed) {
+      failure = "sftc-can-proxy did not exit within " + std::to_string(grace_ns / 1000000000U) +
+                " s of SIGTERM: its verdict on lost frames is unknown";
+    } else if (failure.empty() && (!WIFEXITED(proxy_status) || WEXITSTATUS(proxy_status) != 0)) {
+      // It exits 1 when a frame could not be forwarded: a loss nobody injected.
       failure = "sftc-can-proxy lost frames (" + describe(proxy_status) + ")";
+    }
   }
   drain();
   in_send_order.release_all(log_frame);
