@@ -13,9 +13,10 @@ namespace {
 using Strided = Eigen::Map<const Eigen::Array4d, 0, Eigen::InnerStride<4>>;
 
 /// The valve's pressure-drop root per corner, √max(P_s − sgn(x_v)·P, 0) (model.md §3), or with
-/// reverse flow sgn(drop)·√|drop|.
-Eigen::Array4d valve_flow_term(double supply_pa, bool reverse_flow,
-                               const Eigen::Array4d& pressure_pa, const Eigen::Array4d& spool_m) {
+/// reverse flow sgn(drop)·√|drop|. Inlined into derivative() (3 % of a step when called).
+[[gnu::always_inline]] inline Eigen::Array4d valve_flow_term(double supply_pa, bool reverse_flow,
+                                                             const Eigen::Array4d& pressure_pa,
+                                                             const Eigen::Array4d& spool_m) {
   const auto sign = [](const Eigen::Array4d& v) {
     return Eigen::Array4d((v > 0.0).cast<double>() - (v < 0.0).cast<double>());
   };

@@ -229,7 +229,9 @@ bool PlantLoop::next(TraceRow& row) {
 
 bool PlantLoop::begin_step(TraceRow& row) {
   const double t = static_cast<double>(n_) * h_s_;
-  if (n_ % per_control_ == 0) {
+  // begin_step sees every n_ once, in order: the periods are counted, not divided out.
+  if (n_ == next_control_n_) {
+    next_control_n_ += per_control_;
     if (config_.cancel != nullptr && config_.cancel->load(std::memory_order_relaxed)) {
       done_ = true;
       return false;
@@ -239,7 +241,8 @@ bool PlantLoop::begin_step(TraceRow& row) {
     plant_.set_bypass_open(out_.bypass_open);
   }
   rho_ = config_.scenario.faults.rho(t);
-  if (n_ % per_record_ != 0) return false;
+  if (n_ != next_record_n_) return false;
+  next_record_n_ += per_record_;
   row = trace_row(t, plant_, out_.spool_cmd_m, rho_, out_);
   metrics_.add(row);
   // Each record-period sample stands for the interval after it: the criteria cover [0, T).

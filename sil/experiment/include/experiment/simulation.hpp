@@ -128,6 +128,7 @@ class PlantLoop {
   Eigen::Vector4d rho_ = Eigen::Vector4d::Ones();
   MetricsAccumulator metrics_;
   std::int64_t n_ = 0;
+  std::int64_t next_control_n_ = 0, next_record_n_ = 0;  ///< the next steps that control, record
   bool row_pending_step_ = false;  ///< next() returned the row of step n_, not yet stepped
   bool done_ = false;
 };
