@@ -4,6 +4,7 @@
 #include <fstream>
 #include <string>
 
+#include "../scratch_dir.hpp"
 #include "campaign/campaign_file.hpp"
 #include "campaign/plan.hpp"
 #include "report/campaign_report.hpp"
@@ -41,8 +42,7 @@ TEST_CASE("an empty seed range fails with its file and line") {
 
 TEST_CASE("a scenario file that fails to parse fails at the campaign entry and its own line") {
   // Property: the message leads to both files: the campaign's entry and the scenario's line.
-  const auto dir = std::filesystem::temp_directory_path() / "sftc_campaign_file_test";
-  std::filesystem::create_directories(dir);
+  const auto dir = sftc::test::fresh_dir("sftc_campaign_file_test");
   std::ofstream(dir / "bad.toml") << "duration_s = 5\n[road]\ntype = \"moon\"\n";
   std::string err;
   try {

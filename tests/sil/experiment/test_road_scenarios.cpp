@@ -6,6 +6,7 @@
 #include <fstream>
 #include <string>
 
+#include "../scratch_dir.hpp"
 #include "experiment/controller_variant.hpp"
 #include "experiment/experiment.hpp"
 #include "experiment/run_options.hpp"
@@ -107,8 +108,7 @@ TEST_CASE("A profile road file is read relative to the scenario file, its errors
           "[scenario][road]") {
   // Property: file = "x.csv" resolves beside the scenario; a bad CSV line is named through it.
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "sftc_test_road_profile";
-  fs::create_directories(dir);
+  const fs::path dir = test::fresh_dir("sftc_test_road_profile");
   std::ofstream(dir / "good.csv") << "distance_m,left_m,right_m\n0,0,0\n1,0.01,0.02\n2,0,0\n";
   std::ofstream(dir / "bad.csv") << "distance_m,left_m,right_m\n0,0,0\n1,zero,0\n";
   std::ofstream(dir / "good.toml") << "[road]\ntype = \"profile\"\nfile = \"good.csv\"\n";

@@ -1,6 +1,4 @@
 // WholeFile: an output is whole at its path or not there, whatever ends the writer.
-#include <unistd.h>
-
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
@@ -8,19 +6,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "../scratch_dir.hpp"
 #include "experiment/whole_file.hpp"
 
 using namespace sftc;
 namespace fs = std::filesystem;
 
 namespace {
-fs::path fresh_dir(const std::string& name) {
-  fs::path dir = fs::temp_directory_path() / (name + "-" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 std::string text_of(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::ostringstream s;
@@ -33,7 +25,7 @@ TEST_CASE("A whole file appears at its path only on commit, replacing the old on
           "[whole_file]") {
   // Property: while written only PATH.partial exists and the old PATH keeps its bytes; after
   // commit() PATH has the new bytes and no partial file is left.
-  const fs::path dir = fresh_dir("sftc-whole-file-commit");
+  const fs::path dir = test::fresh_dir("sftc-whole-file-commit");
   const fs::path path = dir / "metrics.json";
   std::ofstream(path) << "old";
   {
@@ -53,7 +45,7 @@ TEST_CASE("A whole file that is never committed leaves no partial file and the o
           "[whole_file]") {
   // Property: a writer destroyed without commit() (an error, a run that ended early) removes its
   // partial file, and a stale partial file of a killed writer is replaced, not appended to.
-  const fs::path dir = fresh_dir("sftc-whole-file-abandon");
+  const fs::path dir = test::fresh_dir("sftc-whole-file-abandon");
   const fs::path path = dir / "bus.log";
   std::ofstream(dir / "bus.log.partial") << "a killed writer's torn bytes";
   {
@@ -80,7 +72,7 @@ TEST_CASE("A whole file per writer does not share its partial file, and errors n
   // Property: kPerWriter partial names differ from PATH.partial (writers racing on one path do
   // not write into one file); an unwritable path throws with the path named; a stale partial
   // link is replaced. (A full disk: tests/faults/faults.sh full_disk.)
-  const fs::path dir = fresh_dir("sftc-whole-file-errors");
+  const fs::path dir = test::fresh_dir("sftc-whole-file-errors");
   const fs::path path = dir / "plan.json";
   {
     sil::WholeFile a(path.string(), sil::WholeFile::Partial::kPerWriter);

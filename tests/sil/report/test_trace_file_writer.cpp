@@ -1,7 +1,5 @@
 // The trace written while a run goes (TraceFileWriter): the same bytes as the whole-trace writers
 // however often its ring wraps, and a new file renamed into place where an old one or a link was.
-#include <unistd.h>
-
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
@@ -13,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "../scratch_dir.hpp"
 #include "experiment/trace.hpp"
 #include "report/run_output.hpp"
 
@@ -59,13 +58,6 @@ std::string written_by_writer(const fs::path& p, const sil::Trace& trace, bool b
 }
 
 /// A folder of this test process's own (two build trees may run the tests at once).
-fs::path fresh_dir(const char* name) {
-  fs::path dir = fs::temp_directory_path() / (std::string(name) + "-" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 }  // namespace
 
 TEST_CASE("The streamed trace is byte for byte the whole-trace writer's, across ring wraps",
@@ -73,7 +65,7 @@ TEST_CASE("The streamed trace is byte for byte the whole-trace writer's, across 
   // Property: rows handed to TraceFileWriter one at a time (more than five times its ring of
   // 1024 rows) give the file write_trace_csv / write_trace_binary give for the stored trace.
   const sil::Trace trace = random_trace(6000);
-  const fs::path dir = fresh_dir("sftc-trace-writer-wraps");
+  const fs::path dir = test::fresh_dir("sftc-trace-writer-wraps");
   std::ostringstream csv, bin;
   sil::write_trace_csv(csv, trace);
   sil::write_trace_binary(bin, trace);
@@ -90,7 +82,7 @@ TEST_CASE(
   // bytes), a symbolic link at the path is replaced rather than written through, a folder at the
   // path is an error that keeps the folder, and no PATH.partial is left.
   const sil::Trace trace = random_trace(10);
-  const fs::path dir = fresh_dir("sftc-trace-writer-fresh");
+  const fs::path dir = test::fresh_dir("sftc-trace-writer-fresh");
   std::ostringstream expected;
   sil::write_trace_csv(expected, trace);
   const std::string old_text(expected.str().size() * 3, 'x');
@@ -125,7 +117,7 @@ TEST_CASE("A trace is whole or absent: PATH.partial while it is written, none if
   // Property: before finish() only PATH.partial exists; a writer destroyed without finish() (a
   // run that ended early) leaves neither PATH nor PATH.partial.
   const sil::Trace trace = random_trace(3000);
-  const fs::path dir = fresh_dir("sftc-trace-writer-partial");
+  const fs::path dir = test::fresh_dir("sftc-trace-writer-partial");
   const fs::path path = dir / "trace.csv";
   {
     sil::TraceFileWriter writer(path.string());
