@@ -160,8 +160,9 @@ bool is_stopped(pid_t pid) {
 
 /// SIGTERM, then SIGKILL after the grace time: a child never holds the run up (a stopped one is
 /// continued so that it can take the SIGTERM).
-void stop_child(pid_t pid, int& status, std::uint64_t grace_ns = kStopGrace_ns) {
-  if (pid <= 0) return;
+/// True when it had to send the SIGKILL.
+bool stop_child(pid_t pid, int& status, std::uint64_t grace_ns = kStopGrace_ns) {
+  if (pid <= 0) return false;
   kill(pid, SIGTERM);
   kill(pid, SIGCONT);
   const std::uint64_t until = hal::rt::monotonic_ns() + grace_ns;
@@ -169,10 +170,11 @@ void stop_child(pid_t pid, int& status, std::uint64_t grace_ns = kStopGrace_ns) 
     if (hal::rt::monotonic_ns() > until) {
       kill(pid, SIGKILL);
       waitpid(pid, &status, 0);
-      return;
+      return true;
     }
     usleep(2000);
   }
+  return false;
 }
 
 /// What sftc-plant's exit status means (plant_main.cpp).
@@ -475,8 +477,7 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
     // by seconds on a loaded machine (3.5 s was seen to be too short with 2 cores busy).
     const bool verdict = failure.empty() && plant_done;
     const std::uint64_t grace_ns = verdict ? kProxyVerdictGrace_ns : kStopGrace_ns;
-    stop_child(proxy, proxy_status, grace_ns);
-    const bool killed = WIFSIGNALED(proxy_status) && WTERMSIG(proxy_status) == SIGKILL;
+    const bool killed = stop_child(proxy, proxy_status, grace_ns);
     if (verdict && killed) {
       failure = "sftc-can-proxy did not exit within " + std::to_string(grace_ns / 1000000000U) +
                 " s of SIGTERM: its verdict on lost frames is unknown";

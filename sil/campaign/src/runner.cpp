@@ -232,14 +232,23 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
       }
       jobs.push_back({passive_config(e0), &passive, kReference});
       if (road) jobs.push_back({conventional_config(e0), &conventional, kReference});
-      for (std::size_t k = 0; k < todo.size(); ++k)
-        if (reference_of(k) == nullptr) jobs.push_back({run_config(exps[k]), &own_runs[k], k});
     } catch (const std::exception& e) {
       for (const PlannedRun& pr : planned) {
         error(pr.id, std::string("reference run: ") + e.what());
         progress.tick(true);
       }
       return;
+    }
+    enum class Own : std::uint8_t { kPending, kSimulated, kFailed };
+    std::vector<Own> state(todo.size(), Own::kPending);
+    for (std::size_t k = 0; k < todo.size(); ++k) {
+      if (reference_of(k) != nullptr) continue;
+      try {
+        jobs.push_back({run_config(exps[k]), &own_runs[k], k});
+      } catch (const std::exception& e) {
+        error(planned[k].id, e.what());
+        state[k] = Own::kFailed;
+      }
     }
     for (Job& job : jobs) {
       job.config.road_samples = road_samples;
@@ -294,8 +303,6 @@ RunnerOutcome run_plan(const Plan& plan, const RunnerOptions& o) {
       }
       progress.tick(failing);
     };
-    enum class Own : std::uint8_t { kPending, kSimulated, kFailed };
-    std::vector<Own> state(todo.size(), Own::kPending);
     std::size_t next_record = 0;  // todo's runs are recorded in plan order
     for (std::size_t j = 0; j < jobs.size(); j += 2) {
       if (stopped()) return;

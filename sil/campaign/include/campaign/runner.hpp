@@ -30,8 +30,9 @@ struct RunnerOutcome {
   std::vector<std::string> errors;  ///< "ID: what" for runs that failed to run or be written
   bool interrupted = false;
   double elapsed_s = 0;
-  double simulation_s = 0;  ///< summed over workers: time inside run_in_process and sampling roads
-  double worker_s = 0;      ///< summed over workers: their whole time (overhead = worker/sim − 1)
+  /// Summed over workers: time inside the simulations (a pair's once) and sampling roads.
+  double simulation_s = 0;
+  double worker_s = 0;  ///< summed over workers: their whole time (overhead = worker/sim − 1)
 };
 
 /// The results file of shard K of N in `out_dir`.
