@@ -3,8 +3,10 @@
 // argument names (udp:PORT ranges or SocketCAN interfaces), so one set of degradation tests
 // serves both transports.
 #include <poll.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <iostream>
@@ -76,6 +78,11 @@ int run(int argc, char** argv) {
                  "udp: the run's session id on both sides (sftc-sil run picks one; 0 untagged)");
   int ready_fd = -1;
   sil::add_ready_option(app, ready_fd);
+  int verdict_fd = -1;
+  app.add_option("--verdict-fd", verdict_fd,
+                 "write the exit status's verdict ('0' every frame forwarded, '1' not) to this "
+                 "inherited descriptor before exiting (the harness's, which need not wait for the "
+                 "exit itself; -1: none)");
   app.footer(
       "The two sides must be different buses (udp ranges PORT..PORT+3 that do not overlap). Exit "
       "status: 0 stopped by SIGINT/SIGTERM or idle (10 s), 1 some frame could not be forwarded, 2 "
@@ -144,7 +151,14 @@ int run(int argc, char** argv) {
   }
   std::cerr << "sftc-can-proxy: " << forwarded << " frames forwarded, " << injector.injected()
             << " faults injected, " << send_failures << " send failures\n";
-  return send_failures == 0 ? 0 : 1;
+  const int status = send_failures == 0 ? 0 : 1;
+  if (verdict_fd >= 0) {
+    const char byte = status == 0 ? '0' : '1';
+    while (write(verdict_fd, &byte, 1) < 0 && errno == EINTR) {
+    }
+    close(verdict_fd);
+  }
+  return status;
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstring>
 #include <filesystem>
@@ -160,21 +161,41 @@ bool is_stopped(pid_t pid) {
 
 /// SIGTERM, then SIGKILL after the grace time: a child never holds the run up (a stopped one is
 /// continued so that it can take the SIGTERM).
+/// The byte waiting on `fd` (the proxy's --verdict-fd), or 0 (none yet, EOF, no pipe).
+char read_verdict(int fd) {
+  if (fd < 0) return 0;
+  pollfd p{fd, POLLIN, 0};
+  char byte = 0;
+  if (poll(&p, 1, 0) == 1 && read(fd, &byte, 1) == 1) return byte;
+  return 0;
+}
+
+/// SIGTERM, then SIGKILL after the grace time: a child never holds the run up (a stopped one is
+/// continued so that it can take the SIGTERM). With `verdict_fd`, the child's verdict byte read
+/// from it (0: none) ends the wait for its exit after kStopGrace_ns: an ASan exit (the leak
+/// check) on a loaded machine was seen to hang for over 30 s after the proxy had said all.
 /// True when it had to send the SIGKILL.
-bool stop_child(pid_t pid, int& status, std::uint64_t grace_ns = kStopGrace_ns) {
+bool stop_child(pid_t pid, int& status, std::uint64_t grace_ns = kStopGrace_ns, int verdict_fd = -1,
+                char* verdict = nullptr) {
   if (pid <= 0) return false;
   kill(pid, SIGTERM);
-  kill(pid, SIGCONT);
-  const std::uint64_t until = hal::rt::monotonic_ns() + grace_ns;
+  if (is_stopped(pid)) kill(pid, SIGCONT);
+  std::uint64_t until = hal::rt::monotonic_ns() + grace_ns;
+  bool killed = false;
   while (waitpid(pid, &status, WNOHANG) == 0) {
-    if (hal::rt::monotonic_ns() > until) {
+    const std::uint64_t now = hal::rt::monotonic_ns();
+    if (verdict != nullptr && *verdict == 0 && (*verdict = read_verdict(verdict_fd)) != 0)
+      until = std::min(until, now + kStopGrace_ns);
+    if (now > until) {
       kill(pid, SIGKILL);
       waitpid(pid, &status, 0);
-      return true;
+      killed = true;
+      break;
     }
     usleep(2000);
   }
-  return false;
+  if (verdict != nullptr && *verdict == 0) *verdict = read_verdict(verdict_fd);
+  return killed;
 }
 
 /// What sftc-plant's exit status means (plant_main.cpp).
@@ -346,10 +367,12 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
   // its first frame only when all have (--go-fd): no frame of the run is sent into the void, so
   // the proxy counts every frame from the first and --inject indices are exact under any load.
   ReadyPipe ecu_ready, plant_ready, proxy_ready;
+  ReadyPipe proxy_verdict;  // --verdict-fd: its exit status's verdict before it exits
   int go[2] = {-1, -1};
   pid_t ecu = -1, plant = -1;
   if (!ecu_ready.open("sftc-ecu", &ecu) || !plant_ready.open("sftc-plant", &plant) ||
-      (!proxy_args.empty() && !proxy_ready.open("sftc-can-proxy", &proxy)) ||
+      (!proxy_args.empty() && (!proxy_ready.open("sftc-can-proxy", &proxy) ||
+                               !proxy_verdict.open("sftc-can-proxy", &proxy))) ||
       pipe2(go, O_CLOEXEC) != 0) {
     std::cerr << "error: pipe: " << std::strerror(errno) << "\n";
     return 1;
@@ -361,15 +384,18 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
   plant_args.insert(plant_args.end(), {"--go-fd", std::to_string(go[0])});
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);
-  if (!proxy_args.empty())
-    proxy =
-        spawn(sibling("sftc-can-proxy"), with_ready(proxy_args, proxy_ready), {proxy_ready.fds[1]});
+  if (!proxy_args.empty()) {
+    proxy_args.insert(proxy_args.end(), {"--verdict-fd", std::to_string(proxy_verdict.fds[1])});
+    proxy = spawn(sibling("sftc-can-proxy"), with_ready(proxy_args, proxy_ready),
+                  {proxy_ready.fds[1], proxy_verdict.fds[1]});
+  }
   ecu = spawn(sibling("sftc-ecu"), with_ready(common, ecu_ready), {ecu_ready.fds[1]});
   plant = spawn(sibling("sftc-plant"), with_ready(plant_args, plant_ready),
                 {plant_ready.fds[1], go[0]});
   ecu_ready.close_write();
   plant_ready.close_write();
   proxy_ready.close_write();
+  proxy_verdict.close_write();
   close(go[0]);
   std::string not_ready;
   if (ecu < 0 || plant < 0 || (!proxy_args.empty() && proxy < 0)) {
@@ -475,10 +501,17 @@ int run_over_bus(const BusRunRequest& request, RunResult& result) {
     // After a whole run the proxy's exit status is its verdict (1: a frame it could not forward),
     // so it gets the time to give it: under ASan its exit (the leak check) can outlast the grace
     // by seconds on a loaded machine (3.5 s was seen to be too short with 2 cores busy).
-    const bool verdict = failure.empty() && plant_done;
-    const std::uint64_t grace_ns = verdict ? kProxyVerdictGrace_ns : kStopGrace_ns;
-    const bool killed = stop_child(proxy, proxy_status, grace_ns);
-    if (verdict && killed) {
+    // The verdict comes through --verdict-fd first, so a proxy whose exit hangs after it is not
+    // waited for.
+    const bool whole = failure.empty() && plant_done;
+    const std::uint64_t grace_ns = whole ? kProxyVerdictGrace_ns : kStopGrace_ns;
+    char verdict = 0;
+    const bool killed = stop_child(proxy, proxy_status, grace_ns, proxy_verdict.fds[0], &verdict);
+    if (whole && verdict == '1') {
+      failure = "sftc-can-proxy lost frames (a frame it could not forward)";
+    } else if (whole && verdict == '0') {
+      // Every frame forwarded, however its exit ended.
+    } else if (whole && killed) {
       failure = "sftc-can-proxy did not exit within " + std::to_string(grace_ns / 1000000000U) +
                 " s of SIGTERM: its verdict on lost frames is unknown";
     } else if (failure.empty() && (!WIFEXITED(proxy_status) || WEXITSTATUS(proxy_status) != 0)) {

@@ -50,4 +50,30 @@ rc=0
 [ "$rc" = 1 ] || { cat "$work/dead.err"; fail "exit $rc, expected 1, for an ECU that never got ready"; }
 grep -q "sftc-ecu exited before it was ready (exit 3)" "$work/dead.err" ||
   { cat "$work/dead.err"; fail "the failure does not name sftc-ecu"; }
-echo "ready handshake: --inject indices exact behind a 0.5 s slow proxy; a dead ECU is named"
+# Property: a proxy whose exit hangs after it has given its verdict (an ASan exit on a loaded
+# machine was seen to) does not hold the run up or fail it: the verdict comes first through
+# --verdict-fd, and the run ends within seconds, exit 0. The wrapper forwards the SIGTERM to the
+# real proxy, lets it exit, then sleeps a minute in its place.
+mkdir -p "$work/hang"
+cp "$bin/sftc-sil" "$work/hang/"
+ln -s "$bin/sftc-plant" "$bin/sftc-ecu" "$work/hang/"
+cat >"$work/hang/sftc-can-proxy" <<WRAPPER
+#!/bin/sh
+"$bin/sftc-can-proxy" "\$@" &
+child=\$!
+trap 'kill -TERM \$child; wait \$child; exec sleep 60' TERM
+wait \$child
+exec sleep 60
+WRAPPER
+chmod +x "$work/hang/sftc-can-proxy"
+start=$(date +%s)
+rc=0
+"$work/hang/sftc-sil" run --scenario nominal --controller apid-smc --duration 0.3 \
+  --bus "udp:$((port + 12))" --inject drop:command@100-101 --out "$work/hang-run" \
+  >/dev/null 2>"$work/hang.err" || rc=$?
+took=$(($(date +%s) - start))
+[ "$rc" = 0 ] || { cat "$work/hang.err"; fail "exit $rc behind a proxy whose exit hangs after its verdict"; }
+[ "$took" -lt 20 ] || { cat "$work/hang.err"; fail "the run waited ${took} s for a proxy that had given its verdict"; }
+
+echo "ready handshake: --inject indices exact behind a 0.5 s slow proxy; a dead ECU is named;" \
+  "a proxy hanging after its verdict costs ${took} s"
