@@ -460,9 +460,10 @@ TEST_CASE("udp CAN port on a session bus gives each peer one burst, the talkers 
 
 TEST_CASE("udp CAN port stamps a burst's frames with its send time only when asked, never later") {
   // Property: with stamp_send_time a received burst's frames carry the sender's send time [us]
-  // (not the later receive time); without it the receive time; a send time past the receive
-  // time (a bad sender) gives the receive time; a single-frame datagram has no send time and
-  // keeps its receive time.
+  // (not the later receive time); without it the receive time; a send time a little past the
+  // receive time (the receive time's wall-clock error) still stamps them, one far past it (60 s:
+  // a bad sender) gives the receive time; a single-frame datagram has no send time and keeps its
+  // receive time.
   constexpr std::uint32_t kSession = 11;
   const std::uint16_t base = free_udp_base_port();
   REQUIRE(base != 0);
@@ -485,6 +486,11 @@ TEST_CASE("udp CAN port stamps a burst's frames with its send time only when ask
   CHECK(a.timestamp_us >= sent_ns / 1000 + 4000);  // received now, not 5 ms ago
   REQUIRE(stamping.receive(b) == ErrorCode::kOk);  // the burst's second frame: the same stamp
   CHECK(b.timestamp_us == sent_ns / 1000);
+  const std::uint64_t soon_ns = rt::monotonic_ns() + 2000000;  // 2 ms past the receive time
+  const std::size_t soon = encode_udp_can_burst(frames.data(), 1, burst, kSession, soon_ns);
+  sender.send_bytes(stamping.bound_port(), burst.data(), soon);
+  REQUIRE(receive_within(stamping, b, kDeliveryTimeoutMs) == ErrorCode::kOk);
+  CHECK(b.timestamp_us == soon_ns / 1000);
   const std::uint64_t future_ns = rt::monotonic_ns() + 60000000000ULL;
   const std::size_t later = encode_udp_can_burst(frames.data(), 1, burst, kSession, future_ns);
   const std::uint64_t before_us = rt::monotonic_ns() / 1000;

@@ -18,6 +18,10 @@
 namespace sftc::hal {
 namespace {
 
+/// How far a burst's send time may lie past its receive time and still stamp its frames: the
+/// receive time's error (a wall-clock adjustment), not another clock's offset.
+constexpr std::uint64_t kSendTimeSlack_us = 1000000;
+
 sockaddr_in loopback_endpoint(std::uint32_t address, std::uint16_t port) {
   sockaddr_in endpoint{};
   endpoint.sin_family = AF_INET;
@@ -360,9 +364,16 @@ ErrorCode UdpCanPort::receive(CanFrame& frame) {
       std::uint64_t sent_ns = 0;
       verdict = decode_udp_can_burst(buffer, size, burst_, count, session_, sent_ns);
       if (verdict == DatagramVerdict::kValid) {
-        // A send time after the receive time is no send time (another clock, a bad sender).
+        // The send time orders the bus (the senders' one monotonic clock: causal). The receive
+        // time is the kernel's wall-clock stamp shifted onto that clock, and a wall-clock
+        // adjustment in between shifts it too (seen: 160 us early, which put a frame before the
+        // command it answers), so it only overrules a send time far past it: another clock, a
+        // bad sender.
+        const std::uint64_t sent_us = sent_ns / 1000U;
         const std::uint64_t stamp_us =
-            stamp_send_time_ ? std::min(sent_ns / 1000U, meta.timestamp_us) : meta.timestamp_us;
+            stamp_send_time_ && sent_us <= meta.timestamp_us + kSendTimeSlack_us
+                ? sent_us
+                : meta.timestamp_us;
         for (std::size_t i = 0; i < count; ++i) burst_[i].timestamp_us = stamp_us;
         frame = burst_[0];
         burst_count_ = count;
